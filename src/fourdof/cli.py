@@ -1,0 +1,65 @@
+"""The ``fourdof`` command line: one subcommand per module in ``fourdof.commands``.
+
+Each command module exposes ``register(subparsers)`` which adds its parser and
+sets ``func`` to a callable taking the parsed arguments and returning an exit
+code. User errors (``FourDofError``) print one line and exit non-zero, never a
+traceback; bad arguments exit 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from .errors import FourDofError
+
+#: command modules, in the order ``fourdof --help`` lists them
+COMMANDS = ("tire", "check", "kinematics", "solve", "sweep", "compare", "sensitivity", "ymd",
+            "report", "ladder", "audit")
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors and exit code 2."""
+
+    def error(self, message: str):  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="fourdof",
+                     description="Steady-state four-DOF handling model of a racing car.")
+    from . import __version__
+
+    parser.add_argument("--version", action="version", version=f"fourdof {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for name in COMMANDS:
+        try:
+            mod = importlib.import_module(f"fourdof.commands.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name == f"fourdof.commands.{name}":
+                continue
+            raise
+        mod.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except FourDofError as exc:
+        print(f"fourdof {args.command}: {exc}", file=sys.stderr)
+        return getattr(exc, "exit_code", 1)
+    except BrokenPipeError:
+        return 0
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

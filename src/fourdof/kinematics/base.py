@@ -1,0 +1,228 @@
+"""The kinematics block's interface: wheel-plane conditions from wheel travel.
+
+Per wheel station (``CornerKinematics``), from that corner's own wheel travel
+``s`` [m] (bump positive; measured from the static ride position) and, at a
+steered corner, rack travel [m]:
+
+* ``camber_rad``      vehicle camber relative to the body (negative = top toward
+                      the centreline), absolute (static included)
+* ``steer_rad``       wheel steer about +z relative to the body from static toe
+                      and bump steer (positive = nose left)
+* ``cp_y_m``          contact-patch lateral position in the body frame [m]
+                      (design half-track with its sign, plus scrub)
+* ``force_line_tan``  slope dz/dy of the front-view line from the contact patch
+                      through the instant centre: a lateral link force F on
+                      that corner puts ``F * force_line_tan`` vertically into
+                      the body and the tyre (jacking)
+* ``ic_y_m, ic_z_m``  the front-view instant centre [m] (``inf`` when the
+                      wishbones are parallel)
+* ``spring_travel_m`` spring compression from static [m]; ``spring_ir`` its
+                      derivative d(spring travel)/d(wheel travel), the
+                      installation ratio IR
+* ``bar_travel_m``    anti-roll-bar arm-end travel from static [m]; ``bar_ir``
+                      its derivative
+
+Per axle (``AxleKinematics``), from the left and right travels **together**:
+the two corner states, the installation Jacobians (2x2, so a solid axle's
+spring base couples the sides), the jacking matrix G (jacking load on each
+tyre = G @ lateral link forces) and the kinematic roll centre (height and
+lateral position), which moves with travel.
+
+Every non-linear source (tables, hardpoints, solid axle) is evaluated from
+smooth precomputed curves, so an evaluation is a few vectorised spline calls.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class CornerState:
+    """Kinematic state of one wheel station (arrays broadcast over a batch)."""
+
+    camber_rad: FloatArray
+    steer_rad: FloatArray
+    cp_y_m: FloatArray
+    force_line_tan: FloatArray
+    spring_travel_m: FloatArray
+    spring_ir: FloatArray
+    bar_travel_m: FloatArray
+    bar_ir: FloatArray
+    ic_y_m: FloatArray | None = None
+    ic_z_m: FloatArray | None = None
+
+
+@dataclass(frozen=True)
+class AxleState:
+    """Kinematic state of an axle: both corners and what couples them."""
+
+    left: CornerState
+    right: CornerState
+    spring_jacobian: FloatArray
+    """d(spring travel_i)/d(wheel travel_j), shape (..., 2, 2), i/j = left, right."""
+    bar_jacobian: FloatArray
+    """d(bar arm travel_i)/d(wheel travel_j), shape (..., 2, 2)."""
+    jacking_matrix: FloatArray
+    """G, shape (..., 2, 2): jacking load on tyre i = sum_j G_ij * lateral link force_j [N]."""
+    roll_centre_height_m: FloatArray
+    roll_centre_lateral_m: FloatArray
+    roll_centre_parallel: FloatArray = field(default_factory=lambda: np.asarray(False))
+    """True where the two force lines are parallel (roll centre taken on the centreline)."""
+
+
+@dataclass(frozen=True)
+class AxleContext:
+    """What a kinematics builder needs to know about the axle it serves."""
+
+    axle: str  # "front" or "rear"
+    track_m: float
+    x_m: float  # axle position (0 front, -wheelbase rear)
+    loaded_radius_m: tuple[float, float]
+    static_camber_rad: tuple[float | None, float | None]
+    static_toe_in_rad: tuple[float | None, float | None]
+    spring_installation_ratio: tuple[float | None, float | None] = (None, None)
+    bar_installation_ratio: float | None = None
+    steered: bool = False
+
+
+class CornerKinematics(ABC):
+    """Kinematics of one wheel station, from its own travel only."""
+
+    #: +1 for a left corner, -1 for a right corner
+    side: float = 1.0
+    #: wheel-travel range [m] over which the description is valid
+    travel_range_m: tuple[float, float] = (-np.inf, np.inf)
+    #: which roll-centre construction the force line uses ("fixed", "velocity", "wishbone-planes", "table")
+    roll_centre_method: str = "fixed"
+    #: a frozen-motion-ratio variant exists and this flag says whether it is frozen
+    motion_ratio_frozen: bool = False
+
+    @abstractmethod
+    def evaluate(self, travel_m: ArrayLike, rack_m: ArrayLike = 0.0) -> CornerState:
+        """Corner state at wheel travel [m] (and rack travel [m])."""
+
+    def frozen_motion_ratio(self) -> CornerKinematics:
+        """The same corner with its installation ratios held at their static values."""
+        return self
+
+    def describe(self) -> dict:
+        return {"type": type(self).__name__}
+
+
+class AxleKinematics(ABC):
+    """Kinematics of an axle: left and right evaluated together."""
+
+    roll_centre_method: str = "fixed"
+
+    @abstractmethod
+    def evaluate(self, travel_left: ArrayLike, travel_right: ArrayLike,
+                 rack_m: ArrayLike = 0.0) -> AxleState:
+        """Axle state at the two wheel travels [m]."""
+
+    @abstractmethod
+    def frozen_motion_ratio(self) -> AxleKinematics:
+        """This axle with every installation ratio held at its static value."""
+
+    @property
+    @abstractmethod
+    def travel_range_m(self) -> tuple[float, float]:
+        """Wheel-travel range [m] valid for both corners."""
+
+    def describe(self) -> dict:
+        return {"type": type(self).__name__}
+
+
+def roll_centre_from_lines(y_left, tan_left, y_right, tan_right, *, parallel_tol: float = 1e-9):
+    """Intersection of the two force lines z = tan_i * (y - y_i) through the contact patches.
+
+    Returns (height [m], lateral position [m], parallel flag). Where the lines
+    are parallel the intersection is at infinity; the height is then taken
+    where the mean line crosses the centreline and the lateral position is 0.
+    """
+    yl, tl, yr, tr = (np.asarray(v, float) for v in (y_left, tan_left, y_right, tan_right))
+    den = tl - tr
+    parallel = np.abs(den) < parallel_tol
+    safe = np.where(parallel, 1.0, den)
+    y = np.where(parallel, 0.0, (tl * yl - tr * yr) / safe)
+    z_par = 0.5 * (tl * (0.0 - yl) + tr * (0.0 - yr))
+    z = np.where(parallel, z_par, tl * (y - yl))
+    return z, y, parallel
+
+
+class IndependentAxle(AxleKinematics):
+    """Two independent corners, each evaluated at its own travel, never mirrored.
+
+    ``static_camber_rad`` / ``static_toe_in_rad`` (per side, or None) set the
+    static alignment: the corner's own curve supplies the change with travel
+    and the static value is shifted to the given one (a shim), so a
+    hardpoint corner can be run at the alignment set on the car.
+    """
+
+    def __init__(self, left: CornerKinematics, right: CornerKinematics,
+                 static_camber_rad: tuple[float | None, float | None] = (None, None),
+                 static_toe_in_rad: tuple[float | None, float | None] = (None, None)) -> None:
+        if left.side <= 0 or right.side >= 0:
+            raise ValueError("IndependentAxle needs a left corner (side +1) and a right corner (side -1)")
+        self.left = left
+        self.right = right
+        self.static_camber_rad = static_camber_rad
+        self.static_toe_in_rad = static_toe_in_rad
+        self.roll_centre_method = left.roll_centre_method
+        s0l, s0r = left.evaluate(0.0), right.evaluate(0.0)
+        self._camber_shift = (
+            0.0 if static_camber_rad[0] is None else static_camber_rad[0] - float(s0l.camber_rad),
+            0.0 if static_camber_rad[1] is None else static_camber_rad[1] - float(s0r.camber_rad),
+        )
+        # toe-in -> steer: left steer = -toe_in, right steer = +toe_in
+        self._steer_shift = (
+            0.0 if static_toe_in_rad[0] is None else -static_toe_in_rad[0] - float(s0l.steer_rad),
+            0.0 if static_toe_in_rad[1] is None else static_toe_in_rad[1] - float(s0r.steer_rad),
+        )
+
+    @property
+    def travel_range_m(self) -> tuple[float, float]:
+        a, b = self.left.travel_range_m, self.right.travel_range_m
+        return (max(a[0], b[0]), min(a[1], b[1]))
+
+    def _shift(self, st: CornerState, i: int) -> CornerState:
+        if self._camber_shift[i] == 0.0 and self._steer_shift[i] == 0.0:
+            return st
+        return CornerState(
+            camber_rad=st.camber_rad + self._camber_shift[i],
+            steer_rad=st.steer_rad + self._steer_shift[i],
+            cp_y_m=st.cp_y_m, force_line_tan=st.force_line_tan,
+            spring_travel_m=st.spring_travel_m, spring_ir=st.spring_ir,
+            bar_travel_m=st.bar_travel_m, bar_ir=st.bar_ir, ic_y_m=st.ic_y_m, ic_z_m=st.ic_z_m,
+        )
+
+    def evaluate(self, travel_left, travel_right, rack_m=0.0) -> AxleState:
+        sl = self._shift(self.left.evaluate(travel_left, rack_m), 0)
+        sr = self._shift(self.right.evaluate(travel_right, rack_m), 1)
+        shape = np.broadcast(sl.spring_ir, sr.spring_ir).shape
+        zero = np.zeros(shape)
+        sj = np.stack([np.stack([sl.spring_ir + zero, zero], -1),
+                       np.stack([zero, sr.spring_ir + zero], -1)], -2)
+        bj = np.stack([np.stack([sl.bar_ir + zero, zero], -1),
+                       np.stack([zero, sr.bar_ir + zero], -1)], -2)
+        tl = np.broadcast_to(sl.force_line_tan, shape)
+        tr = np.broadcast_to(sr.force_line_tan, shape)
+        G = np.stack([np.stack([tl, zero], -1), np.stack([zero, tr], -1)], -2)
+        h, y, par = roll_centre_from_lines(sl.cp_y_m, tl, sr.cp_y_m, tr)
+        return AxleState(left=sl, right=sr, spring_jacobian=sj, bar_jacobian=bj,
+                         jacking_matrix=G, roll_centre_height_m=h, roll_centre_lateral_m=y,
+                         roll_centre_parallel=par)
+
+    def frozen_motion_ratio(self) -> IndependentAxle:
+        return IndependentAxle(self.left.frozen_motion_ratio(), self.right.frozen_motion_ratio(),
+                               self.static_camber_rad, self.static_toe_in_rad)
+
+    def describe(self) -> dict:
+        return {"type": "independent", "left": self.left.describe(), "right": self.right.describe(),
+                "roll_centre_method": self.roll_centre_method}

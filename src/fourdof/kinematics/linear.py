@@ -1,0 +1,76 @@
+"""Linear kinematics: constant coefficients (the convergence ladder's early passes).
+
+The roll centre is a fixed point (height, lateral position) in the body
+frame; each corner's force line runs from its contact patch through it.
+Camber and steer change linearly with the corner's own travel; installation
+ratios are constant (spring and bar travel = IR x wheel travel). Scrub is
+not modelled (the contact patch stays at the half-track).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .base import CornerKinematics, CornerState
+
+
+class LinearCorner(CornerKinematics):
+    """One wheel station with constant kinematic coefficients.
+
+    Parameters
+    ----------
+    side : +1 left, -1 right
+    track_m : axle track [m]
+    roll_centre_height_m, roll_centre_lateral_m : fixed roll centre [m] (lateral + = left)
+    camber_gain_rad_per_m : d(camber)/d(travel) [rad/m] (negative = more negative camber in bump)
+    bump_steer_rad_per_m : d(toe-in)/d(travel) [rad/m] (toe-in positive)
+    static_camber_rad, static_toe_in_rad : alignment at zero travel [rad]
+    spring_ir, bar_ir : installation ratios [-]
+    """
+
+    roll_centre_method = "fixed"
+
+    def __init__(self, *, side: float, track_m: float, roll_centre_height_m: float,
+                 roll_centre_lateral_m: float = 0.0, camber_gain_rad_per_m: float = 0.0,
+                 bump_steer_rad_per_m: float = 0.0, static_camber_rad: float = 0.0,
+                 static_toe_in_rad: float = 0.0, spring_ir: float = 1.0, bar_ir: float = 1.0,
+                 travel_range_m: tuple[float, float] = (-np.inf, np.inf)) -> None:
+        self.side = float(np.sign(side))
+        self.track_m = float(track_m)
+        self.h = float(roll_centre_height_m)
+        self.y_rc = float(roll_centre_lateral_m)
+        self.camber_gain = float(camber_gain_rad_per_m)
+        self.bump_steer = float(bump_steer_rad_per_m)
+        self.camber0 = float(static_camber_rad)
+        self.toe0 = float(static_toe_in_rad)
+        self.spring_ir0 = float(spring_ir)
+        self.bar_ir0 = float(bar_ir)
+        self.travel_range_m = travel_range_m
+        self.y_cp = self.side * 0.5 * self.track_m
+        dy = self.y_rc - self.y_cp
+        if abs(dy) < 1e-9:
+            raise ValueError("roll centre lies above the contact patch: force line is vertical")
+        self.tan = self.h / dy
+
+    def evaluate(self, travel_m, rack_m=0.0) -> CornerState:
+        s = np.asarray(travel_m, dtype=float)
+        one = np.ones_like(s)
+        return CornerState(
+            camber_rad=self.camber0 + self.camber_gain * s,
+            # steer about +z = -side * toe-in
+            steer_rad=-self.side * (self.toe0 + self.bump_steer * s),
+            cp_y_m=self.y_cp * one,
+            force_line_tan=self.tan * one,
+            spring_travel_m=self.spring_ir0 * s,
+            spring_ir=self.spring_ir0 * one,
+            bar_travel_m=self.bar_ir0 * s,
+            bar_ir=self.bar_ir0 * one,
+            ic_y_m=self.y_rc * one,
+            ic_z_m=self.h * one,
+        )
+
+    def describe(self) -> dict:
+        return {"type": "linear", "roll_centre_height_m": self.h,
+                "roll_centre_lateral_m": self.y_rc, "camber_gain_rad_per_m": self.camber_gain,
+                "bump_steer_rad_per_m": self.bump_steer, "spring_ir": self.spring_ir0,
+                "bar_ir": self.bar_ir0}

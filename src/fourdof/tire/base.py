@@ -1,0 +1,165 @@
+"""The tyre block's interface: what every tyre model takes and gives.
+
+Takes: slip angle alpha [rad], inclination gamma [rad], vertical load Fz [N]
+(longitudinal slip kappa [-] and inflation pressure p [Pa] optional), all
+numpy-broadcast. Gives: lateral force Fy [N], and where the model has them
+aligning moment Mz [N m] and longitudinal force Fx [N]. Everything is in the
+tyre's own ISO-W (TYDEX W) frame; see ``fourdof.conventions``.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class TireForces:
+    """Forces of one or many contact patches, ISO-W frame.
+
+    Attributes
+    ----------
+    fx : longitudinal force [N]
+    fy : lateral force [N]
+    mz : aligning moment [N m] (zeros where the model has none)
+    """
+
+    fx: FloatArray
+    fy: FloatArray
+    mz: FloatArray
+
+
+class TireModel(ABC):
+    """One interface for every tyre model (linear, load-sensitive, Magic Formula)."""
+
+    #: short name of the model for reports
+    name: str = "tire"
+    #: unloaded radius [m], or None if the model does not know it
+    unloaded_radius_m: float | None = None
+    #: vertical stiffness [N/m], or None (rigid) if the model does not know it
+    vertical_stiffness_N_per_m: float | None = None
+    #: nominal load [N] the model was characterised around
+    nominal_load_N: float = 4000.0
+
+    @abstractmethod
+    def lateral_force(
+        self,
+        slip_angle: ArrayLike,
+        inclination: ArrayLike,
+        normal_load: ArrayLike,
+        *,
+        longitudinal_slip: ArrayLike = 0.0,
+        pressure: ArrayLike | None = None,
+    ) -> FloatArray:
+        """Lateral force Fy [N] at slip angle [rad], inclination [rad], load [N]."""
+
+    @abstractmethod
+    def cornering_stiffness(self, normal_load: ArrayLike, inclination: ArrayLike = 0.0) -> FloatArray:
+        """dFy/dalpha at alpha = 0 [N/rad] (negative for an ISO-fitted tyre)."""
+
+    def longitudinal_force(
+        self,
+        slip_angle: ArrayLike,
+        inclination: ArrayLike,
+        normal_load: ArrayLike,
+        *,
+        longitudinal_slip: ArrayLike = 0.0,
+        pressure: ArrayLike | None = None,
+    ) -> FloatArray:
+        """Longitudinal force Fx [N]; zero for models without a longitudinal path."""
+        return np.zeros(np.broadcast(slip_angle, inclination, normal_load, longitudinal_slip).shape)
+
+    def aligning_moment(
+        self,
+        slip_angle: ArrayLike,
+        inclination: ArrayLike,
+        normal_load: ArrayLike,
+        *,
+        longitudinal_slip: ArrayLike = 0.0,
+        pressure: ArrayLike | None = None,
+    ) -> FloatArray:
+        """Aligning moment Mz [N m]; zero for models without one."""
+        return np.zeros(np.broadcast(slip_angle, inclination, normal_load, longitudinal_slip).shape)
+
+    def forces(
+        self,
+        slip_angle: ArrayLike,
+        inclination: ArrayLike,
+        normal_load: ArrayLike,
+        *,
+        longitudinal_slip: ArrayLike = 0.0,
+        pressure: ArrayLike | None = None,
+    ) -> TireForces:
+        """All forces at once (models override this to share intermediate terms)."""
+        kw = dict(longitudinal_slip=longitudinal_slip, pressure=pressure)
+        return TireForces(
+            fx=np.asarray(self.longitudinal_force(slip_angle, inclination, normal_load, **kw), float),
+            fy=np.asarray(self.lateral_force(slip_angle, inclination, normal_load, **kw), float),
+            mz=np.asarray(self.aligning_moment(slip_angle, inclination, normal_load, **kw), float),
+        )
+
+    def mirrored(self) -> TireModel:
+        """The same tyre mounted on the other side: Fy(a, g) -> -Fy(-a, -g), Mz likewise."""
+        return MirroredTire(self)
+
+    def describe(self) -> dict:
+        """A small dict for reports (name and headline parameters)."""
+        return {"model": self.name}
+
+
+class MirroredTire(TireModel):
+    """A tyre mounted on the other side of the car.
+
+    Reflecting the wheel in its own x-z plane flips the sign of y: slip angle,
+    inclination, Fy and Mz change sign, Fx does not. A tyre whose coefficient
+    set is symmetric is unchanged by this; an asymmetric one (conicity,
+    ply-steer: PHY1, PVY1, PHY2...) has those terms mirrored.
+    """
+
+    def __init__(self, base: TireModel) -> None:
+        self.base = base
+        self.name = f"{base.name} (mirrored)"
+        self.unloaded_radius_m = base.unloaded_radius_m
+        self.vertical_stiffness_N_per_m = base.vertical_stiffness_N_per_m
+        self.nominal_load_N = base.nominal_load_N
+
+    def lateral_force(self, slip_angle, inclination, normal_load, *, longitudinal_slip=0.0,
+                      pressure=None):
+        a = -np.asarray(slip_angle, float)
+        g = -np.asarray(inclination, float)
+        return -self.base.lateral_force(a, g, normal_load, longitudinal_slip=longitudinal_slip,
+                                        pressure=pressure)
+
+    def cornering_stiffness(self, normal_load, inclination=0.0):
+        # d(-Fy(-a, -g))/da = Fy'(-a, -g): same stiffness at the mirrored inclination
+        return self.base.cornering_stiffness(normal_load, -np.asarray(inclination, float))
+
+    def longitudinal_force(self, slip_angle, inclination, normal_load, *, longitudinal_slip=0.0,
+                           pressure=None):
+        return self.base.longitudinal_force(-np.asarray(slip_angle, float),
+                                            -np.asarray(inclination, float), normal_load,
+                                            longitudinal_slip=longitudinal_slip, pressure=pressure)
+
+    def aligning_moment(self, slip_angle, inclination, normal_load, *, longitudinal_slip=0.0,
+                        pressure=None):
+        return -self.base.aligning_moment(-np.asarray(slip_angle, float),
+                                          -np.asarray(inclination, float), normal_load,
+                                          longitudinal_slip=longitudinal_slip, pressure=pressure)
+
+    def forces(self, slip_angle, inclination, normal_load, *, longitudinal_slip=0.0, pressure=None):
+        f = self.base.forces(-np.asarray(slip_angle, float), -np.asarray(inclination, float),
+                             normal_load, longitudinal_slip=longitudinal_slip, pressure=pressure)
+        return TireForces(fx=f.fx, fy=-f.fy, mz=-f.mz)
+
+    def mirrored(self) -> TireModel:
+        return self.base
+
+    def describe(self) -> dict:
+        d = dict(self.base.describe())
+        d["mirrored"] = True
+        return d
