@@ -1,0 +1,13 @@
+"""Tyre models: one interface (``TireModel``), several models.
+
+All inputs are numpy-broadcast, SI and radians; forces are in the tyre's own
+ISO-W (TYDEX W) frame. A right-side wheel uses ``tire.mirrored()``.
+"""
+
+from __future__ import annotations
+
+from . import builders as _builders  # noqa: F401  (registers the builders)
+from .base import MirroredTire, TireForces, TireModel
+from .linear import LinearTire
+
+__all__ = ["LinearTire", "MirroredTire", "TireForces", "TireModel"]

@@ -59,7 +59,8 @@ class TireModel(ABC):
         """Lateral force Fy [N] at slip angle [rad], inclination [rad], load [N]."""
 
     @abstractmethod
-    def cornering_stiffness(self, normal_load: ArrayLike, inclination: ArrayLike = 0.0) -> FloatArray:
+    def cornering_stiffness(self, normal_load: ArrayLike,
+                            inclination: ArrayLike = 0.0) -> FloatArray:
         """dFy/dalpha at alpha = 0 [N/rad] (negative for an ISO-fitted tyre)."""
 
     def longitudinal_force(
@@ -98,7 +99,8 @@ class TireModel(ABC):
         """All forces at once (models override this to share intermediate terms)."""
         kw = dict(longitudinal_slip=longitudinal_slip, pressure=pressure)
         return TireForces(
-            fx=np.asarray(self.longitudinal_force(slip_angle, inclination, normal_load, **kw), float),
+            fx=np.asarray(self.longitudinal_force(slip_angle, inclination, normal_load, **kw),
+                          float),
             fy=np.asarray(self.lateral_force(slip_angle, inclination, normal_load, **kw), float),
             mz=np.asarray(self.aligning_moment(slip_angle, inclination, normal_load, **kw), float),
         )
@@ -106,6 +108,30 @@ class TireModel(ABC):
     def mirrored(self) -> TireModel:
         """The same tyre mounted on the other side: Fy(a, g) -> -Fy(-a, -g), Mz likewise."""
         return MirroredTire(self)
+
+    def peak_lateral_force(self, normal_load: ArrayLike, inclination: ArrayLike = 0.0,
+                           *, max_slip_rad: float = 0.5) -> FloatArray:
+        """Largest |Fy| [N] over slip angle in [-max_slip_rad, max_slip_rad], numerically.
+
+        A dense grid (0.1 deg) followed by a parabolic refinement around the
+        best point; broadcast over ``normal_load`` and ``inclination``. The
+        solver uses it to say which axle saturates. Pure slip (kappa = 0).
+        """
+        fz, g = np.broadcast_arrays(np.asarray(normal_load, float), np.asarray(inclination, float))
+        n = round(2 * max_slip_rad / np.radians(0.1)) + 1
+        alpha = np.linspace(-max_slip_rad, max_slip_rad, n)
+        shape = (*fz.shape, 1)
+        fy = np.abs(np.asarray(self.lateral_force(alpha, g.reshape(shape), fz.reshape(shape)),
+                               float))
+        fy = np.broadcast_to(fy, (*fz.shape, n))
+        i = np.clip(np.argmax(fy, axis=-1), 1, n - 2)
+        f0 = np.take_along_axis(fy, (i - 1)[..., None], -1)[..., 0]
+        f1 = np.take_along_axis(fy, i[..., None], -1)[..., 0]
+        f2 = np.take_along_axis(fy, (i + 1)[..., None], -1)[..., 0]
+        den = f0 - 2.0 * f1 + f2
+        with np.errstate(divide="ignore", invalid="ignore"):
+            peak = np.where(den < 0.0, f1 - 0.125 * (f2 - f0) ** 2 / den, f1)
+        return np.maximum(peak, np.max(fy, axis=-1))
 
     def describe(self) -> dict:
         """A small dict for reports (name and headline parameters)."""
@@ -155,6 +181,10 @@ class MirroredTire(TireModel):
         f = self.base.forces(-np.asarray(slip_angle, float), -np.asarray(inclination, float),
                              normal_load, longitudinal_slip=longitudinal_slip, pressure=pressure)
         return TireForces(fx=f.fx, fy=-f.fy, mz=-f.mz)
+
+    def peak_lateral_force(self, normal_load, inclination=0.0, *, max_slip_rad=0.5):
+        return self.base.peak_lateral_force(normal_load, -np.asarray(inclination, float),
+                                            max_slip_rad=max_slip_rad)
 
     def mirrored(self) -> TireModel:
         return self.base
