@@ -1,0 +1,149 @@
+"""Springs & bars block: elastic wheel forces from wheel travel through the installation ratios.
+
+Owns: the wheel rate of each corner (spring rate x IR^2, varying with
+travel), the anti-roll bar's roll-only wheel force converted from its bench
+rate through its installation ratio, bump stops, and the static spring
+preloads that hold the car at its design ride position.
+
+Takes: the spring/bar/stop data of an axle and the kinematic state (spring
+and bar travels and their 2x2 installation Jacobians) from the kinematics
+block.
+
+Forces are *generalised* wheel forces by virtual work: a spring of force
+F_s whose compression x depends on the wheel travels s gives the wheels
+``Q_j = sum_i F_s,i * dx_i/ds_j``. For an independent corner that is
+``F_s * IR``; for a solid axle the spring base couples the two sides.
+
+Formulas (stated once; tested against hand calculations):
+
+* spring wheel rate ``k_w = k_s * IR^2``; two springs give roll stiffness
+  ``K = k_w * t^2 / 2`` [N m/rad];
+* anti-roll bar of bench rate ``k_b`` (force per displacement at one arm end,
+  the other held) acts on the arm-end travel difference: arm force
+  ``F_L = k_b * (x_L - x_R)``, ``F_R = -F_L``; with arm/wheel ratio ``r`` on
+  track ``t`` it gives ``K_bar = k_b * r^2 * t^2`` [N m/rad] and nothing in heave;
+* bump stop of rate ``k`` at wheel-travel gap ``g``: ``k * softplus(s - g)``,
+  smoothed over 0.5 mm so that Newton's Jacobian stays continuous.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..kinematics.base import AxleState
+
+BUMP_STOP_SMOOTHING_M = 5e-4
+
+
+@dataclass(frozen=True)
+class ElasticForces:
+    """Generalised wheel forces of one axle, change from static [N], shape (..., 2) (left, right).
+
+    Positive pushes the wheel down and the body up.
+    """
+
+    spring: np.ndarray
+    bar: np.ndarray
+    bump_stop: np.ndarray
+
+    @property
+    def total(self) -> np.ndarray:
+        return self.spring + self.bar + self.bump_stop
+
+
+def spring_preloads(axle, static_sprung_loads_N) -> np.ndarray:
+    """Spring forces at static [N] (left, right) that carry the static sprung corner loads.
+
+    Solves ``J(0)^T F = N`` with the static installation Jacobian.
+    """
+    st = axle.kinematics.evaluate(0.0, 0.0)
+    J = np.asarray(st.spring_jacobian, float).reshape(2, 2)
+    return np.linalg.solve(J.T, np.asarray(static_sprung_loads_N, float))
+
+
+def _softplus(x, eps):
+    return eps * np.logaddexp(0.0, x / eps)
+
+
+def elastic_forces(axle, state: AxleState, travel, preload_N, static_generalised_N=None
+                   ) -> ElasticForces:
+    """Elastic wheel forces (change from static) at wheel travel ``travel`` (..., 2) [m].
+
+    ``static_generalised_N`` (from ``axle_static_generalised``) may be passed to skip
+    re-evaluating the static kinematics in a hot loop.
+    """
+    travel = np.asarray(travel, float)
+    k = np.array([axle.springs[0].rate_N_per_m, axle.springs[1].rate_N_per_m])
+    x = np.stack([state.left.spring_travel_m, state.right.spring_travel_m], -1)
+    fs = preload_N + k * x  # spring forces (..., 2)
+    J = state.spring_jacobian  # (..., 2, 2)
+    q_spring = np.einsum("...i,...ij->...j", fs, J)
+    static = (axle_static_generalised(axle, preload_N) if static_generalised_N is None
+              else static_generalised_N)
+    spring = q_spring - static
+    if axle.bar is not None and axle.bar.bench_rate_N_per_m > 0.0:
+        xb = np.stack([state.left.bar_travel_m, state.right.bar_travel_m], -1)
+        d = xb[..., 0] - xb[..., 1]
+        fb = axle.bar.bench_rate_N_per_m * np.stack([d, -d], -1)
+        bar = np.einsum("...i,...ij->...j", fb, state.bar_jacobian)
+    else:
+        bar = np.zeros_like(spring)
+    bs = np.zeros_like(spring)
+    for i, stop in enumerate(axle.bump_stops):
+        if stop is not None and stop.rate_N_per_m > 0.0:
+            bs[..., i] = stop.rate_N_per_m * _softplus(travel[..., i] - stop.gap_m,
+                                                       BUMP_STOP_SMOOTHING_M)
+            # remove the (tiny) smoothed force at static so static stays static
+            bs[..., i] -= stop.rate_N_per_m * _softplus(-stop.gap_m, BUMP_STOP_SMOOTHING_M)
+    return ElasticForces(spring=spring, bar=bar, bump_stop=bs)
+
+
+def axle_static_generalised(axle, preload_N) -> np.ndarray:
+    """Generalised spring wheel forces at static travel [N] (left, right)."""
+    st = axle.kinematics.evaluate(0.0, 0.0)
+    J = np.asarray(st.spring_jacobian, float).reshape(2, 2)
+    return np.asarray(preload_N, float) @ J
+
+
+def static_rates(axle) -> dict:
+    """Static rates of an axle (rigid tyres): wheel rates and roll stiffnesses.
+
+    Returns a dict (SI): ``wheel_rate_N_per_m`` (left, right) = k_s IR^2,
+    ``bar_wheel_rate_N_per_m`` (roll-only, per wheel), ``spring_roll_stiffness_N_m_per_rad``,
+    ``bar_roll_stiffness_N_m_per_rad``, ``roll_stiffness_N_m_per_rad``,
+    ``heave_rate_N_per_m`` (both wheels together).
+    """
+    st = axle.kinematics.evaluate(0.0, 0.0)
+    J = np.asarray(st.spring_jacobian, float).reshape(2, 2)
+    Jb = np.asarray(st.bar_jacobian, float).reshape(2, 2)
+    k = np.diag([axle.springs[0].rate_N_per_m, axle.springs[1].rate_N_per_m])
+    Ks = J.T @ k @ J
+    kb = axle.bar.bench_rate_N_per_m if axle.bar is not None else 0.0
+    Kb = Jb.T @ (kb * np.array([[1.0, -1.0], [-1.0, 1.0]])) @ Jb
+    y = np.array([float(st.left.cp_y_m), float(st.right.cp_y_m)])
+    spring_roll = float(y @ Ks @ y)
+    bar_roll = float(y @ Kb @ y)
+    ones = np.ones(2)
+    ir = np.array([float(st.left.spring_ir), float(st.right.spring_ir)])
+    irb = np.array([float(st.left.bar_ir), float(st.right.bar_ir)])
+    return {
+        "wheel_rate_N_per_m": (k.diagonal() * ir**2).tolist(),
+        "spring_installation_ratio": ir.tolist(),
+        "bar_installation_ratio": irb.tolist(),
+        "bar_wheel_rate_N_per_m": (kb * irb**2).tolist(),
+        "spring_roll_stiffness_N_m_per_rad": spring_roll,
+        "bar_roll_stiffness_N_m_per_rad": bar_roll,
+        "roll_stiffness_N_m_per_rad": spring_roll + bar_roll,
+        "heave_rate_N_per_m": float(ones @ Ks @ ones),
+    }
+
+
+def series(k1: float, k2: float) -> float:
+    """Two rates in series [same unit]; inf is rigid."""
+    if np.isinf(k1):
+        return k2
+    if np.isinf(k2):
+        return k1
+    return k1 * k2 / (k1 + k2)
