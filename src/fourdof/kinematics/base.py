@@ -99,7 +99,8 @@ class CornerKinematics(ABC):
     side: float = 1.0
     #: wheel-travel range [m] over which the description is valid
     travel_range_m: tuple[float, float] = (-np.inf, np.inf)
-    #: which roll-centre construction the force line uses ("fixed", "velocity", "wishbone-planes", "table")
+    #: which roll-centre construction the force line uses
+    #: ("fixed", "velocity", "wishbone_planes", "table")
     roll_centre_method: str = "fixed"
     #: a frozen-motion-ratio variant exists and this flag says whether it is frozen
     motion_ratio_frozen: bool = False
@@ -169,7 +170,8 @@ class IndependentAxle(AxleKinematics):
                  static_camber_rad: tuple[float | None, float | None] = (None, None),
                  static_toe_in_rad: tuple[float | None, float | None] = (None, None)) -> None:
         if left.side <= 0 or right.side >= 0:
-            raise ValueError("IndependentAxle needs a left corner (side +1) and a right corner (side -1)")
+            raise ValueError("IndependentAxle needs a left corner (side +1) "
+                             "and a right corner (side -1)")
         self.left = left
         self.right = right
         self.static_camber_rad = static_camber_rad
