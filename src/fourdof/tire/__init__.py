@@ -9,5 +9,9 @@ from __future__ import annotations
 from . import builders as _builders  # noqa: F401  (registers the builders)
 from .base import MirroredTire, TireForces, TireModel
 from .linear import LinearTire
+from .load_sensitive import LoadSensitiveTire
+from .magic_formula import MagicFormula
+from .tir import TirFile, read_tir
 
-__all__ = ["LinearTire", "MirroredTire", "TireForces", "TireModel"]
+__all__ = ["LinearTire", "LoadSensitiveTire", "MagicFormula", "MirroredTire", "TirFile",
+           "TireForces", "TireModel", "read_tir"]

@@ -148,6 +148,14 @@ class MagicFormula(TireModel):
                    name=f"MF {tf.mf_version} ({tf.path.name})", source=str(tf.path),
                    tyreside=str(tf.params.get("TYRESIDE", "LEFT")).upper())
 
+    def with_pressure(self, pressure_Pa: float) -> MagicFormula:
+        """A copy whose default pressure (used when ``pressure=None``) is ``pressure_Pa`` [Pa]."""
+        params = dict(self.params)
+        params["INFLPRES"] = float(pressure_Pa)
+        return MagicFormula(params, self.mf_version, limits=self.limits,
+                            alpha_star=self.alpha_star, name=self.name, source=self.source,
+                            tyreside=self.tyreside)
+
     @property
     def range_limits(self) -> dict[str, float]:
         """The file's validity ranges (SI, radians)."""
