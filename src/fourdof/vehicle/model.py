@@ -33,9 +33,20 @@ class AntiRollBar:
     """An anti-roll bar on one axle.
 
     bench_rate_N_per_m : force per displacement at one arm end, other end held [N/m]
+
+    Where the bench rate was worked out from the bar (``bench = K_t / arm^2``,
+    ``K_t = G pi (d^4 - d_i^4) / (32 L)``) the inputs are kept for reports:
+    torsional_rate_N_m_per_rad [N m/rad], arm_length_m [m], diameter_m,
+    inner_diameter_m, active_length_m [m], shear_modulus_Pa [Pa]; else None.
     """
 
     bench_rate_N_per_m: float
+    torsional_rate_N_m_per_rad: float | None = None
+    arm_length_m: float | None = None
+    diameter_m: float | None = None
+    inner_diameter_m: float | None = None
+    active_length_m: float | None = None
+    shear_modulus_Pa: float | None = None
 
 
 @dataclass(frozen=True)
@@ -72,6 +83,8 @@ class Axle:
     driven: bool = False
     solid: bool = False
     pressure_Pa: tuple[float | None, float | None] = (None, None)
+    ride_height_m: tuple[float | None, float | None] = (None, None)  # information only
+    kinematics_type: str | None = None  # the registry name it was built from
 
 
 @dataclass(frozen=True)
@@ -118,7 +131,9 @@ class Aero:
         return d * self.front_share, d * (1.0 - self.front_share)
 
     def drag_N(self, speed_m_s):
-        return 0.5 * self.air_density_kg_per_m3 * np.asarray(speed_m_s, float) ** 2 * self.drag_area_m2
+        """Drag [N] at speed [m/s]."""
+        q = 0.5 * self.air_density_kg_per_m3 * np.asarray(speed_m_s, float) ** 2
+        return q * self.drag_area_m2
 
 
 @dataclass(frozen=True)
@@ -149,6 +164,8 @@ class Vehicle:
     source_file: str | None = None
     source_data: dict[str, Any] | None = field(default=None, compare=False, repr=False)
     notes: str = ""
+    driver_kg: float = 0.0  # driver mass included in ``mass`` [kg]
+    from_corner_weights: bool = False  # masses given as four corner weights
 
     # -- derived quantities -------------------------------------------------------
     @property

@@ -1,0 +1,482 @@
+"""Reading a vehicle file (TOML) into a validated, immutable :class:`~fourdof.vehicle.Vehicle`.
+
+``load_vehicle(path, overrides=None)`` reads one car. Every table is read
+through a :class:`fourdof.config.Section`, so every number carries its unit
+in its key's name (or is a string with units, ``"450 lbf/in"``), every
+missing or out-of-range key is one error naming the file and the key, and
+every unknown key is an error with a "did you mean". The file format is in
+``docs/vehicle_file.md``.
+
+Nothing is silently mirrored: per-side scalars are a number (both sides) or
+``{left = ..., right = ...}``; per-side tables (``spring``, ``tire``,
+``bump_stop``) are one table for both sides or ``.left`` + ``.right``. The
+right tyre is the built tyre ``.mirrored()`` when ``mirror_right_tire`` is
+true (the default).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import tomllib
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..config import Section
+from ..errors import FourDofError, InputError, KinematicsError
+from ..kinematics import builders as _kinematics_builders  # noqa: F401  (registers them)
+from ..kinematics.base import AxleContext, AxleKinematics
+from ..registry import KINEMATICS_TYPES, TIRE_TYPES, Registry
+from ..tire import builders as _tire_builders  # noqa: F401  (registers them)
+from ..tire.base import TireModel
+from ..units import unit_of_key
+from .mass import read_mass
+from .model import Aero, AntiRollBar, Axle, BumpStop, Spring, Steering, Vehicle
+from .overrides import apply_overrides, parse_set_options
+
+__all__ = ["DEFAULT_LOADED_RADIUS_M", "STEEL_SHEAR_MODULUS_PA", "load_vehicle",
+           "load_vehicle_data", "parse_set_options", "with_overrides"]
+
+DEFAULT_LOADED_RADIUS_M = 0.30
+"""Loaded radius [m] used when neither the file nor the tyre gives one (noted)."""
+STEEL_SHEAR_MODULUS_PA = 79.3e9
+"""Default anti-roll bar shear modulus G [Pa] (steel)."""
+
+_SIDES = ("left", "right")
+_TOP_KEYS = ("name", "description", "mass", "geometry", "chassis", "front", "rear", "aero",
+             "steering")
+_AXLE_KEYS = ("track_m", "loaded_radius_m", "static_camber_deg", "static_toe_in_deg",
+              "tire_vertical_rate_N_per_m", "tire_pressure_kPa", "ride_height_m", "steered",
+              "driven", "mirror_right_tire", "tire", "kinematics", "spring", "bar", "bump_stop")
+#: kinematics types whose installation ratios come only from the [axle.spring]/[axle.bar] tables
+_IR_FROM_FILE = frozenset({"linear"})
+
+
+# -- entry points -------------------------------------------------------------------------------
+def load_vehicle(path: str | Path, overrides: Mapping[str, Any] | None = None) -> Vehicle:
+    """Read, validate and build the car in the TOML file ``path``.
+
+    ``overrides`` maps dotted keys to values (``{"front.bar.bench_rate_N_per_m": 12000}``),
+    set in the raw file before it is built (tables created as needed).
+    Raises ``InputError`` (naming the file and key) or ``KinematicsError``.
+    """
+    p = Path(path)
+    if not p.is_file():
+        raise InputError("vehicle file not found" if not p.exists() else "not a file",
+                         file=str(p))
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"cannot read the file: {exc}", file=str(p)) from None
+    data = _parse_toml(text, str(p))
+    return load_vehicle_data(data, source=str(p), base_dir=p.parent, overrides=overrides)
+
+
+def load_vehicle_data(data: Mapping[str, Any], *, source: str, base_dir: str | Path,
+                      overrides: Mapping[str, Any] | None = None) -> Vehicle:
+    """Build a car from an already-parsed vehicle dict (e.g. ``vehicle.source_data``).
+
+    ``source`` names the file in messages; files the car refers to are looked
+    up relative to ``base_dir``. The dict is not modified: overrides are
+    applied to a copy, which becomes ``Vehicle.source_data``.
+    """
+    base = Path(base_dir)
+    src = Path(source)
+    try:
+        same_dir = src.parent.resolve() == base.resolve()
+    except OSError:  # pragma: no cover
+        same_dir = False
+    file = str(src) if same_dir else str(base / src.name)
+    raw = apply_overrides(data, overrides, source=file)
+    return _build(raw, file)
+
+
+def with_overrides(vehicle: Vehicle, overrides: Mapping[str, Any]) -> Vehicle:
+    """Rebuild ``vehicle`` from its ``source_data`` with more dotted-key overrides applied."""
+    if vehicle.source_data is None:
+        raise InputError(f"vehicle '{vehicle.name}' was not built from a vehicle file, "
+                         "so it has no source data to override")
+    src = vehicle.source_file or f"{vehicle.name}.toml"
+    return load_vehicle_data(vehicle.source_data, source=src, base_dir=Path(src).parent,
+                             overrides=overrides)
+
+
+def _parse_toml(text: str, file: str) -> dict[str, Any]:
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        msg = str(exc)
+        m = re.search(r"\(at line (\d+), column (\d+)\)", msg)
+        line = int(m.group(1)) if m else getattr(exc, "lineno", None)
+        msg = re.sub(r"\s*\(at line \d+, column \d+\)", "", msg)
+        col = f", column {m.group(2)}" if m else ""
+        raise InputError(f"TOML syntax error{col}: {msg}", file=file, line=line) from None
+
+
+# -- small readers ------------------------------------------------------------------------------
+def _known(sec: Section, keys: tuple[str, ...]) -> None:
+    """Reject unknown keys of ``sec`` now (before anything else is read)."""
+    for k in keys:
+        sec.raw(k, None)
+    sec.finish()
+
+
+def _is_side_dict(v: Any) -> bool:
+    return isinstance(v, dict) and bool(v) and set(v) <= set(_SIDES)
+
+
+def per_side(sec: Section, name: str, default: Any = None, **kw: Any
+             ) -> tuple[Any, Any]:
+    """A per-side number: ``name = x`` (both sides) or ``name = {left = a, right = b}``.
+
+    Returns ``(left, right)`` in SI, or ``(default, default)`` when absent.
+    """
+    raw = sec.raw(name, None)
+    if raw is None:
+        return default, default
+    if isinstance(raw, dict):
+        s = Section(raw, file=sec.file, path=sec.key(name))
+        unit = unit_of_key(name)
+        left = s.number("left", unit=unit, **kw)
+        right = s.number("right", unit=unit, **kw)
+        s.finish()
+        return left, right
+    v = sec.number(name, **kw)
+    return v, v
+
+
+def _resolve_side(data: dict[str, Any], side: str, sec: Section, name: str) -> dict[str, Any]:
+    out = {}
+    for k, v in data.items():
+        if _is_side_dict(v):
+            if len(v) != 2:
+                missing = "right" if "left" in v else "left"
+                raise InputError(f"missing '{missing}': a per-side value needs both left and "
+                                 "right", file=sec.file, key=f"{sec.key(name)}.{k}")
+            v = v[side]
+        out[k] = v
+    return out
+
+
+def side_tables(sec: Section, name: str, *, required: bool
+                ) -> tuple[Section, Section] | None:
+    """A per-side table: ``[x.name]`` for both sides, or ``[x.name.left]`` + ``[x.name.right]``.
+
+    Inside a both-sides table, a value ``{left = a, right = b}`` is split per side.
+    """
+    raw = sec.raw(name, None)
+    key = sec.key(name)
+    if raw is None:
+        if required:
+            raise sec.error(name, f"missing; give [{key}] for both sides, or [{key}.left] "
+                            f"and [{key}.right]")
+        return None
+    if not isinstance(raw, dict):
+        raise sec.error(name, f"found {raw!r}, expected a table [{key}]")
+    sided = [s for s in _SIDES if s in raw]
+    if sided and any(isinstance(raw[s], dict) for s in sided):
+        others = [k for k in raw if k not in _SIDES]
+        if others:
+            raise InputError(f"give either [{key}] for both sides or [{key}.left] and "
+                             f"[{key}.right], not both (found '{others[0]}' beside "
+                             f"[{key}.{sided[0]}])", file=sec.file, key=f"{key}.{others[0]}")
+        if len(sided) < 2:
+            missing = "right" if sided[0] == "left" else "left"
+            raise InputError(f"missing; [{key}.{sided[0]}] is given, so [{key}.{missing}] is "
+                             "required too (nothing is mirrored)", file=sec.file,
+                             key=f"{key}.{missing}")
+        return (Section(raw["left"], file=sec.file, path=f"{key}.left"),
+                Section(raw["right"], file=sec.file, path=f"{key}.right"))
+    return (Section(_resolve_side(raw, "left", sec, name), file=sec.file, path=key),
+            Section(_resolve_side(raw, "right", sec, name), file=sec.file, path=key))
+
+
+def _one_of(sec: Section, names: tuple[str, ...], *, required: bool, **kw: Any) -> float | None:
+    """The value of exactly one of ``names`` (error if several; if none and required)."""
+    present = [n for n in names if sec.has(n)]
+    for n in names:
+        sec.raw(n, None)
+    if len(present) > 1:
+        raise sec.error(present[1], f"give only one of {', '.join(names)}")
+    if not present:
+        if required:
+            raise sec.error(names[0], f"missing; give one of {', '.join(names)}")
+        return None
+    return sec.number(present[0], **kw)
+
+
+def _installation_ratio(sec: Section, inverse: str, *, required: bool) -> float | None:
+    """``installation_ratio`` (element travel / wheel travel) or its inverse (IR = 1/MR)."""
+    v = _one_of(sec, ("installation_ratio", inverse), required=required, positive=True)
+    if v is not None and sec.has(inverse):
+        v = 1.0 / v
+    return v
+
+
+def _builder(registry: Registry, sec: Section) -> tuple[str, Callable[..., Any]]:
+    if not sec.has("type"):
+        raise sec.error("type", f"missing; expected one of {', '.join(registry.names())}")
+    name = sec.data["type"]
+    if not isinstance(name, str):
+        raise sec.error("type", f"found {name!r}, expected one of {', '.join(registry.names())}")
+    try:
+        return name, registry.get(name)
+    except KeyError as exc:
+        raise sec.error("type", f"found '{name}': {exc.args[0]}") from None
+
+
+def _call(fn: Callable[..., Any], sec: Section, **kw: Any) -> Any:
+    """Call a registry builder; name the file and table in whatever it raises for the user."""
+    try:
+        return fn(sec, **kw)
+    except InputError:
+        raise
+    except KinematicsError as exc:
+        if sec.file and sec.file in str(exc):
+            raise
+        raise KinematicsError(f"{sec.file}: key '{sec.path}': {exc}") from exc
+    except FourDofError:
+        raise
+    except (ValueError, OSError) as exc:
+        raise InputError(str(exc), file=sec.file, key=sec.path) from exc
+
+
+# -- the axle -----------------------------------------------------------------------------------
+def _spring(sec: Section, *, ir_required: bool) -> tuple[Spring, float | None]:
+    if sec.has("preload_N"):
+        raise sec.error("preload_N", "the spring preload is not an input: wheel travel is "
+                        "measured from static ride and the preload is whatever carries the "
+                        "static corner load")
+    rate = sec.number("rate_N_per_m", positive=True)
+    ir = _installation_ratio(sec, "motion_ratio_wheel_per_spring", required=ir_required)
+    sec.finish()
+    return Spring(rate_N_per_m=rate), ir
+
+
+def _bar(sec: Section, *, ir_required: bool) -> tuple[AntiRollBar, float | None]:
+    """Anti-roll bar from a bench rate, a torsional rate + arm, or its dimensions.
+
+    ``bench = K_t / arm^2``; ``K_t = G * pi * (d^4 - d_i^4) / (32 * L)``.
+    """
+    forms = ("bench_rate_N_per_m", "torsional_rate_N_m_per_deg", "torsional_rate_N_m_per_rad",
+             "diameter_m")
+    present = [f for f in forms if sec.has(f)]
+    for k in (*forms, "arm_length_m", "active_length_m", "inner_diameter_m", "shear_modulus_GPa"):
+        sec.raw(k, None)
+    if len(present) > 1:
+        raise sec.error(present[1], "give only one of bench_rate_N_per_m, "
+                        "torsional_rate_N_m_per_deg (with arm_length_m) or diameter_m (with "
+                        "active_length_m and arm_length_m)")
+    if not present:
+        raise sec.error("bench_rate_N_per_m", "missing; give bench_rate_N_per_m, or "
+                        "torsional_rate_N_m_per_deg with arm_length_m, or diameter_m with "
+                        "active_length_m and arm_length_m")
+    form = present[0]
+    kt = arm = None
+    dims: dict[str, float] = {}
+    if form == "bench_rate_N_per_m":
+        for k in ("arm_length_m", "active_length_m", "inner_diameter_m", "shear_modulus_GPa"):
+            if sec.has(k):
+                raise sec.error(k, "not used with bench_rate_N_per_m (the bench rate is already "
+                                "at the arm end); remove it")
+        bench = sec.number(form, min=0.0)
+    else:
+        arm = sec.number("arm_length_m", positive=True)
+        if form == "diameter_m":
+            d = sec.number("diameter_m", positive=True)
+            di = sec.number("inner_diameter_m", 0.0, min=0.0)
+            if di >= d:
+                raise sec.error("inner_diameter_m", f"found {sec.data['inner_diameter_m']!r}, "
+                                "expected less than diameter_m")
+            length = sec.number("active_length_m", positive=True)
+            g = sec.number("shear_modulus_GPa", STEEL_SHEAR_MODULUS_PA / 1e9, positive=True)
+            kt = g * math.pi * (d**4 - di**4) / (32.0 * length)
+            dims = {"diameter_m": d, "inner_diameter_m": di, "active_length_m": length,
+                    "shear_modulus_Pa": g}
+        else:
+            for k in ("active_length_m", "inner_diameter_m", "shear_modulus_GPa"):
+                if sec.has(k):
+                    raise sec.error(k, f"only used with diameter_m, not with {form}; remove it")
+            kt = sec.number(form, min=0.0)
+        bench = kt / arm**2
+    ir = _installation_ratio(sec, "motion_ratio_wheel_per_arm", required=ir_required)
+    sec.finish()
+    return AntiRollBar(bench_rate_N_per_m=bench, torsional_rate_N_m_per_rad=kt,
+                       arm_length_m=arm, **dims), ir
+
+
+def _bump_stop(sec: Section) -> BumpStop:
+    gap = sec.number("gap_m", min=0.0)
+    rate = sec.number("rate_N_per_m", min=0.0)
+    sec.finish()
+    return BumpStop(gap_m=gap, rate_N_per_m=rate)
+
+
+def _tires(sec: Section, *, mirror: bool) -> tuple[TireModel, TireModel]:
+    tl_sec, tr_sec = side_tables(sec, "tire", required=True)  # type: ignore[misc]
+    _, fl = _builder(TIRE_TYPES, tl_sec)
+    _, fr = _builder(TIRE_TYPES, tr_sec)
+    left = _call(fl, tl_sec, side="left")
+    right = _call(fr, tr_sec, side="right")
+    if mirror:
+        right = right.mirrored()
+    return left, right
+
+
+def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> Axle:
+    sec = root.section(name)
+    assert sec is not None
+    _known(sec, _AXLE_KEYS)
+    front = name == "front"
+    track = sec.number("track_m", min=0.5, max=3.0)
+    steered = sec.boolean("steered", front)
+    driven = sec.boolean("driven", not front)
+    mirror = sec.boolean("mirror_right_tire", True)
+
+    tires = _tires(sec, mirror=mirror)
+
+    r_file = per_side(sec, "loaded_radius_m", None, positive=True, max=2.0)
+    radius, why = [], []
+    for i in range(2):
+        r, w = r_file[i], ""
+        if r is None:
+            r, w = tires[i].unloaded_radius_m, "taken as the tyre's unloaded radius"
+        if r is None:
+            r, w = DEFAULT_LOADED_RADIUS_M, "the tyre has none either, so assumed"
+        radius.append(float(r))
+        why.append(w)
+    for i, side in enumerate(("", "left ", "right ")):
+        if i == 0 and why[0] and why[0] == why[1] and radius[0] == radius[1]:
+            notes.append(f"{name} loaded radius not given; {why[0]} {radius[0] * 1000:.0f} mm")
+            break
+        if i > 0 and why[i - 1]:
+            notes.append(f"{name} {side}loaded radius not given; {why[i - 1]} "
+                         f"{radius[i - 1] * 1000:.0f} mm")
+
+    kz_file = per_side(sec, "tire_vertical_rate_N_per_m", None, positive=True, allow_inf=True)
+    kz = []
+    for i in range(2):
+        k = kz_file[i]
+        if k is None:
+            k = tires[i].vertical_stiffness_N_per_m
+        kz.append(math.inf if k is None else float(k))
+
+    camber = per_side(sec, "static_camber_deg", None, min=math.radians(-15), max=math.radians(15))
+    toe = per_side(sec, "static_toe_in_deg", None, min=math.radians(-10), max=math.radians(10))
+    pressure = per_side(sec, "tire_pressure_kPa", None, positive=True)
+    ride = per_side(sec, "ride_height_m", None, min=0.0, max=1.0)
+
+    ksec = sec.section("kinematics")
+    assert ksec is not None
+    ktype, kbuild = _builder(KINEMATICS_TYPES, ksec)
+    ir_required = ktype in _IR_FROM_FILE
+
+    sl, sr = side_tables(sec, "spring", required=True)  # type: ignore[misc]
+    spring_l, ir_l = _spring(sl, ir_required=ir_required)
+    spring_r, ir_r = _spring(sr, ir_required=ir_required)
+
+    bsec = sec.section("bar", None)
+    bar, bar_ir = (None, None) if bsec is None else _bar(bsec, ir_required=ir_required)
+
+    stops = side_tables(sec, "bump_stop", required=False)
+    bump = (None, None) if stops is None else (_bump_stop(stops[0]), _bump_stop(stops[1]))
+
+    ctx = AxleContext(
+        axle=name, track_m=track, x_m=0.0 if front else -wheelbase_m,
+        loaded_radius_m=(radius[0], radius[1]), static_camber_rad=camber,
+        static_toe_in_rad=toe, spring_installation_ratio=(ir_l, ir_r),
+        bar_installation_ratio=bar_ir, steered=steered)
+    kin: AxleKinematics = _call(kbuild, ksec, context=ctx)
+    _check_static_kinematics(kin, ksec)
+    return Axle(
+        name=name, track_m=track, x_m=ctx.x_m, kinematics=kin, tires=tires,
+        springs=(spring_l, spring_r), bar=bar, bump_stops=bump,
+        tire_vertical_rate_N_per_m=(kz[0], kz[1]), loaded_radius_m=(radius[0], radius[1]),
+        steered=steered, driven=driven, solid=ktype == "solid_axle" or bool(
+            getattr(kin, "solid", False)),
+        pressure_Pa=pressure, ride_height_m=ride, kinematics_type=ktype)
+
+
+def _check_static_kinematics(kin: AxleKinematics, ksec: Section) -> None:
+    """Evaluate the kinematics at static ride: it must assemble and give finite ratios."""
+    try:
+        st = kin.evaluate(0.0, 0.0)
+    except FourDofError:
+        raise
+    except (ValueError, ArithmeticError) as exc:
+        raise KinematicsError(f"{ksec.file}: key '{ksec.path}': cannot evaluate the "
+                              f"kinematics at static ride: {exc}") from exc
+    for side, c in (("left", st.left), ("right", st.right)):
+        for attr in ("spring_ir", "bar_ir", "camber_rad", "steer_rad", "cp_y_m"):
+            v = float(np.asarray(getattr(c, attr)).reshape(-1)[0])
+            if not math.isfinite(v):
+                raise KinematicsError(f"{ksec.file}: key '{ksec.path}': the {side} {attr} at "
+                                      "static ride is not finite")
+        if not float(np.asarray(c.spring_ir).reshape(-1)[0]) > 0.0:
+            raise KinematicsError(f"{ksec.file}: key '{ksec.path}': the {side} spring "
+                                  "installation ratio at static ride is not positive")
+
+
+# -- the car ------------------------------------------------------------------------------------
+def _default_name(file: str) -> str:
+    p = Path(file)
+    return p.parent.name if p.stem == "vehicle" and p.parent.name else p.stem
+
+
+def _build(data: dict[str, Any], file: str) -> Vehicle:
+    root = Section(data, file=file)
+    _known(root, _TOP_KEYS)
+    notes: list[str] = []
+    name = root.string("name", None) or _default_name(file)
+    root.string("description", None)
+
+    geo = root.section("geometry")
+    assert geo is not None
+    wheelbase = geo.number("wheelbase_m", min=1.0, max=5.0)
+    geo.finish()
+
+    ch = root.section("chassis")
+    assert ch is not None
+    k_ch = _one_of(ch, ("torsional_stiffness_N_m_per_deg", "torsional_stiffness_N_m_per_rad"),
+                   required=True, positive=True, allow_inf=True)
+    ch.finish()
+
+    front = _axle(root, "front", wheelbase_m=wheelbase, notes=notes)
+    rear = _axle(root, "rear", wheelbase_m=wheelbase, notes=notes)
+
+    msec = root.section("mass")
+    assert msec is not None
+    mass, extras = read_mass(
+        msec, wheelbase_m=wheelbase, track_m=(front.track_m, rear.track_m),
+        loaded_radius_m=(sum(front.loaded_radius_m) / 2, sum(rear.loaded_radius_m) / 2),
+        notes=notes)
+
+    aero = Aero()
+    asec = root.section("aero", None)
+    if asec is not None:
+        aero = Aero(
+            downforce_area_m2=asec.number("downforce_area_m2", 0.0),
+            front_share=asec.number("front_share", 0.5, min=0.0, max=1.0),
+            drag_area_m2=asec.number("drag_area_m2", 0.0, min=0.0),
+            air_density_kg_per_m3=asec.number("air_density_kg_per_m3", 1.225, min=0.5, max=2.0),
+        )
+        asec.finish()
+
+    steering = Steering()
+    ssec = root.section("steering", None)
+    if ssec is not None:
+        steering = Steering(ackermann=ssec.number("ackermann", 0.0, min=0.0, max=1.0),
+                            steering_ratio=ssec.number("steering_ratio", None, positive=True))
+        ssec.finish()
+
+    if math.isinf(k_ch):
+        notes.append("chassis torsional stiffness is infinite: front and rear roll together")
+    return Vehicle(
+        name=name, mass=mass, wheelbase_m=wheelbase, front=front, rear=rear,
+        chassis_torsional_stiffness_N_m_per_rad=k_ch, aero=aero, steering=steering,
+        source_file=file, source_data=data, notes="\n".join(notes),
+        driver_kg=extras.driver_kg, from_corner_weights=extras.from_corner_weights,
+    )

@@ -1,0 +1,156 @@
+"""The ``[mass]`` table: masses, centres of gravity and static corner loads.
+
+Two ways to give the car's mass (exactly one):
+
+* ``total_kg`` with ``front_weight_fraction`` and (optional) ``cg_lateral_m``;
+  the static corner loads are then
+  ``FL = W_f (1/2 + y_cg/t_f)``, ``FR = W_f (1/2 - y_cg/t_f)``,
+  ``RL = W_r (1/2 + y_cg/t_r)``, ``RR = W_r (1/2 - y_cg/t_r)`` with
+  ``W_f = m g f``, ``W_r = m g (1 - f)``;
+* ``corner_weights_kg = {FL, FR, RL, RR}`` as from scales; then the front
+  fraction, the lateral CG ``y_cg = [(FL - FR) t_f/2 + (RL - RR) t_r/2] / m``
+  and the cross weight ``(FR + RL) / m`` follow from them.
+
+A ``[mass.driver]`` (mass, x, y, height) is added to either: its weight is
+split to the axles by its x position and to the sides by its y position, and
+the CG is the mass-weighted mean. Unsprung masses are per axle (both wheels)
+and each corner carries half of its axle's.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..config import Section
+from ..conventions import CORNERS, G0
+from .model import MassProperties
+
+
+@dataclass(frozen=True)
+class MassExtras:
+    """What the loader reports beside ``MassProperties`` (for the check summary)."""
+
+    driver_kg: float
+    car_kg: float
+    from_corner_weights: bool
+
+
+def _axle_split(weight_front_N: float, weight_rear_N: float, y: float, t_f: float, t_r: float
+                ) -> list[float]:
+    """Corner loads FL FR RL RR [N] of axle loads with a lateral CG offset y [m] (left +)."""
+    return [weight_front_N * (0.5 + y / t_f), weight_front_N * (0.5 - y / t_f),
+            weight_rear_N * (0.5 + y / t_r), weight_rear_N * (0.5 - y / t_r)]
+
+
+def read_mass(sec: Section, *, wheelbase_m: float, track_m: tuple[float, float],
+              loaded_radius_m: tuple[float, float], notes: list[str]
+              ) -> tuple[MassProperties, MassExtras]:
+    """Build ``MassProperties`` (SI) from the ``[mass]`` section.
+
+    ``track_m`` = (front, rear) tracks [m]; ``loaded_radius_m`` = mean
+    (front, rear) loaded radii [m], the default unsprung CG heights.
+    """
+    known = ("total_kg", "corner_weights_kg", "front_weight_fraction", "cg_lateral_m",
+             "cg_height_m", "unsprung_front_kg", "unsprung_rear_kg",
+             "unsprung_front_cg_height_m", "unsprung_rear_cg_height_m", "driver")
+    for k in known:
+        sec.raw(k, None)
+    sec.finish()
+    L = wheelbase_m
+    t_f, t_r = track_m
+
+    if sec.has("total_kg") and sec.has("corner_weights_kg"):
+        raise sec.error("corner_weights_kg", "give either total_kg (with front_weight_fraction) "
+                        "or corner_weights_kg, not both")
+    if sec.has("corner_weights_kg"):
+        for k in ("front_weight_fraction", "cg_lateral_m"):
+            if sec.has(k):
+                raise sec.error(k, "not allowed with corner_weights_kg: the corner weights "
+                                "already give the weight distribution and the lateral CG")
+        cw = sec.section("corner_weights_kg")
+        assert cw is not None
+        w = [cw.number(c, unit="kg", min=0.0) for c in CORNERS]
+        cw.finish()
+        car_kg = sum(w)
+        if not car_kg > 0:
+            raise sec.error("corner_weights_kg", "the corner weights add up to zero")
+        loads = [wi * G0 for wi in w]
+        from_cw = True
+    else:
+        if not sec.has("total_kg"):
+            raise sec.error("total_kg", "missing; give total_kg (with front_weight_fraction) "
+                            "or corner_weights_kg = {FL = ..., FR = ..., RL = ..., RR = ...}")
+        car_kg = sec.number("total_kg", positive=True)
+        f = sec.number("front_weight_fraction")
+        if not 0.0 < f < 1.0:
+            raise sec.error("front_weight_fraction",
+                            f"found {sec.data['front_weight_fraction']!r}, expected a fraction "
+                            "strictly between 0 and 1 (0.45 or \"45 %\")")
+        y = sec.number("cg_lateral_m", 0.0)
+        loads = _axle_split(car_kg * G0 * f, car_kg * G0 * (1.0 - f), y, t_f, t_r)
+        from_cw = False
+
+    h_car = sec.number("cg_height_m", min=0.05, max=2.0)
+    uf = sec.number("unsprung_front_kg", min=0.0)
+    ur = sec.number("unsprung_rear_kg", min=0.0)
+
+    # moments of the car without the driver
+    m_tot = car_kg
+    mx = -L * (loads[2] + loads[3]) / G0
+    my = (t_f / 2 * (loads[0] - loads[1]) + t_r / 2 * (loads[2] - loads[3])) / G0
+    mz = car_kg * h_car
+
+    driver_kg = 0.0
+    dsec = sec.section("driver", None)
+    if dsec is not None:
+        driver_kg = dsec.number("mass_kg", positive=True)
+        xd = dsec.number("x_m")
+        if not -L <= xd <= 0.0:
+            raise dsec.error("x_m", f"found {dsec.data['x_m']!r}, expected a position between "
+                             f"the axles, from 0 (front axle) to {-L:g} m (rear axle): x is "
+                             "forward from the front axle, so behind it is negative")
+        yd = dsec.number("y_m", 0.0)
+        zd = dsec.number("height_m", min=0.0, max=2.0)
+        dsec.finish()
+        wd = driver_kg * G0
+        dl = _axle_split(wd * (1.0 + xd / L), wd * (-xd / L), yd, t_f, t_r)
+        loads = [a + b for a, b in zip(loads, dl)]
+        m_tot += driver_kg
+        mx += driver_kg * xd
+        my += driver_kg * yd
+        mz += driver_kg * zd
+
+    if uf + ur >= car_kg:
+        raise sec.error("unsprung_front_kg", f"unsprung mass {uf + ur:g} kg (front + rear) is "
+                        f"not less than the car's mass {car_kg:g} kg")
+    unsprung_corner = [uf / 2, uf / 2, ur / 2, ur / 2]
+    for c, load, mu in zip(CORNERS, loads, unsprung_corner):
+        if not load - mu * G0 > 0.0:
+            what = "corner_weights_kg" if from_cw else (
+                "cg_lateral_m" if sec.has("cg_lateral_m") else "unsprung_front_kg")
+            raise sec.error(what, f"corner {c} carries {load / G0:.1f} kg static, not more than "
+                            f"its unsprung mass {mu:g} kg; check the weights and the lateral CG")
+
+    hu = []
+    for axle, key, r in (("front", "unsprung_front_cg_height_m", loaded_radius_m[0]),
+                         ("rear", "unsprung_rear_cg_height_m", loaded_radius_m[1])):
+        v = sec.number(key, None, min=0.0, max=2.0)
+        if v is None:
+            v = r
+            notes.append(f"{axle} unsprung CG height not given: taken as the loaded radius "
+                         f"{r * 1000:.0f} mm")
+        hu.append(v)
+
+    cg_z = mz / m_tot
+    mass = MassProperties(
+        total_kg=m_tot, cg_x_m=mx / m_tot, cg_y_m=my / m_tot, cg_height_m=cg_z,
+        unsprung_kg=(uf, ur), unsprung_cg_height_m=(hu[0], hu[1]),
+        corner_loads_N=(loads[0], loads[1], loads[2], loads[3]),
+    )
+    z_sprung = (m_tot * cg_z - uf * hu[0] - ur * hu[1]) / (m_tot - uf - ur)
+    if not z_sprung > 0.0 or not math.isfinite(z_sprung):
+        raise sec.error("cg_height_m", f"the sprung-mass CG height works out at "
+                        f"{z_sprung * 1000:.0f} mm; the CG height is too low for the unsprung "
+                        "masses and their heights")
+    return mass, MassExtras(driver_kg=driver_kg, car_kg=car_kg, from_corner_weights=from_cw)
