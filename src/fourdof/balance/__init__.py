@@ -1,0 +1,60 @@
+"""Lateral & yaw balance block: slip angles, axle forces, and the residuals of ΣFy = m a_y and ΣMz = 0.
+
+Owns: body slip angle, steer angle, the axle lateral forces and the two
+balance residuals. Takes: tyre forces, contact-patch positions, each wheel's
+steer, speed and radius.
+
+Steady cornering at speed V on radius R: yaw rate r = V/R and the centripetal
+acceleration a = V^2/R acts toward the turn centre, perpendicular to the
+velocity. In the vehicle frame it has components (-a sin β, a cos β), so the
+balance is ΣFy = m a cos β, ΣFx = -m a sin β (+ drag, the drive force makes up
+the difference), ΣMz = 0.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def wheel_steer_front(delta, track_m: float, wheelbase_m: float, ackermann: float):
+    """Road-wheel steer of the (left, right) front wheels [rad] from the steer input [rad].
+
+    ``ackermann`` = 0 is parallel steer; 1 gives the inside wheel
+    ``delta**2 * track / (2 * wheelbase)`` more and the outside that much less,
+    the small-angle form of full Ackermann geometry.
+    """
+    d = np.asarray(delta, float)
+    extra = ackermann * d * np.abs(d) * track_m / (2.0 * wheelbase_m)
+    return d + extra, d - extra
+
+
+def slip_angles(speed, beta, yaw_rate, x, y, steer):
+    """ISO-W slip angle [rad] of contact patches at (x, y) [m] of wheels steered by ``steer`` [rad].
+
+    The contact-patch velocity is V (cos β, sin β) + r × p, expressed in the
+    wheel's heading frame; α = atan2(v_sy, v_x).
+    """
+    vx = speed * np.cos(beta) - yaw_rate * y
+    vy = speed * np.sin(beta) + yaw_rate * x
+    c, s = np.cos(steer), np.sin(steer)
+    vxw = vx * c + vy * s
+    vyw = -vx * s + vy * c
+    return np.arctan2(vyw, vxw)
+
+
+def to_vehicle_frame(fx, fy, steer):
+    """Wheel-frame (Fx, Fy) [N] rotated by the wheel's steer into the vehicle frame."""
+    c, s = np.cos(steer), np.sin(steer)
+    return fx * c - fy * s, fx * s + fy * c
+
+
+def balance_residuals(fx_v, fy_v, mz, x, y, mass_kg: float, accel, beta, x_cg: float = 0.0,
+                      y_cg: float = 0.0):
+    """(ΣFy - m a cos β [N], ΣMz about the CG [N m]) over the last axis (the four corners).
+
+    Moments are taken about the CG (x_cg, y_cg), where the inertial force acts,
+    so the steady-state yaw balance is simply ΣMz = 0.
+    """
+    r_y = np.sum(fy_v, -1) - mass_kg * accel * np.cos(beta)
+    r_mz = np.sum((x - x_cg) * fy_v - (y - y_cg) * fx_v + mz, -1)
+    return r_y, r_mz

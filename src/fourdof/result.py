@@ -1,0 +1,346 @@
+"""The result of one solved point: every output with its unit, and its convergence record.
+
+``SolveResult.to_dict()`` gives the documented JSON structure (keys binding);
+``summary()`` the force-path text a race engineer reads (the lesson's final
+check); ``to_pandas()`` a one-row tidy frame.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import springs
+from .conventions import AXLES, CORNERS, G0
+
+RAD2DEG = 180.0 / math.pi
+
+MODEL_SCOPE = (
+    "steady state only: no dampers, no transient turn-in, no time response, no driver model",
+    "no braking or traction events: the drive force that holds speed is reported, not solved "
+    "with combined slip",
+    "no pitch from longitudinal load transfer, no bushing compliance, no compliance steer",
+    "constant aero coefficients: no ride-height or attitude sensitivity",
+)
+
+
+@dataclass
+class SolveResult:
+    """One solved steady-state point. All values SI unless the key names another unit."""
+
+    vehicle: str
+    operating_point: dict
+    converged: bool
+    convergence: object  # ConvergenceRecord
+    state: np.ndarray
+    body: dict
+    corners: dict
+    axles: dict
+    balance: dict
+    limits: list[str] = field(default_factory=list)
+    limit_causes: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+    options: dict = field(default_factory=dict)
+    details: dict = field(default_factory=dict, repr=False)
+
+    # -- construction ---------------------------------------------------------------
+    @classmethod
+    def build(cls, asm, op, X, rec) -> SolveResult:
+        R, d = asm.evaluate(X, op, full=True)
+        v = asm.vehicle
+        corners = {}
+        kin = d["kin"]
+        for i, name in enumerate(CORNERS):
+            ax = i // 2
+            side = kin[ax].left if i % 2 == 0 else kin[ax].right
+            axle = asm.axles[ax]
+            ir = float(side.spring_ir)
+            k = axle.springs[i % 2].rate_N_per_m
+            el = d["elastic"][ax]
+            corners[name] = {
+                "normal_load_N": float(d["Fz"][i]),
+                "load_change_N": float(d["Fz"][i] - asm.Fz_static[i]),
+                "lateral_force_N": float(d["fy"][i]),
+                "lateral_force_vehicle_N": float(d["fy_v"][i]),
+                "aligning_moment_N_m": float(d["mz"][i]),
+                "slip_angle_deg": float(d["alpha"][i] * RAD2DEG),
+                "camber_deg": float(d["camber"][i] * RAD2DEG),
+                "inclination_deg": float(d["gamma"][i] * RAD2DEG),
+                "steer_deg": float(d["steer"][i] * RAD2DEG),
+                "wheel_travel_m": float(d["travel"][i]),
+                "installation_ratio": ir,
+                "bar_installation_ratio": float(side.bar_ir),
+                "wheel_rate_N_per_m": k * ir * ir,
+                "jacking_force_N": float(d["jack"][i]),
+                "elastic_force_N": float(d["dq"][i]),
+                "spring_force_change_N": float(el.spring[i % 2]) if el is not None else 0.0,
+                "bar_force_N": float(el.bar[i % 2]) if el is not None else 0.0,
+                "bump_stop_force_N": float(el.bump_stop[i % 2]) if el is not None else 0.0,
+                "contact_patch_y_m": float(d["y_cp"][i]),
+                "tire_model": axle.tires[i % 2].name,
+            }
+        axles = {}
+        for ax, name in enumerate(AXLES):
+            sl = slice(2 * ax, 2 * ax + 2)
+            st = kin[ax]
+            Fz = d["Fz"][sl]
+            lt_total = 0.5 * ((Fz[1] - asm.Fz_static[2 * ax + 1]) - (Fz[0] - asm.Fz_static[2 * ax]))
+            geo = 0.5 * (d["jack"][sl][1] - d["jack"][sl][0])
+            ela = 0.5 * (d["dq"][sl][1] - d["dq"][sl][0])
+            uns = 0.5 * (d["unsprung"][sl][1] - d["unsprung"][sl][0])
+            ks = roll_stiffness_at(asm.axles[ax], st)
+            axles[name] = {
+                "lateral_force_N": float(np.sum(d["fy_v"][sl])),
+                "roll_stiffness_N_m_per_deg": ks["total"] / RAD2DEG,
+                "spring_roll_stiffness_N_m_per_deg": ks["spring"] / RAD2DEG,
+                "bar_roll_stiffness_N_m_per_deg": ks["bar"] / RAD2DEG,
+                "roll_centre_height_m": float(st.roll_centre_height_m),
+                "roll_centre_lateral_m": float(st.roll_centre_lateral_m),
+                "load_transfer_N": {"total": float(lt_total), "geometric": float(geo),
+                                    "elastic": float(ela), "unsprung": float(uns)},
+                "downforce_N": float(d["downforce"][ax]),
+            }
+        lt_f = axles["front"]["load_transfer_N"]["total"] * v.front.track_m
+        lt_r = axles["rear"]["load_transfer_N"]["total"] * v.rear.track_m
+        share = lt_f / (lt_f + lt_r) if abs(lt_f + lt_r) > 1e-9 else float("nan")
+        phi_f, phi_r = float(X[4]), float(X[5])
+        body = {
+            "steer_deg": float(X[0] * RAD2DEG),
+            "body_slip_deg": float(X[1] * RAD2DEG),
+            "roll_front_deg": phi_f * RAD2DEG,
+            "roll_rear_deg": phi_r * RAD2DEG,
+            "heave_front_m": float(X[2]),
+            "heave_rear_m": float(X[3]),
+            "pitch_deg": float((X[3] - X[2]) / asm.L * RAD2DEG),
+            "yaw_rate_deg_s": op.yaw_rate_rad_s * RAD2DEG,
+            "chassis_torque_N_m": (0.0 if asm.rigid else asm.k_ch * (phi_r - phi_f)),
+        }
+        if v.steering.steering_ratio:
+            body["steering_wheel_deg"] = body["steer_deg"] * v.steering.steering_ratio
+        beta = float(X[1])
+        a = op.lateral_acceleration_m_s2
+        drag = float(v.aero.drag_N(op.speed_m_s))
+        fx_v = float(np.sum(d["fx_v"]))
+        drive = -asm.m * a * math.sin(beta) - fx_v + drag
+        balance = {
+            "sum_lateral_force_N": float(np.sum(d["fy_v"])),
+            "required_lateral_force_N": asm.m * a * math.cos(beta),
+            "sum_yaw_moment_N_m": float(R[1]),
+            "sum_normal_load_N": float(np.sum(d["Fz"])),
+            "weight_plus_downforce_N": asm.W + float(sum(d["downforce"])),
+            "drag_N": drag,
+            "drive_force_N": drive,
+            "lateral_load_transfer_front_share": share,
+            "lateral_acceleration_vehicle_m_s2": float(d["ay_vehicle"]),
+        }
+        limits = list(MODEL_SCOPE)
+        if not asm.options.aligning_moment:
+            limits.append("tyre aligning moments are not in the yaw balance")
+        notes = []
+        for i, name in enumerate(CORNERS):
+            t = asm.axles[i // 2].tires[i % 2]
+            chk = getattr(t, "out_of_range", None)
+            if chk is not None:
+                try:
+                    msgs = chk(d["alpha"][i], d["gamma"][i], d["Fz"][i])
+                except TypeError:
+                    msgs = []
+                for m in msgs or []:
+                    notes.append(f"{name}: {m}")
+        return cls(
+            vehicle=v.name, operating_point={
+                "lateral_acceleration_m_s2": op.lateral_acceleration_m_s2,
+                "lateral_acceleration_g": op.lateral_acceleration_m_s2 / G0,
+                "speed_m_s": op.speed_m_s, "radius_m": op.radius_m},
+            converged=bool(rec.converged), convergence=rec, state=np.array(X, float),
+            body=body, corners=corners, axles=axles, balance=balance, limits=limits, notes=notes,
+            options={"method": asm.options.method, "loads": asm.options.loads,
+                     "kinematics": asm.options.kinematics,
+                     "freeze_motion_ratio": asm.options.freeze_motion_ratio,
+                     "relaxation": asm.options.relaxation},
+            details=d,
+        )
+
+    # -- views ------------------------------------------------------------------------
+    @property
+    def lateral_acceleration_m_s2(self) -> float:
+        return self.operating_point["lateral_acceleration_m_s2"]
+
+    def to_dict(self, *, history: bool = True) -> dict:
+        conv = self.convergence.to_dict()
+        if not history:
+            conv.pop("history", None)
+        return {
+            "vehicle": self.vehicle,
+            "operating_point": dict(self.operating_point),
+            "converged": self.converged,
+            "convergence": conv,
+            "body": dict(self.body),
+            "corners": {k: dict(v) for k, v in self.corners.items()},
+            "axles": {k: dict(v) for k, v in self.axles.items()},
+            "balance": dict(self.balance),
+            "limits": list(self.limit_causes) + list(self.limits),
+            "limit_causes": list(self.limit_causes),
+            "notes": list(self.notes),
+            "options": dict(self.options),
+        }
+
+    def to_pandas(self):
+        import pandas as pd
+
+        return pd.DataFrame([flatten(self)])
+
+    def summary(self) -> str:
+        return force_path_summary(self)
+
+
+def flatten(res: SolveResult) -> dict:
+    """One flat, unit-suffixed row of a result (for sweeps' tidy frames)."""
+    row = {"lateral_acceleration_g": res.operating_point["lateral_acceleration_g"],
+           "lateral_acceleration_m_s2": res.operating_point["lateral_acceleration_m_s2"],
+           "speed_m_s": res.operating_point["speed_m_s"],
+           "radius_m": res.operating_point["radius_m"], "converged": res.converged,
+           "iterations": res.convergence.iterations,
+           "max_scaled_residual": res.convergence.max_scaled_residual}
+    row.update(res.body)
+    for k, v in res.balance.items():
+        row[k] = v
+    for c, vals in res.corners.items():
+        for k, v in vals.items():
+            if isinstance(v, int | float):
+                row[f"{c}_{k}"] = v
+    for a, vals in res.axles.items():
+        for k, v in vals.items():
+            if isinstance(v, dict):
+                for kk, vv in v.items():
+                    row[f"{a}_{k.replace('_N', '')}_{kk}_N"] = vv
+            else:
+                row[f"{a}_{k}"] = v
+    return row
+
+
+def roll_stiffness_at(axle, st) -> dict:
+    """Suspension roll stiffness [N m/rad] (spring, bar, total) at the current installation ratios."""
+    J = np.asarray(st.spring_jacobian, float).reshape(2, 2)
+    Jb = np.asarray(st.bar_jacobian, float).reshape(2, 2)
+    k = np.diag([axle.springs[0].rate_N_per_m, axle.springs[1].rate_N_per_m])
+    kb = axle.bar.bench_rate_N_per_m if axle.bar is not None else 0.0
+    y = np.array([float(st.left.cp_y_m), float(st.right.cp_y_m)])
+    ks = float(y @ (J.T @ k @ J) @ y)
+    kbar = float(y @ (Jb.T @ (kb * np.array([[1.0, -1.0], [-1.0, 1.0]])) @ Jb) @ y)
+    return {"spring": ks, "bar": kbar, "total": ks + kbar}
+
+
+def _peak_fy(asm, gamma, fz):
+    """Peak |Fy| [N] of each corner's tyre at its load and inclination (numeric scan)."""
+    alphas = np.deg2rad(np.linspace(-25.0, 25.0, 201))
+    A = np.broadcast_to(alphas[:, None], (alphas.size, 4))
+    G = np.broadcast_to(gamma, (alphas.size, 4))
+    F = np.broadcast_to(np.maximum(fz, 0.0), (alphas.size, 4))
+    fy, _ = asm.tire_forces(np.array(A), np.array(G), np.array(F))
+    return np.max(fy, 0), -np.min(fy, 0)
+
+
+def diagnose_limit(asm, op, X, result: SolveResult) -> list[str]:
+    """Why a point cannot be held: a lifted wheel or a saturated axle (empty if it can)."""
+    d = result.details
+    causes = []
+    Fz = d["Fz"]
+    for i, name in enumerate(CORNERS):
+        if Fz[i] <= 0.0:
+            causes.append(f"inside-wheel lift at {name} (load {Fz[i]:.0f} N)")
+    a = op.lateral_acceleration_m_s2
+    if result.converged:
+        # a solution on the far side of an axle's peak is not a holdable steady state
+        h = 1e-5
+        fy0, _ = asm.tire_forces(d["alpha"], d["gamma"], np.maximum(Fz, 0.0))
+        fy1, _ = asm.tire_forces(d["alpha"] + h, d["gamma"], np.maximum(Fz, 0.0))
+        slope = (fy1 - fy0) / h * np.cos(d["steer"])
+        for ax, name in enumerate(AXLES):
+            s = float(np.sum(slope[2 * ax:2 * ax + 2]))
+            if s >= 0.0:
+                causes.append(f"{name} axle saturated: past the peak of its tyres "
+                              f"(axle cornering stiffness {s:.0f} N/rad)")
+        return causes
+    if causes:
+        return causes
+    pos, neg = _peak_fy(asm, d["gamma"], Fz)
+    cap = pos if a > 0 else neg
+    m_axle = np.array([(asm.Fz_static[0] + asm.Fz_static[1]) / G0,
+                       (asm.Fz_static[2] + asm.Fz_static[3]) / G0])
+    demand = np.abs(m_axle * a)
+    ratio = demand / np.maximum(np.array([cap[0] + cap[1], cap[2] + cap[3]]), 1e-9)
+    worst = int(np.argmax(ratio))
+    if ratio[worst] > 0.97:
+        causes.append(f"{AXLES[worst]} axle saturated: needs {demand[worst]:.0f} N, its tyres give "
+                      f"at most {demand[worst] / ratio[worst]:.0f} N at these loads")
+    return causes
+
+
+def force_path_summary(res: SolveResult) -> str:
+    """The lesson's final check as text: tyres -> balance -> load-transfer split -> limits."""
+    op = res.operating_point
+    c = res.convergence
+    lines = []
+    status = "converged" if res.converged else "NOT CONVERGED"
+    lines.append(f"{res.vehicle}: {op['lateral_acceleration_g']:.3f} g at {op['speed_m_s']:.2f} m/s "
+                 f"on R {op['radius_m']:.1f} m: {status} ({c.method}, {c.iterations} iterations, "
+                 f"max scaled residual {c.max_scaled_residual:.1e}, tolerance {c.tolerance:.0e})")
+    if res.limit_causes:
+        lines.append("  limit: " + "; ".join(res.limit_causes))
+    lines.append("")
+    lines.append("Tyres (what each tyre saw and made; slip and inclination in its ISO-W frame)")
+    hdr = f"  {'':22s}" + "".join(f"{n:>10s}" for n in CORNERS)
+    lines.append(hdr)
+
+    def row(label, key, fmt="{:10.2f}", scale=1.0):
+        return f"  {label:22s}" + "".join(fmt.format(res.corners[n][key] * scale) for n in CORNERS)
+
+    lines.append(row("slip angle [deg]", "slip_angle_deg"))
+    lines.append(row("camber [deg]", "camber_deg"))
+    lines.append(row("inclination [deg]", "inclination_deg"))
+    lines.append(row("steer [deg]", "steer_deg", "{:10.3f}"))
+    lines.append(row("load [N]", "normal_load_N", "{:10.0f}"))
+    lines.append(row("lateral force [N]", "lateral_force_N", "{:10.0f}"))
+    lines.append(row("wheel travel [mm]", "wheel_travel_m", "{:10.1f}", 1e3))
+    lines.append(row("installation ratio", "installation_ratio", "{:10.3f}"))
+    lines.append(row("wheel rate [N/mm]", "wheel_rate_N_per_m", "{:10.1f}", 1e-3))
+    lines.append(row("jacking force [N]", "jacking_force_N", "{:10.0f}"))
+    b = res.balance
+    lines.append("")
+    lines.append("Balance")
+    lines.append(f"  ΣFy = {b['sum_lateral_force_N']:.1f} N against m·a·cos β = "
+                 f"{b['required_lateral_force_N']:.1f} N; ΣMz = {b['sum_yaw_moment_N_m']:.2e} N·m")
+    lines.append(f"  axle forces: front {res.axles['front']['lateral_force_N']:.0f} N, rear "
+                 f"{res.axles['rear']['lateral_force_N']:.0f} N")
+    lines.append(f"  steer {res.body['steer_deg']:.3f} deg (road wheel), body slip "
+                 f"{res.body['body_slip_deg']:.3f} deg, drive force to hold speed "
+                 f"{b['drive_force_N']:.0f} N (drag {b['drag_N']:.0f} N)")
+    lines.append(f"  ΣFz = {b['sum_normal_load_N']:.1f} N = weight + downforce "
+                 f"{b['weight_plus_downforce_N']:.1f} N")
+    lines.append("")
+    lines.append("Load transfer (half the right-minus-left change, N) = geometric + elastic + unsprung")
+    for name in AXLES:
+        a = res.axles[name]
+        lt = a["load_transfer_N"]
+        lines.append(f"  {name:5s}: {lt['total']:8.1f} = {lt['geometric']:8.1f} + {lt['elastic']:8.1f}"
+                     f" + {lt['unsprung']:7.1f}   roll centre {a['roll_centre_height_m'] * 1e3:6.1f} mm"
+                     f" ({a['roll_centre_lateral_m'] * 1e3:+.1f} mm lateral), roll stiffness "
+                     f"{a['roll_stiffness_N_m_per_deg']:.0f} N·m/deg "
+                     f"(bar {a['bar_roll_stiffness_N_m_per_deg']:.0f})")
+    lines.append(f"  front share of lateral load transfer: "
+                 f"{100 * b['lateral_load_transfer_front_share']:.1f} %")
+    bd = res.body
+    lines.append(f"  roll front {bd['roll_front_deg']:.3f} deg, rear {bd['roll_rear_deg']:.3f} deg; "
+                 f"chassis torque {bd['chassis_torque_N_m']:.1f} N·m; heave front "
+                 f"{bd['heave_front_m'] * 1e3:.2f} mm, rear {bd['heave_rear_m'] * 1e3:.2f} mm")
+    if res.notes:
+        lines.append("")
+        lines.append("Notes")
+        lines.extend(f"  {n}" for n in res.notes)
+    lines.append("")
+    lines.append("Outside this model")
+    lines.extend(f"  - {t}" for t in res.limits)
+    return "\n".join(lines)

@@ -1,0 +1,612 @@
+"""The solver: assembles the blocks and owns their consistency.
+
+Unknowns (state vector, in this order)::
+
+    0 delta      steer input as a road-wheel angle [rad]
+    1 beta       body slip angle [rad]
+    2 z_f, 3 z_r body heave at the front and rear axle [m] (up +; pitch = (z_r - z_f)/L)
+    4 phi_f, 5 phi_r  roll of the front and rear halves of the body [rad]
+    6..9 Fz      the four tyre loads FL FR RL RR [N]
+
+Residuals (same order, scaled by weight W and W*L inside the solver, reported in N and N m)::
+
+    lateral force  ΣFy_vehicle - m a cos β
+    yaw moment     ΣMz
+    vertical force Σ(dQ + J) - downforce            (body heave)
+    pitch moment   Σ x (dQ + J) + L * downforce_rear (body pitch)
+    roll front, roll rear: half-body roll moments (rigid chassis: their sum, and φ_r - φ_f)
+    wheel loads    Fz_i - (Fz_static_i + dQ_i + J_i + U_i)
+
+Each residual evaluation is vectorised over a batch of states, so the
+Newton Jacobian is one batched call (forward differences of all ten states
+at once). The fixed-point method is the lesson's block-by-block loop: balance
+(steer, slip) at frozen loads -> loads -> body attitude by a chord step with
+the static stiffness, relaxed by ``relaxation``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from . import balance, chassis, roll, springs
+from .conventions import CORNERS, G0, SIDE_SIGN
+from .errors import ConvergenceError, InputError, LimitExceededError
+from .tire.base import MirroredTire
+
+N_STATES = 10
+STATE_NAMES = ("steer", "body_slip", "heave_front", "heave_rear", "roll_front", "roll_rear",
+               "load_FL", "load_FR", "load_RL", "load_RR")
+RESIDUAL_FAMILIES = ("lateral_force_N", "yaw_moment_N_m", "vertical_force_N", "pitch_moment_N_m",
+                     "roll_moment_front_N_m", "roll_moment_rear_N_m", "wheel_load_FL_N",
+                     "wheel_load_FR_N", "wheel_load_RL_N", "wheel_load_RR_N")
+
+
+@dataclass(frozen=True)
+class SolveOptions:
+    """How to solve, and which blocks are connected (the convergence ladder switches them).
+
+    method : "newton" (default) or "fixed-point"
+    tolerance : on the scaled residuals (forces / weight, moments / (weight * wheelbase))
+    max_iterations : iteration cap (default 60 Newton, 2000 fixed-point)
+    relaxation : fixed-point relaxation factor in (0, 1]
+    loads : "full" (roll/load-transfer block), "rigid_split" (axle load transfer =
+            axle lateral force x CG height / track, no roll model) or "static"
+    kinematics : "full" or "static" (camber, steer and force lines frozen at static)
+    freeze_motion_ratio : hold every installation ratio at its static value
+    aligning_moment : include tyre aligning moments in the yaw balance
+    raise_on_failure : raise ConvergenceError (default) or return a result flagged not converged
+    """
+
+    method: str = "newton"
+    tolerance: float = 1e-9
+    max_iterations: int | None = None
+    relaxation: float = 1.0
+    loads: str = "full"
+    kinematics: str = "full"
+    freeze_motion_ratio: bool = False
+    aligning_moment: bool = False
+    raise_on_failure: bool = True
+
+    def __post_init__(self) -> None:
+        if self.method not in ("newton", "fixed-point"):
+            raise InputError(f"method '{self.method}' is not known, expected 'newton' or "
+                             "'fixed-point'", key="method")
+        if not 0.0 < self.relaxation <= 1.0:
+            raise InputError(f"relaxation {self.relaxation} is outside (0, 1]", key="relaxation")
+        if self.loads not in ("full", "rigid_split", "static"):
+            raise InputError(f"loads '{self.loads}' is not known", key="loads")
+        if self.kinematics not in ("full", "static"):
+            raise InputError(f"kinematics '{self.kinematics}' is not known", key="kinematics")
+        if not self.tolerance > 0:
+            raise InputError(f"tolerance {self.tolerance} must be positive", key="tolerance")
+
+
+@dataclass(frozen=True)
+class OperatingPoint:
+    """Steady cornering: any two of lateral acceleration, speed and radius (ay = V^2/R).
+
+    lateral_acceleration_m_s2 : centripetal acceleration V^2/R [m/s^2] (left turn +)
+    speed_m_s : [m/s] (> 0)
+    radius_m : path radius of the CG [m] (left turn +)
+    """
+
+    lateral_acceleration_m_s2: float
+    speed_m_s: float
+    radius_m: float
+
+    @property
+    def yaw_rate_rad_s(self) -> float:
+        return self.speed_m_s / self.radius_m
+
+    @classmethod
+    def from_any(cls, ay: float | None = None, speed: float | None = None,
+                 radius: float | None = None) -> OperatingPoint:
+        given = sum(v is not None for v in (ay, speed, radius))
+        if given != 2:
+            raise InputError("give exactly two of lateral acceleration, speed and radius "
+                             f"(got {given})", key="operating point")
+        if speed is not None and not speed > 0:
+            raise InputError(f"speed {speed} m/s must be positive", key="speed")
+        if radius is not None and (radius == 0 or not math.isfinite(radius)):
+            raise InputError(f"radius {radius} m must be finite and non-zero", key="radius")
+        if ay is not None and not math.isfinite(ay):
+            raise InputError(f"lateral acceleration {ay} is not finite", key="ay")
+        if ay is None:
+            ay = speed**2 / radius
+        elif speed is None:
+            if ay == 0 or (ay > 0) != (radius > 0):
+                raise InputError(f"lateral acceleration {ay} m/s^2 and radius {radius} m must be "
+                                 "non-zero with the same sign (left turns positive)", key="ay")
+            speed = math.sqrt(ay * radius)
+        else:
+            if ay == 0:
+                raise InputError("lateral acceleration must be non-zero when speed is given "
+                                 "(straight running has no radius)", key="ay")
+            radius = speed**2 / ay
+        return cls(float(ay), float(speed), float(radius))
+
+
+@dataclass
+class ConvergenceRecord:
+    """Evidence of a solve: method, tolerance, iterations, final residuals (N, N m), history."""
+
+    method: str
+    tolerance: float
+    iterations: int = 0
+    converged: bool = False
+    residuals: dict[str, float] = field(default_factory=dict)
+    max_scaled_residual: float = math.inf
+    history: list[dict[str, float]] = field(default_factory=list)
+    message: str = ""
+    function_evaluations: int = 0
+    wall_time_s: float = 0.0
+
+    def to_dict(self) -> dict:
+        return {"method": self.method, "tolerance": self.tolerance, "iterations": self.iterations,
+                "converged": self.converged, "residuals": dict(self.residuals),
+                "max_scaled_residual": self.max_scaled_residual, "message": self.message,
+                "function_evaluations": self.function_evaluations,
+                "wall_time_s": self.wall_time_s, "history": list(self.history)}
+
+
+class Assembly:
+    """The vehicle's blocks wired together; precomputed once per vehicle and options."""
+
+    def __init__(self, vehicle, options: SolveOptions | None = None) -> None:
+        self.vehicle = vehicle
+        self.options = options or SolveOptions()
+        v = vehicle
+        o = self.options
+        self.L = v.wheelbase_m
+        self.W = v.weight_N
+        self.m = v.mass.total_kg
+        kin_f, kin_r = v.front.kinematics, v.rear.kinematics
+        if o.freeze_motion_ratio:
+            kin_f, kin_r = kin_f.frozen_motion_ratio(), kin_r.frozen_motion_ratio()
+        self.kin = (kin_f, kin_r)
+        self.axles = (v.front, v.rear)
+        self.x = np.array([v.front.x_m, v.front.x_m, v.rear.x_m, v.rear.x_m])
+        # CG from the static loads (consistent with corner weights)
+        fzs = v.static_loads_N
+        self.x_cg = float(np.sum(fzs * self.x) / np.sum(fzs))
+        self.y_cg = v.mass.cg_y_m
+        st0 = [k.evaluate(0.0, 0.0) for k in self.kin]
+        self.static_kin = st0
+        self.y0 = np.array([float(st0[0].left.cp_y_m), float(st0[0].right.cp_y_m),
+                            float(st0[1].left.cp_y_m), float(st0[1].right.cp_y_m)])
+        self.Fz_static = v.static_loads_N.astype(float)
+        self.m_u = v.unsprung_corner_kg
+        self.h_u = v.mass.unsprung_cg_height_m
+        q_s = v.static_sprung_loads_N
+        if np.any(q_s <= 0):
+            bad = CORNERS[int(np.argmin(q_s))]
+            raise InputError(f"the static sprung load at {bad} is not positive: the unsprung mass "
+                             "is larger than the corner weight", file=v.source_file, key="mass")
+        self.Q_static = q_s
+        self.preload = [springs.spring_preloads(a, q_s[2 * i:2 * i + 2])
+                        for i, a in enumerate(self.axles)]
+        self.kin_for_preload = self.kin
+        self.Q0_gen = [np.asarray(self.preload[i], float)
+                       @ np.asarray(st0[i].spring_jacobian, float).reshape(2, 2) for i in range(2)]
+        # half bodies from the static sprung corner loads
+        self.m_half = np.array([q_s[0] + q_s[1], q_s[2] + q_s[3]]) / G0
+        self.ms = float(self.m_half.sum())
+        self.y_cg_half = np.array([(self.y0[0] * q_s[0] + self.y0[1] * q_s[1]) / (q_s[0] + q_s[1]),
+                                   (self.y0[2] * q_s[2] + self.y0[3] * q_s[3]) / (q_s[2] + q_s[3])])
+        self.h_s = v.sprung_cg[2]
+        self.k_ch = v.chassis_torsional_stiffness_N_m_per_rad
+        self.rigid = math.isinf(self.k_ch)
+        comp = []
+        for a in self.axles:
+            for k in a.tire_vertical_rate_N_per_m:
+                comp.append(0.0 if math.isinf(k) else 1.0 / k)
+        self.compliance = np.array(comp)
+        self.track = np.array([v.front.track_m, v.rear.track_m])
+        # tyres grouped by their base model so each model is called once per residual
+        groups: dict[int, list] = {}
+        for i, a in enumerate((v.front, v.front, v.rear, v.rear)):
+            t = a.tires[i % 2]
+            sign = 1.0
+            if isinstance(t, MirroredTire):
+                t, sign = t.base, -1.0
+            groups.setdefault(id(t), [t, [], []])
+            groups[id(t)][1].append(i)
+            groups[id(t)][2].append(sign)
+        self.tire_groups = [(t, np.array(idx), np.array(sg)) for t, idx, sg in groups.values()]
+        self.pressure = [a.pressure_Pa[j] for a in self.axles for j in range(2)]
+        self.scale = np.array([self.W, self.W * self.L, self.W, self.W * self.L,
+                               self.W * self.L, self.W * self.L, self.W / 4, self.W / 4,
+                               self.W / 4, self.W / 4])
+
+    # -- pieces ---------------------------------------------------------------
+    def tire_forces(self, alpha, gamma, fz):
+        """Fy and Mz of the four corners (..., 4) in each tyre's ISO-W frame."""
+        fy = np.empty(np.broadcast(alpha, gamma, fz).shape)
+        mz = np.zeros_like(fy)
+        for tire, idx, sign in self.tire_groups:
+            a = alpha[..., idx] * sign
+            g = gamma[..., idx] * sign
+            p = self.pressure[idx[0]]
+            if self.options.aligning_moment:
+                f = tire.forces(a, g, fz[..., idx], pressure=p)
+                fy[..., idx] = f.fy * sign
+                mz[..., idx] = f.mz * sign
+            else:
+                fy[..., idx] = tire.lateral_force(a, g, fz[..., idx], pressure=p) * sign
+        return fy, mz
+
+    def evaluate(self, X, op: OperatingPoint, *, full: bool = False):
+        """Residuals (..., 10) in physical units at states X (..., 10); with ``full`` the details."""
+        o = self.options
+        X = np.asarray(X, float)
+        delta, beta = X[..., 0], X[..., 1]
+        z = X[..., 2:4]
+        phi = X[..., 4:6]
+        Fz = X[..., 6:10]
+        a = op.lateral_acceleration_m_s2
+        V = op.speed_m_s
+        r = op.yaw_rate_rad_s
+        ay_v = a * np.cos(beta)
+        body_on = o.loads == "full"
+        kin_on = o.kinematics == "full"
+        # wheel travel of each corner from body heave/roll and tyre deflection
+        zc = np.stack([z[..., 0], z[..., 0], z[..., 1], z[..., 1]], -1)
+        phic = np.stack([phi[..., 0], phi[..., 0], phi[..., 1], phi[..., 1]], -1)
+        w = self.compliance * (Fz - self.Fz_static)
+        travel = w - (zc + self.y0 * np.sin(phic))
+        if not (body_on and kin_on):
+            travel_k = np.zeros_like(travel) if not kin_on else travel
+        else:
+            travel_k = travel
+        shp = delta.shape
+        sts = []
+        for i in range(2):
+            st = self.kin[i].evaluate(travel_k[..., 2 * i], travel_k[..., 2 * i + 1])
+            sts.append(st)
+        stf, str_ = sts
+        camber_body = np.stack([np.broadcast_to(stf.left.camber_rad, shp),
+                                np.broadcast_to(stf.right.camber_rad, shp),
+                                np.broadcast_to(str_.left.camber_rad, shp),
+                                np.broadcast_to(str_.right.camber_rad, shp)], -1)
+        kin_steer = np.stack([np.broadcast_to(stf.left.steer_rad, shp),
+                              np.broadcast_to(stf.right.steer_rad, shp),
+                              np.broadcast_to(str_.left.steer_rad, shp),
+                              np.broadcast_to(str_.right.steer_rad, shp)], -1)
+        y_cp = np.stack([np.broadcast_to(stf.left.cp_y_m, shp),
+                         np.broadcast_to(stf.right.cp_y_m, shp),
+                         np.broadcast_to(str_.left.cp_y_m, shp),
+                         np.broadcast_to(str_.right.cp_y_m, shp)], -1)
+        # steer of each wheel
+        v = self.vehicle
+        dl, dr = balance.wheel_steer_front(delta, v.front.track_m, self.L, v.steering.ackermann)
+        zero = np.zeros(shp)
+        steer_in = np.stack([dl if v.front.steered else zero, dr if v.front.steered else zero,
+                             dl if v.rear.steered else zero, dr if v.rear.steered else zero], -1)
+        steer = steer_in + kin_steer
+        # camber to the road and tyre inclination (ISO-W)
+        roll_c = phic if body_on else np.zeros_like(phic)
+        camber = camber_body - SIDE_SIGN * roll_c
+        gamma = -SIDE_SIGN * camber
+        alpha = balance.slip_angles(V, beta[..., None], r, self.x, y_cp, steer)
+        fz_t = np.maximum(Fz, 0.0)
+        fy, mz = self.tire_forces(alpha, gamma, fz_t)
+        fx = np.zeros_like(fy)
+        fx_v, fy_v = balance.to_vehicle_frame(fx, fy, steer)
+        r_y, r_mz = balance.balance_residuals(fx_v, fy_v, mz, self.x, y_cp, self.m, a, beta,
+                                              self.x_cg, self.y_cg)
+        # link forces and jacking
+        f_link = fy_v - self.m_u * ay_v[..., None]
+        R = np.empty(shp + (N_STATES,))
+        R[..., 0] = r_y
+        R[..., 1] = r_mz
+        df, dr_ = v.aero.downforce_N(V)
+        dq = np.empty_like(Fz)
+        jack = np.empty_like(Fz)
+        unspr = np.empty_like(Fz)
+        parts = []
+        for i in range(2):
+            st = sts[i]
+            sl = slice(2 * i, 2 * i + 2)
+            if body_on:
+                ef = springs.elastic_forces(self.axles[i], st, travel[..., sl], self.preload[i],
+                                            self.Q0_gen[i])
+                dq[..., sl] = ef.total
+                parts.append(ef)
+                G = st.jacking_matrix
+                jack[..., sl] = np.einsum("...ij,...j->...i", G, f_link[..., sl])
+            else:
+                parts.append(None)
+                dq[..., sl] = 0.0
+                jack[..., sl] = 0.0
+            ul, ur = roll.unsprung_transfer(2 * self.m_u[2 * i], self.h_u[i], self.track[i], ay_v)
+            unspr[..., 2 * i] = ul
+            unspr[..., 2 * i + 1] = ur
+        if body_on:
+            susp = dq + jack
+            R[..., 2] = np.sum(susp, -1) - (df + dr_)
+            R[..., 3] = np.sum(self.x * susp, -1) + self.L * dr_
+            t_f, t_r = chassis.torsion_moments(phi[..., 0], phi[..., 1], self.k_ch)
+            rc_h = [sts[0].roll_centre_height_m, sts[1].roll_centre_height_m]
+            rr = []
+            for i, tors in enumerate((t_f, t_r)):
+                sl = slice(2 * i, 2 * i + 2)
+                lever = self.y0[sl] * np.cos(phi[..., i])[..., None]
+                m_susp = (np.sum(lever * (self.Q_static[sl] + dq[..., sl]), -1)
+                          + np.sum(y_cp[..., sl] * jack[..., sl], -1))
+                rr.append(roll.half_body_roll_residual(
+                    self.m_half[i], ay_v, self.h_s, rc_h[i], phi[..., i], m_susp,
+                    self.y_cg_half[i], tors, G0))
+            if self.rigid:
+                R[..., 4] = rr[0] + rr[1]
+                R[..., 5] = (phi[..., 1] - phi[..., 0]) * self.W * self.L
+            else:
+                R[..., 4] = rr[0]
+                R[..., 5] = rr[1]
+            fz_model = self.Fz_static + dq + jack + unspr
+        else:
+            R[..., 2] = z[..., 0] * self.W
+            R[..., 3] = z[..., 1] * self.W * self.L
+            R[..., 4] = phi[..., 0] * self.W * self.L
+            R[..., 5] = phi[..., 1] * self.W * self.L
+            aero = np.array([df / 2, df / 2, dr_ / 2, dr_ / 2])
+            if o.loads == "rigid_split":
+                h = v.mass.cg_height_m
+                lt_f = np.sum(fy_v[..., 0:2], -1) * h / self.track[0]
+                lt_r = np.sum(fy_v[..., 2:4], -1) * h / self.track[1]
+                lt = np.stack([-lt_f, lt_f, -lt_r, lt_r], -1)
+                fz_model = self.Fz_static + aero + lt
+                unspr = np.zeros_like(Fz)
+                jack = np.zeros_like(Fz)
+                dq = lt + aero
+            else:
+                fz_model = self.Fz_static + aero + np.zeros_like(Fz)
+                dq = fz_model - self.Fz_static
+                unspr = np.zeros_like(Fz)
+                jack = np.zeros_like(Fz)
+        R[..., 6:10] = Fz - fz_model
+        if not full:
+            return R
+        return R, dict(alpha=alpha, gamma=gamma, camber=camber, steer=steer, fy=fy, fy_v=fy_v,
+                       fx_v=fx_v, mz=mz, travel=travel, dq=dq, jack=jack, unsprung=unspr,
+                       kin=sts, elastic=parts, y_cp=y_cp, Fz=Fz, f_link=f_link, downforce=(df, dr_),
+                       ay_vehicle=ay_v)
+
+    def scaled(self, X, op):
+        return self.evaluate(X, op) / self.scale
+
+    # -- initial estimate -----------------------------------------------------------
+    def initial_state(self, op: OperatingPoint) -> np.ndarray:
+        """Rigid-chassis closed-form estimate: bicycle steer/slip, classic roll and load transfer."""
+        v = self.vehicle
+        a = op.lateral_acceleration_m_s2
+        Fzs = self.Fz_static
+        df, dr_ = v.aero.downforce_N(op.speed_m_s)
+        Fz0 = Fzs + np.array([df / 2, df / 2, dr_ / 2, dr_ / 2])
+        zero4 = np.zeros(4)
+        C = np.zeros(4)
+        for tire, idx, sign in self.tire_groups:
+            C[idx] = np.abs(tire.cornering_stiffness(Fz0[idx], zero4[idx]))
+        C = np.maximum(C, 1e-3 * self.W)
+        m_f = (Fzs[0] + Fzs[1]) / G0
+        m_r = self.m - m_f
+        Cf, Cr = C[0] + C[1], C[2] + C[3]
+        alpha_r = -m_r * a / Cr
+        alpha_f = -m_f * a / Cf
+        beta = alpha_r + self.L / op.radius_m
+        delta = beta - alpha_f
+        X = np.zeros(N_STATES)
+        X[0], X[1] = delta, beta
+        X[6:10] = Fz0
+        if self.options.loads == "full":
+            K = []
+            for ax in self.axles:
+                K.append(springs.static_rates(ax)["roll_stiffness_N_m_per_rad"])
+            K = np.maximum(np.array(K), 1.0)
+            rc = np.array([float(s.roll_centre_height_m) for s in self.static_kin])
+            h_ra = (self.m_half[0] * rc[0] + self.m_half[1] * rc[1]) / self.ms
+            h1 = self.h_s - h_ra
+            denom = K.sum() - self.ms * G0 * h1
+            phi = self.ms * a * h1 / denom if denom > 0 else 0.0
+            X[4] = X[5] = phi
+            for i, ax in enumerate(self.axles):
+                lt = (self.m_half[i] * a * rc[i] + K[i] * phi
+                      + 2 * self.m_u[2 * i] * a * self.h_u[i]) / ax.track_m
+                X[6 + 2 * i] -= lt
+                X[7 + 2 * i] += lt
+        elif self.options.loads == "rigid_split":
+            for i, ax in enumerate(self.axles):
+                lt = (m_f if i == 0 else m_r) * a * v.mass.cg_height_m / ax.track_m
+                X[6 + 2 * i] -= lt
+                X[7 + 2 * i] += lt
+        return X
+
+
+# --------------------------------------------------------------------------------------
+_FD_STEP = np.array([1e-7, 1e-7, 1e-7, 1e-7, 1e-7, 1e-7, 0, 0, 0, 0])
+
+
+def _fd_jacobian(asm: Assembly, X, op, R0):
+    h = _FD_STEP.copy()
+    h[6:] = 1e-7 * asm.W
+    Xb = X[None, :] + np.diag(h)
+    Rb = asm.scaled(Xb, op)
+    return (Rb - R0[None, :]).T / h[None, :]
+
+
+def _residual_dict(asm: Assembly, R_phys) -> dict[str, float]:
+    return {name: float(R_phys[i]) for i, name in enumerate(RESIDUAL_FAMILIES)}
+
+
+def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
+    o = asm.options
+    max_it = o.max_iterations or 60
+    X = X0.copy()
+    R = asm.scaled(X, op)
+    nfev = 1
+    for it in range(max_it + 1):
+        norm = float(np.max(np.abs(R)))
+        rec.history.append({"iteration": it, "max_scaled_residual": norm})
+        if not np.isfinite(norm):
+            rec.message = "residual became non-finite"
+            break
+        if norm < o.tolerance:
+            rec.converged = True
+            rec.iterations = it
+            break
+        if it == max_it:
+            rec.iterations = it
+            rec.message = f"no convergence in {max_it} Newton iterations"
+            break
+        J = _fd_jacobian(asm, X, op, R)
+        nfev += 1
+        try:
+            dx = np.linalg.solve(J, -R)
+        except np.linalg.LinAlgError:
+            dx = np.linalg.lstsq(J, -R, rcond=None)[0]
+        # limit the steer/slip step to keep the tyres in a sane range
+        big = np.max(np.abs(dx[:2]))
+        if big > 0.05:
+            dx *= 0.05 / big
+        t = 1.0
+        while True:
+            Xn = X + t * dx
+            Rn = asm.scaled(Xn, op)
+            nfev += 1
+            nn = float(np.max(np.abs(Rn)))
+            if np.isfinite(nn) and (nn < (1 - 1e-4 * t) * norm or t < 1.0 / 64):
+                break
+            t *= 0.5
+        X, R = Xn, Rn
+        rec.iterations = it + 1
+    rec.function_evaluations = nfev
+    return X
+
+
+def _fixed_point(asm: Assembly, op, X0, rec: ConvergenceRecord):
+    """The lesson's loop: balance block -> loads -> body attitude (chord step), relaxed."""
+    o = asm.options
+    max_it = o.max_iterations or 2000
+    w = o.relaxation
+    X = X0.copy()
+    body = slice(2, 6)
+    body_on = o.loads == "full"
+    nfev = 0
+    # chord matrix of the body equations w.r.t. body states, at the static attitude
+    if body_on:
+        Xs = X.copy()
+        Xs[2:6] = 0.0
+        R0 = asm.scaled(Xs, op)
+        J = _fd_jacobian(asm, Xs, op, R0)
+        nfev += 2
+        Kb = J[body, body]
+        Kb_inv = np.linalg.inv(Kb)
+    for it in range(max_it + 1):
+        R = asm.scaled(X, op)
+        nfev += 1
+        norm = float(np.max(np.abs(R)))
+        rec.history.append({"iteration": it, "max_scaled_residual": norm})
+        if not np.isfinite(norm):
+            rec.message = "residual became non-finite"
+            break
+        if norm < o.tolerance:
+            rec.converged = True
+            rec.iterations = it
+            break
+        if it == max_it:
+            rec.iterations = it
+            rec.message = f"no convergence in {max_it} fixed-point iterations"
+            break
+        # 1. balance block: steer and body slip at frozen loads and attitude (inner Newton)
+        for _ in range(20):
+            Rb = asm.scaled(X, op)
+            nfev += 1
+            if np.max(np.abs(Rb[:2])) < 0.1 * o.tolerance:
+                break
+            h = 1e-7
+            Xb = X[None, :] + np.diag(np.r_[h, h, np.zeros(8)])[:2]
+            Rp = asm.scaled(Xb, op)
+            nfev += 1
+            J2 = (Rp[:, :2] - Rb[None, :2]).T / h
+            try:
+                d = np.linalg.solve(J2, -Rb[:2])
+            except np.linalg.LinAlgError:
+                break
+            big = np.max(np.abs(d))
+            if big > 0.05:
+                d *= 0.05 / big
+            X[:2] += d
+        # 2. loads block: wheel loads from the current forces and attitude
+        Rl = asm.evaluate(X, op)
+        nfev += 1
+        X[6:10] -= w * Rl[6:10]
+        # 3. roll/heave block: chord step with the static stiffness
+        if body_on:
+            Rb = asm.scaled(X, op)
+            nfev += 1
+            X[body] -= w * (Kb_inv @ Rb[body])
+        rec.iterations = it + 1
+    rec.function_evaluations = nfev
+    return X
+
+
+def solve(vehicle, ay: float | None = None, speed: float | None = None,
+          radius: float | None = None, method: str = "newton", *,
+          options: SolveOptions | None = None, initial=None, assembly: Assembly | None = None,
+          **option_kwargs):
+    """Solve one steady-state cornering point.
+
+    Parameters (SI): ``ay`` lateral acceleration [m/s^2], ``speed`` [m/s], ``radius`` [m];
+    give exactly two. ``method`` "newton" or "fixed-point". Further keyword
+    arguments set ``SolveOptions`` fields (``tolerance``, ``relaxation``,
+    ``freeze_motion_ratio``, ``raise_on_failure`` ...). ``initial`` is a state
+    vector (or a previous result) to start from, for continuation.
+
+    Returns a ``fourdof.result.SolveResult``. A point that does not converge
+    raises ``ConvergenceError`` (``LimitExceededError`` when the car cannot
+    hold it: a saturated axle or a lifted wheel), carrying the flagged result;
+    with ``raise_on_failure=False`` the flagged result is returned instead.
+    """
+    from .result import SolveResult, diagnose_limit
+
+    if options is None:
+        options = SolveOptions(method=method, **option_kwargs)
+    elif option_kwargs or method != "newton":
+        options = replace(options, method=method if method != "newton" else options.method,
+                          **option_kwargs)
+    op = OperatingPoint.from_any(ay, speed, radius)
+    asm = assembly if assembly is not None and assembly.options == options else Assembly(
+        vehicle, options)
+    t0 = time.perf_counter()
+    if initial is None:
+        X0 = asm.initial_state(op)
+    elif hasattr(initial, "state"):
+        X0 = np.array(initial.state, float)
+    else:
+        X0 = np.array(initial, float)
+    rec = ConvergenceRecord(method=options.method, tolerance=options.tolerance)
+    if options.method == "newton":
+        X = _newton(asm, op, X0, rec)
+    else:
+        X = _fixed_point(asm, op, X0, rec)
+    rec.wall_time_s = time.perf_counter() - t0
+    R_phys = asm.evaluate(X, op)
+    rec.residuals = _residual_dict(asm, R_phys)
+    rec.max_scaled_residual = float(np.max(np.abs(R_phys / asm.scale)))
+    result = SolveResult.build(asm, op, X, rec)
+    limit = diagnose_limit(asm, op, X, result)
+    if limit:
+        result.limit_causes.extend(limit)
+        result.converged = False
+        if not rec.message:
+            rec.message = "; ".join(limit)
+    if not result.converged and options.raise_on_failure:
+        cls = LimitExceededError if result.limit_causes else ConvergenceError
+        why = "; ".join(result.limit_causes) or rec.message or "did not converge"
+        raise cls(f"the point at {op.lateral_acceleration_m_s2 / G0:.3f} g "
+                  f"({op.speed_m_s:.2f} m/s, R {op.radius_m:.1f} m) was not solved: {why}",
+                  result=result)
+    return result
