@@ -96,7 +96,8 @@ def format_summary(s: dict[str, Any], overrides: dict[str, Any] | None = None) -
       f" unsprung CG heights {_mm(m['unsprung_cg_height_m']['front'])} / "
       f"{_mm(m['unsprung_cg_height_m']['rear'])} mm")
     w(f"  front {m['front_weight_fraction'] * 100:.1f} %, "
-      f"left {m['left_weight_fraction'] * 100:.1f} %, cross (FR+RL) {m['cross_weight_fraction'] * 100:.1f} %;"
+      f"left {m['left_weight_fraction'] * 100:.1f} %, "
+      f"cross (FR+RL) {m['cross_weight_fraction'] * 100:.1f} %;"
       f" wheelbase {s['wheelbase_m']:.3f} m")
     w("")
     hdr = f"  {'':34s}" + "".join(f"{k:>10s}" for k in CORNERS)
