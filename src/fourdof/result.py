@@ -12,7 +12,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import springs
 from .conventions import AXLES, CORNERS, G0
 
 RAD2DEG = 180.0 / math.pi

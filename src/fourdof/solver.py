@@ -170,6 +170,7 @@ class Assembly:
         self.kin = (kin_f, kin_r)
         self.axles = (v.front, v.rear)
         self.x = np.array([v.front.x_m, v.front.x_m, v.rear.x_m, v.rear.x_m])
+        self._axle_of_corner = np.array([0, 0, 1, 1])
         # CG from the static loads (consistent with corner weights)
         fzs = v.static_loads_N
         self.x_cg = float(np.sum(fzs * self.x) / np.sum(fzs))
@@ -254,8 +255,8 @@ class Assembly:
         body_on = o.loads == "full"
         kin_on = o.kinematics == "full"
         # wheel travel of each corner from body heave/roll and tyre deflection
-        zc = np.stack([z[..., 0], z[..., 0], z[..., 1], z[..., 1]], -1)
-        phic = np.stack([phi[..., 0], phi[..., 0], phi[..., 1], phi[..., 1]], -1)
+        zc = z[..., self._axle_of_corner]
+        phic = phi[..., self._axle_of_corner]
         w = self.compliance * (Fz - self.Fz_static)
         travel = w - (zc + self.y0 * np.sin(phic))
         if not (body_on and kin_on):
@@ -263,30 +264,26 @@ class Assembly:
         else:
             travel_k = travel
         shp = delta.shape
-        sts = []
+        sts = [self.kin[i].evaluate(travel_k[..., 2 * i], travel_k[..., 2 * i + 1])
+               for i in range(2)]
+        camber_body = np.empty(shp + (4,))
+        kin_steer = np.empty(shp + (4,))
+        y_cp = np.empty(shp + (4,))
         for i in range(2):
-            st = self.kin[i].evaluate(travel_k[..., 2 * i], travel_k[..., 2 * i + 1])
-            sts.append(st)
-        stf, str_ = sts
-        camber_body = np.stack([np.broadcast_to(stf.left.camber_rad, shp),
-                                np.broadcast_to(stf.right.camber_rad, shp),
-                                np.broadcast_to(str_.left.camber_rad, shp),
-                                np.broadcast_to(str_.right.camber_rad, shp)], -1)
-        kin_steer = np.stack([np.broadcast_to(stf.left.steer_rad, shp),
-                              np.broadcast_to(stf.right.steer_rad, shp),
-                              np.broadcast_to(str_.left.steer_rad, shp),
-                              np.broadcast_to(str_.right.steer_rad, shp)], -1)
-        y_cp = np.stack([np.broadcast_to(stf.left.cp_y_m, shp),
-                         np.broadcast_to(stf.right.cp_y_m, shp),
-                         np.broadcast_to(str_.left.cp_y_m, shp),
-                         np.broadcast_to(str_.right.cp_y_m, shp)], -1)
+            for j, cs in enumerate((sts[i].left, sts[i].right)):
+                camber_body[..., 2 * i + j] = cs.camber_rad
+                kin_steer[..., 2 * i + j] = cs.steer_rad
+                y_cp[..., 2 * i + j] = cs.cp_y_m
         # steer of each wheel
         v = self.vehicle
         dl, dr = balance.wheel_steer_front(delta, v.front.track_m, self.L, v.steering.ackermann)
-        zero = np.zeros(shp)
-        steer_in = np.stack([dl if v.front.steered else zero, dr if v.front.steered else zero,
-                             dl if v.rear.steered else zero, dr if v.rear.steered else zero], -1)
-        steer = steer_in + kin_steer
+        steer = kin_steer
+        if v.front.steered:
+            steer[..., 0] += dl
+            steer[..., 1] += dr
+        if v.rear.steered:
+            steer[..., 2] += dl
+            steer[..., 3] += dr
         # camber to the road and tyre inclination (ISO-W)
         roll_c = phic if body_on else np.zeros_like(phic)
         camber = camber_body - SIDE_SIGN * roll_c
@@ -388,7 +385,7 @@ class Assembly:
         Fz0 = Fzs + np.array([df / 2, df / 2, dr_ / 2, dr_ / 2])
         zero4 = np.zeros(4)
         C = np.zeros(4)
-        for tire, idx, sign in self.tire_groups:
+        for tire, idx, _sign in self.tire_groups:
             C[idx] = np.abs(tire.cornering_stiffness(Fz0[idx], zero4[idx]))
         C = np.maximum(C, 1e-3 * self.W)
         m_f = (Fzs[0] + Fzs[1]) / G0
@@ -423,6 +420,18 @@ class Assembly:
                 X[6 + 2 * i] -= lt
                 X[7 + 2 * i] += lt
         return X
+
+
+def get_assembly(vehicle, options: SolveOptions) -> Assembly:
+    """The vehicle's assembly for these options, built once and kept on the (immutable) vehicle."""
+    cache = vehicle.__dict__.get("_assembly_cache")
+    if cache is None:
+        cache = {}
+        object.__setattr__(vehicle, "_assembly_cache", cache)
+    asm = cache.get(options)
+    if asm is None:
+        asm = cache[options] = Assembly(vehicle, options)
+    return asm
 
 
 # --------------------------------------------------------------------------------------
@@ -578,7 +587,7 @@ def solve(vehicle, ay: float | None = None, speed: float | None = None,
         options = replace(options, method=method if method != "newton" else options.method,
                           **option_kwargs)
     op = OperatingPoint.from_any(ay, speed, radius)
-    asm = assembly if assembly is not None and assembly.options == options else Assembly(
+    asm = assembly if assembly is not None and assembly.options == options else get_assembly(
         vehicle, options)
     t0 = time.perf_counter()
     if initial is None:

@@ -22,7 +22,7 @@ from fourdof.vehicle.model import (
 )
 
 
-class TestLinearTire(TireModel):
+class LinearFixtureTire(TireModel):
     """Fy = -C alpha - Cg gamma; load-insensitive (defined here so the tests need no tyre block)."""
 
     name = "test-linear"
@@ -41,7 +41,7 @@ class TestLinearTire(TireModel):
         return -self.c + 0.0 * np.asarray(normal_load, float)
 
 
-class TestSensitiveTire(TireModel):
+class SensitiveFixtureTire(TireModel):
     """A saturating, load-sensitive tyre: Fy = -mu(Fz) Fz sin(C atan(B alpha))."""
 
     name = "test-sensitive"
@@ -76,8 +76,8 @@ def make_car(*, mass=600.0, front_frac=0.45, h=0.35, L=2.5, tf=1.5, tr=1.45,
              bump_steer_f=0.0, bump_steer_r=0.0, kch=math.inf, tire_f=None, tire_r=None,
              ktyre=math.inf, clA=0.0, front_share=0.5, static_camber=(0.0, 0.0),
              corner_loads=None, bump_stop=None, name="test car") -> Vehicle:
-    tire_f = tire_f or TestLinearTire(30000.0)
-    tire_r = tire_r or TestLinearTire(35000.0)
+    tire_f = tire_f or LinearFixtureTire(30000.0)
+    tire_r = tire_r or LinearFixtureTire(35000.0)
     W = mass * G0
     if corner_loads is None:
         cl = (W * front_frac / 2, W * front_frac / 2, W * (1 - front_frac) / 2,
@@ -114,4 +114,4 @@ def make_car(*, mass=600.0, front_frac=0.45, h=0.35, L=2.5, tf=1.5, tr=1.45,
                    steering=Steering())
 
 
-__all__ = ["BumpStop", "TestLinearTire", "TestSensitiveTire", "make_car"]
+__all__ = ["BumpStop", "LinearFixtureTire", "SensitiveFixtureTire", "make_car"]

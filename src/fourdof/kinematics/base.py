@@ -208,15 +208,16 @@ class IndependentAxle(AxleKinematics):
         sl = self._shift(self.left.evaluate(travel_left, rack_m), 0)
         sr = self._shift(self.right.evaluate(travel_right, rack_m), 1)
         shape = np.broadcast(sl.spring_ir, sr.spring_ir).shape
-        zero = np.zeros(shape)
-        sj = np.stack([np.stack([sl.spring_ir + zero, zero], -1),
-                       np.stack([zero, sr.spring_ir + zero], -1)], -2)
-        bj = np.stack([np.stack([sl.bar_ir + zero, zero], -1),
-                       np.stack([zero, sr.bar_ir + zero], -1)], -2)
-        tl = np.broadcast_to(sl.force_line_tan, shape)
-        tr = np.broadcast_to(sr.force_line_tan, shape)
-        G = np.stack([np.stack([tl, zero], -1), np.stack([zero, tr], -1)], -2)
-        h, y, par = roll_centre_from_lines(sl.cp_y_m, tl, sr.cp_y_m, tr)
+        sj = np.zeros(shape + (2, 2))
+        sj[..., 0, 0] = sl.spring_ir
+        sj[..., 1, 1] = sr.spring_ir
+        bj = np.zeros(shape + (2, 2))
+        bj[..., 0, 0] = sl.bar_ir
+        bj[..., 1, 1] = sr.bar_ir
+        G = np.zeros(shape + (2, 2))
+        G[..., 0, 0] = sl.force_line_tan
+        G[..., 1, 1] = sr.force_line_tan
+        h, y, par = roll_centre_from_lines(sl.cp_y_m, G[..., 0, 0], sr.cp_y_m, G[..., 1, 1])
         return AxleState(left=sl, right=sr, spring_jacobian=sj, bar_jacobian=bj,
                          jacking_matrix=G, roll_centre_height_m=h, roll_centre_lateral_m=y,
                          roll_centre_parallel=par)

@@ -1,0 +1,77 @@
+"""Arguments and output shared by the CLI commands (vehicle, --set, operating point, outputs)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..conventions import G0
+from ..errors import InputError
+from ..io import dumps_json, save_figure, write_atomic, write_json
+
+
+def add_vehicle(p: argparse.ArgumentParser) -> None:
+    p.add_argument("vehicle", help="vehicle TOML file")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a vehicle-file key, e.g. front.bar.bench_rate_N_per_m=12000 "
+                        "(repeatable)")
+
+
+def add_outputs(p: argparse.ArgumentParser, *, csv: bool = True, plot: bool = True) -> None:
+    p.add_argument("--json", nargs="?", const="-", default=None, metavar="FILE",
+                   help="write JSON (to stdout, or to FILE)")
+    if csv:
+        p.add_argument("--csv", default=None, metavar="FILE", help="write a tidy CSV table")
+    if plot:
+        p.add_argument("--plot", default=None, metavar="FILE.png", help="save a plot")
+
+
+def add_solver(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--method", choices=("newton", "fixed-point"), default="newton")
+    p.add_argument("--relaxation", type=float, default=1.0,
+                   help="fixed-point relaxation factor in (0, 1]")
+    p.add_argument("--tolerance", type=float, default=1e-9,
+                   help="tolerance on the scaled residuals (default 1e-9)")
+    p.add_argument("--max-iterations", type=int, default=None)
+    p.add_argument("--freeze-motion-ratio", action="store_true",
+                   help="hold every installation ratio at its static value")
+
+
+def solver_kwargs(args: argparse.Namespace) -> dict:
+    return {"method": args.method, "relaxation": args.relaxation, "tolerance": args.tolerance,
+            "max_iterations": args.max_iterations,
+            "freeze_motion_ratio": args.freeze_motion_ratio}
+
+
+def load(args: argparse.Namespace, path: str | None = None):
+    from ..vehicle.loader import load_vehicle, parse_set_options
+
+    overrides = parse_set_options(args.overrides) if getattr(args, "overrides", None) else None
+    p = path or args.vehicle
+    if not Path(p).exists():
+        raise InputError(f"vehicle file '{p}' not found", key="VEHICLE")
+    return load_vehicle(p, overrides=overrides)
+
+
+def emit_json(target: str | None, obj) -> None:
+    if target is None:
+        return
+    if target == "-":
+        sys.stdout.write(dumps_json(obj) + "\n")
+    else:
+        write_json(target, obj)
+
+
+def emit_csv(target: str | None, frame) -> None:
+    if target:
+        write_atomic(target, frame.to_csv(index=False))
+
+
+def emit_plot(target: str | None, fig) -> None:
+    if target:
+        save_figure(fig, target)
+
+
+def g_to_si(ay_g: float | None) -> float | None:
+    return None if ay_g is None else ay_g * G0

@@ -1,0 +1,47 @@
+"""``fourdof solve VEHICLE --ay 1.3 [--speed 30 | --radius 60]``: one steady-state point."""
+
+from __future__ import annotations
+
+import argparse
+
+from ..errors import ConvergenceError
+from . import _common
+
+
+def register(sub) -> None:
+    p = sub.add_parser("solve", help="solve one steady-state cornering point",
+                       description="Solve one steady-state cornering point and print the "
+                                   "force-path summary (ay in g; speed m/s; radius m).")
+    _common.add_vehicle(p)
+    p.add_argument("--ay", type=float, default=None, help="lateral acceleration [g] (left turn +)")
+    p.add_argument("--speed", type=float, default=None, help="speed [m/s]")
+    p.add_argument("--radius", type=float, default=None, help="path radius [m] (left turn +)")
+    _common.add_solver(p)
+    p.add_argument("--json", nargs="?", const="-", default=None, metavar="FILE",
+                   help="write the result as JSON (stdout, or FILE)")
+    p.add_argument("--no-history", action="store_true", help="leave the residual history out")
+    p.add_argument("--allow-unconverged", action="store_true",
+                   help="print a flagged result instead of failing when a point does not converge")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..solver import solve
+
+    vehicle = _common.load(args)
+    kw = _common.solver_kwargs(args)
+    method = kw.pop("method")
+    try:
+        res = solve(vehicle, ay=_common.g_to_si(args.ay), speed=args.speed, radius=args.radius,
+                    method=method, raise_on_failure=not args.allow_unconverged, **kw)
+    except ConvergenceError as exc:
+        if args.json and exc.result is not None:
+            _common.emit_json(args.json, exc.result.to_dict(history=not args.no_history))
+        raise
+    if args.json:
+        _common.emit_json(args.json, res.to_dict(history=not args.no_history))
+        if args.json != "-":
+            print(res.summary())
+    else:
+        print(res.summary())
+    return 0 if res.converged else 3
