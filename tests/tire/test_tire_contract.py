@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import EXAMPLE_NAMES, EXAMPLE_TIRES, SHARED_NAMES, shared
+from tire_paths import EXAMPLE_NAMES, EXAMPLE_TIRES, SHARED_NAMES, shared
 
 from fourdof.tire import LinearTire, LoadSensitiveTire, MagicFormula, MirroredTire, TireModel
 
@@ -44,7 +44,7 @@ MODELS += [(f"mirrored:{i}", _mirror(f), s, sat) for i, f, s, sat in list(MODELS
 
 @pytest.fixture(params=MODELS, ids=[m[0] for m in MODELS])
 def model(request):
-    mid, make, symmetric, saturates = request.param
+    _mid, make, symmetric, saturates = request.param
     return make(), symmetric, saturates
 
 

@@ -6,7 +6,7 @@ import math
 import re
 
 import pytest
-from conftest import EXAMPLE_TIRES, SHARED_NAMES, shared
+from tire_paths import EXAMPLE_TIRES, SHARED_NAMES, shared
 
 from fourdof.errors import InputError
 from fourdof.tire import MagicFormula, read_tir

@@ -81,12 +81,28 @@ class _NpOps:
     sgn = staticmethod(_sgn_np)
 
 
+def _atan_scalar(x: float) -> float:
+    return float(np.arctan(x))
+
+
+def _tan_scalar(x: float) -> float:
+    return float(np.tan(x))
+
+
+def _exp_scalar(x: float) -> float:
+    return float(np.exp(x))
+
+
 class _MathOps:
+    """Scalar ops. sin/cos from ``math`` (bit-identical to numpy's); atan, tan and exp go
+    through numpy because its SIMD versions can differ from libm by one ulp, and the
+    scalar path must give exactly the array path's numbers."""
+
     sin = staticmethod(math.sin)
     cos = staticmethod(math.cos)
-    atan = staticmethod(math.atan)
-    tan = staticmethod(math.tan)
-    exp = staticmethod(math.exp)
+    atan = staticmethod(_atan_scalar)
+    tan = staticmethod(_tan_scalar)
+    exp = staticmethod(_exp_scalar)
     fabs = staticmethod(abs)
     minimum = staticmethod(min)
     sgn = staticmethod(_sgn_math)
