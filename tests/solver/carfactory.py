@@ -115,3 +115,52 @@ def make_car(*, mass=600.0, front_frac=0.45, h=0.35, L=2.5, tf=1.5, tr=1.45,
 
 
 __all__ = ["BumpStop", "LinearFixtureTire", "SensitiveFixtureTire", "make_car"]
+
+
+class RisingRateCorner(LinearCorner):
+    """A linear corner whose spring installation ratio rises with bump: IR = IR0 (1 + c s).
+
+    Stands in for a pushrod bell-crank in the solver tests (spring travel = IR0 (s + c s^2 / 2)).
+    """
+
+    def __init__(self, *, rise_per_m: float, **kw) -> None:
+        super().__init__(**kw)
+        self.rise = rise_per_m
+
+    def evaluate(self, travel_m, rack_m=0.0):
+        st = super().evaluate(travel_m, rack_m)
+        s = np.asarray(travel_m, float)
+        from fourdof.kinematics.base import CornerState
+
+        return CornerState(camber_rad=st.camber_rad, steer_rad=st.steer_rad, cp_y_m=st.cp_y_m,
+                           force_line_tan=st.force_line_tan,
+                           spring_travel_m=self.spring_ir0 * (s + 0.5 * self.rise * s * s),
+                           spring_ir=self.spring_ir0 * (1 + self.rise * s),
+                           bar_travel_m=self.bar_ir0 * (s + 0.5 * self.rise * s * s),
+                           bar_ir=self.bar_ir0 * (1 + self.rise * s),
+                           ic_y_m=st.ic_y_m, ic_z_m=st.ic_z_m)
+
+    def frozen_motion_ratio(self):
+        return LinearCorner(side=self.side, track_m=self.track_m, roll_centre_height_m=self.h,
+                            roll_centre_lateral_m=self.y_rc, camber_gain_rad_per_m=self.camber_gain,
+                            bump_steer_rad_per_m=self.bump_steer, static_camber_rad=self.camber0,
+                            static_toe_in_rad=self.toe0, spring_ir=self.spring_ir0,
+                            bar_ir=self.bar_ir0)
+
+
+def with_rising_rate(car: Vehicle, rise_per_m: float) -> Vehicle:
+    """The same car with every corner's installation ratios rising by ``rise_per_m`` per metre of bump."""
+    from dataclasses import replace
+
+    axles = {}
+    for name in ("front", "rear"):
+        ax = getattr(car, name)
+        corners = []
+        for c in (ax.kinematics.left, ax.kinematics.right):
+            corners.append(RisingRateCorner(
+                rise_per_m=rise_per_m, side=c.side, track_m=c.track_m, roll_centre_height_m=c.h,
+                roll_centre_lateral_m=c.y_rc, camber_gain_rad_per_m=c.camber_gain,
+                bump_steer_rad_per_m=c.bump_steer, static_camber_rad=c.camber0,
+                static_toe_in_rad=c.toe0, spring_ir=c.spring_ir0, bar_ir=c.bar_ir0))
+        axles[name] = replace(ax, kinematics=IndependentAxle(*corners))
+    return replace(car, **axles)
