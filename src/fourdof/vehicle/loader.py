@@ -52,7 +52,7 @@ _AXLE_KEYS = ("track_m", "loaded_radius_m", "static_camber_deg", "static_toe_in_
               "tire_vertical_rate_N_per_m", "tire_pressure_kPa", "ride_height_m", "steered",
               "driven", "mirror_right_tire", "tire", "kinematics", "spring", "bar", "bump_stop")
 #: kinematics types whose installation ratios come only from the [axle.spring]/[axle.bar] tables
-_IR_FROM_FILE = frozenset({"linear"})
+_IR_FROM_FILE = frozenset({"linear", "solid_axle"})
 
 
 # -- entry points -------------------------------------------------------------------------------
@@ -390,6 +390,11 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
         static_toe_in_rad=toe, spring_installation_ratio=(ir_l, ir_r),
         bar_installation_ratio=bar_ir, steered=steered)
     kin: AxleKinematics = _call(kbuild, ksec, context=ctx)
+    if not ir_required:
+        if ir_l is None or ir_r is None:
+            notes.append(f"{name} spring installation ratio from the {ktype} kinematics")
+        if bar is not None and bar_ir is None:
+            notes.append(f"{name} bar installation ratio from the {ktype} kinematics")
     _check_static_kinematics(kin, ksec)
     return Axle(
         name=name, track_m=track, x_m=ctx.x_m, kinematics=kin, tires=tires,
