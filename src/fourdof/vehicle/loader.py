@@ -112,7 +112,7 @@ def _parse_toml(text: str, file: str) -> dict[str, Any]:
         m = re.search(r"\(at line (\d+), column (\d+)\)", msg)
         line = int(m.group(1)) if m else getattr(exc, "lineno", None)
         msg = re.sub(r"\s*\(at line \d+, column \d+\)", "", msg)
-        col = f", column {m.group(2)}" if m else ""
+        col = f" at column {m.group(2)}" if m else ""
         raise InputError(f"TOML syntax error{col}: {msg}", file=file, line=line) from None
 
 
