@@ -219,6 +219,10 @@ class Assembly:
             groups[id(t)][2].append(sign)
         self.tire_groups = [(t, np.array(idx), np.array(sg)) for t, idx, sg in groups.values()]
         self.pressure = [a.pressure_Pa[j] for a in self.axles for j in range(2)]
+        self._static_roll = (
+            np.maximum(np.array([springs.static_rates(ax)["roll_stiffness_N_m_per_rad"]
+                                 for ax in self.axles]), 1.0),
+            np.array([float(st.roll_centre_height_m) for st in st0]))
         self.scale = np.array([self.W, self.W * self.L, self.W, self.W * self.L,
                                self.W * self.L, self.W * self.L, self.W / 4, self.W / 4,
                                self.W / 4, self.W / 4])
@@ -403,11 +407,7 @@ class Assembly:
         X[0], X[1] = delta, beta
         X[6:10] = Fz0
         if self.options.loads == "full":
-            K = []
-            for ax in self.axles:
-                K.append(springs.static_rates(ax)["roll_stiffness_N_m_per_rad"])
-            K = np.maximum(np.array(K), 1.0)
-            rc = np.array([float(s.roll_centre_height_m) for s in self.static_kin])
+            K, rc = self._static_roll
             h_ra = (self.m_half[0] * rc[0] + self.m_half[1] * rc[1]) / self.ms
             h1 = self.h_s - h_ra
             denom = K.sum() - self.ms * G0 * h1

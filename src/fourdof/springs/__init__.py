@@ -79,15 +79,16 @@ def elastic_forces(axle, state: AxleState, travel, preload_N, static_generalised
     x = np.stack([state.left.spring_travel_m, state.right.spring_travel_m], -1)
     fs = preload_N + k * x  # spring forces (..., 2)
     J = state.spring_jacobian  # (..., 2, 2)
-    q_spring = np.einsum("...i,...ij->...j", fs, J)
+    q_spring = fs[..., 0, None] * J[..., 0, :] + fs[..., 1, None] * J[..., 1, :]
     static = (axle_static_generalised(axle, preload_N) if static_generalised_N is None
               else static_generalised_N)
     spring = q_spring - static
     if axle.bar is not None and axle.bar.bench_rate_N_per_m > 0.0:
         xb = np.stack([state.left.bar_travel_m, state.right.bar_travel_m], -1)
         d = xb[..., 0] - xb[..., 1]
-        fb = axle.bar.bench_rate_N_per_m * np.stack([d, -d], -1)
-        bar = np.einsum("...i,...ij->...j", fb, state.bar_jacobian)
+        fb = axle.bar.bench_rate_N_per_m * d
+        Jb = state.bar_jacobian
+        bar = fb[..., None] * (Jb[..., 0, :] - Jb[..., 1, :])
     else:
         bar = np.zeros_like(spring)
     bs = np.zeros_like(spring)
