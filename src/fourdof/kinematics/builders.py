@@ -17,6 +17,7 @@ name. See ``docs/kinematics.md`` for every key.
 from __future__ import annotations
 
 from ..config import Section
+from ..errors import InputError
 from ..registry import KINEMATICS_TYPES
 from .base import AxleContext, AxleKinematics, IndependentAxle
 from .linear import LinearCorner
@@ -52,3 +53,288 @@ def build_linear(section: Section, *, context: AxleContext) -> AxleKinematics:
             static_toe_in_rad=_or(context.static_toe_in_rad[i], 0.0),
             spring_ir=_or(irs[i], 1.0), bar_ir=bar))
     return IndependentAxle(corners[0], corners[1])
+
+
+# -- table ---------------------------------------------------------------------------------
+_SIDE_NAMES = ("left", "right")
+
+
+def _axle_name(context: AxleContext, i: int) -> str:
+    return f"{context.axle} {_SIDE_NAMES[i]}"
+
+
+def _two_sources_check(section: Section, context: AxleContext, has_spring: tuple[bool, bool],
+                       has_bar: tuple[bool, bool], what: str) -> None:
+    for i in range(2):
+        if has_spring[i] and context.spring_installation_ratio[i] is not None:
+            raise section.error(None, f"the {_axle_name(context, i)} spring installation ratio "
+                                f"is given twice: by the {what} and by [{context.axle}.spring] "
+                                "installation_ratio; remove one")
+    if any(has_bar) and context.bar_installation_ratio is not None:
+        raise section.error(None, f"the {context.axle} bar installation ratio is given twice: by "
+                            f"the {what} and by [{context.axle}.bar] installation_ratio; remove one")
+
+
+def _mirror_choice(section: Section) -> bool:
+    m = section.string("mirror_from", None, choices=("left",))
+    return m == "left"
+
+
+@KINEMATICS_TYPES.register("table", "curves vs wheel travel from CSV files (smooth splines)")
+def build_table(section: Section, *, context: AxleContext) -> AxleKinematics:
+    """Tabulated corners: ``file`` + ``mirror_from = "left"``, or ``file_left`` and ``file_right``."""
+    from ..errors import KinematicsError
+    from .table import TableCorner, finish_curves, read_table_csv
+
+    section.string("type", None)
+    mirror = _mirror_choice(section)
+    extrap = section.string("extrapolate", "error", choices=("error", "linear"))
+    if mirror:
+        f = section.path_value("file")
+        files = (f, f)
+        if section.has("file_left") or section.has("file_right"):
+            raise section.error("file_left", "give either file (with mirror_from) or "
+                                "file_left and file_right")
+    else:
+        if section.has("file"):
+            raise section.error("file", "one file for both sides needs mirror_from = \"left\" "
+                                "(say so explicitly), or give file_left and file_right")
+        files = (section.path_value("file_left"), section.path_value("file_right"))
+    section.finish()
+    curves = []
+    for i, side in enumerate((1.0, -1.0)):
+        cur = read_table_csv(files[i], side=1.0 if mirror else side)
+        if mirror:  # reflect y -> -y: cp_y, ic_y change sign, toe-in kept, force line slope flips
+            cur.steer_rad = None if cur.steer_rad is None else (side * cur.steer_rad)
+            if cur.cp_y_m is not None:
+                cur.cp_y_m = side * cur.cp_y_m
+            if cur.ic_y_m is not None:
+                cur.ic_y_m = side * cur.ic_y_m
+            if cur.force_line_tan is not None:
+                cur.force_line_tan = side * cur.force_line_tan
+        curves.append(finish_curves(cur, side=side, half_track_m=0.5 * context.track_m))
+    has_sp = tuple(c.spring_ir is not None or c.spring_travel_m is not None for c in curves)
+    has_bar = tuple(c.bar_ir is not None or c.bar_travel_m is not None for c in curves)
+    _two_sources_check(section, context, has_sp, has_bar, "kinematic table")
+    corners = []
+    for i, side in enumerate((1.0, -1.0)):
+        try:
+            corners.append(TableCorner(
+                curves[i], side=side, half_track_m=0.5 * context.track_m,
+                name=f"{_axle_name(context, i)} ({files[i].name})", extrapolate=extrap,
+                default_spring_ir=_or(context.spring_installation_ratio[i], 1.0),
+                default_bar_ir=_or(context.bar_installation_ratio, 1.0),
+                source=str(files[i])))
+        except KinematicsError as exc:
+            raise InputError(str(exc), file=str(files[i])) from None
+    return IndependentAxle(corners[0], corners[1], context.static_camber_rad,
+                           context.static_toe_in_rad)
+
+
+# -- double wishbone -------------------------------------------------------------------------
+def _point(sec: Section, name: str, required: bool = True):
+    import numpy as np
+
+    given = [k for k in (f"{name}_mm", f"{name}_m") if sec.has(k)]
+    for k in (f"{name}_mm", f"{name}_m"):
+        sec.raw(k, None)
+    if len(given) > 1:
+        raise sec.error(given[1], f"give only one of {name}_mm and {name}_m")
+    if not given:
+        if required:
+            raise sec.error(f"{name}_mm", "missing; give the point as [x, y, z] "
+                            f"({name}_mm or {name}_m)")
+        return None
+    return np.asarray(sec.number_list(given[0], 3), float)
+
+
+def _length(sec: Section, name: str, default=None):
+    given = [k for k in (f"{name}_mm", f"{name}_m") if sec.has(k)]
+    for k in (f"{name}_mm", f"{name}_m"):
+        sec.raw(k, None)
+    if len(given) > 1:
+        raise sec.error(given[1], f"give only one of {name}_mm and {name}_m")
+    return sec.number(given[0], positive=True) if given else default
+
+
+def _attachment(sec: Section | None, other: str, what: str):
+    from .hardpoints import MEMBERS, Attachment
+
+    if sec is None:
+        return None
+    on = sec.string("on", choices=MEMBERS)
+    pickup = _point(sec, "pickup", required=on != "rocker")
+    oth = _point(sec, other) if other else None
+    sec.string("type", None, choices=("pushrod", "pullrod", "coilover", "drop_link"))
+    sec.finish()
+    return Attachment(on, pickup, oth)
+
+
+def hardpoints_from_section(sec: Section, *, loaded_radius_m: float):
+    """One corner's :class:`~fourdof.kinematics.hardpoints.Hardpoints` from its table."""
+    import math
+
+    import numpy as np
+
+    from .hardpoints import Hardpoints, Rocker
+
+    pts = {p: _point(sec, p) for p in Hardpoints.POINTS}
+    r = _length(sec, "loaded_radius", loaded_radius_m)
+    camber = sec.number("design_camber_deg", 0.0, min=-math.radians(15), max=math.radians(15))
+    toe = sec.number("design_toe_in_deg", 0.0, min=-math.radians(10), max=math.radians(10))
+    spring = _attachment(sec.section("spring", None), "chassis", "spring")
+    pushrod = _attachment(sec.section("pushrod", None), "", "pushrod")
+    bar = _attachment(sec.section("bar", None), "link_end", "bar")
+    rk = sec.section("rocker", None)
+    rocker = None
+    if rk is not None:
+        axis = np.asarray(rk.number_list("axis", 3), float)
+        rocker = Rocker(pivot=_point(rk, "pivot"), axis=axis,
+                        pushrod_pickup=_point(rk, "pushrod_pickup"),
+                        spring_pickup=_point(rk, "spring_pickup", required=False),
+                        bar_pickup=_point(rk, "bar_pickup", required=False))
+        rk.finish()
+    sec.finish()
+    return Hardpoints(**pts, loaded_radius_m=r, design_camber_rad=camber,
+                      design_toe_in_rad=toe, spring=spring, pushrod=pushrod, rocker=rocker,
+                      bar=bar)
+
+
+@KINEMATICS_TYPES.register("double_wishbone",
+                           "hardpoints solved as a linkage once, evaluated from smooth tables")
+def build_double_wishbone(section: Section, *, context: AxleContext) -> AxleKinematics:
+    """Double wishbone from hardpoints (inline ``[left]``/``[right]`` or ``hardpoints = FILE``)."""
+    import tomllib
+
+    import numpy as np
+
+    from ..errors import KinematicsError
+    from .hardpoints import HardpointCorner
+
+    section.string("type", None)
+    method = section.string("roll_centre_method", "velocity",
+                            choices=("velocity", "wishbone_planes"))
+    extrap = section.string("extrapolate", "error", choices=("error", "linear"))
+    rng = None
+    for k in ("travel_range_mm", "travel_range_m"):
+        if section.has(k):
+            rng = section.number_list(k, 2)
+        section.raw(k, None)
+    rng = tuple(rng) if rng else (-0.06, 0.06)
+    if not rng[0] < 0 < rng[1]:
+        raise section.error("travel_range_mm", "expected [droop, bump] with droop < 0 < bump")
+    step = _length(section, "travel_step", 0.002)
+    hp_file = section.path_value("hardpoints", None)
+    if hp_file is not None:
+        try:
+            data = tomllib.loads(hp_file.read_text(encoding="utf-8"))
+        except tomllib.TOMLDecodeError as exc:
+            raise InputError(f"cannot read hardpoint file: {exc}", file=str(hp_file)) from None
+        spec = Section(data, file=hp_file, path="")
+        for k in ("title", "source", "notes", "representative"):
+            spec.raw(k, None)
+        section.finish()
+    else:
+        spec = section
+    mirror = _mirror_choice(spec)
+    left = spec.section("left")
+    right = spec.section("right", None)
+    if mirror and right is not None:
+        raise spec.error("mirror_from", "give [right] or mirror_from = \"left\", not both")
+    if not mirror and right is None:
+        raise spec.error("right", "missing; give the right side's hardpoints, or say "
+                         "mirror_from = \"left\" to reflect the left side (y -> -y)")
+    spec.finish()
+    hp_l = hardpoints_from_section(left, loaded_radius_m=context.loaded_radius_m[0])
+    hp_r = (hp_l.mirrored() if mirror else
+            hardpoints_from_section(right, loaded_radius_m=context.loaded_radius_m[1]))
+    if mirror and context.loaded_radius_m[1] != context.loaded_radius_m[0] \
+            and not (left.has("loaded_radius_mm") or left.has("loaded_radius_m")):
+        from dataclasses import replace
+
+        hp_r = replace(hp_r, loaded_radius_m=context.loaded_radius_m[1])
+    for hp, want, sec in ((hp_l, 1.0, left), (hp_r, -1.0, right or left)):
+        if np.sign(hp.wheel_centre[1]) != want:
+            raise sec.error("wheel_centre_mm", f"the {'left' if want > 0 else 'right'} wheel "
+                            f"centre must have y {'>' if want > 0 else '<'} 0")
+    has_sp = (hp_l.spring is not None, hp_r.spring is not None)
+    has_bar = (hp_l.bar is not None, hp_r.bar is not None)
+    _two_sources_check(section, context, has_sp, has_bar, "hardpoints")
+    corners = []
+    where = str(hp_file) if hp_file else section.file
+    for i, hp in enumerate((hp_l, hp_r)):
+        name = _axle_name(context, i)
+        try:
+            c = HardpointCorner(hp, name=name, travel_range_m=rng, step_m=step,
+                                roll_centre_method=method, extrapolate=extrap,
+                                default_bar_ir=_or(context.bar_installation_ratio, 1.0))
+        except KinematicsError as exc:
+            raise KinematicsError(f"{where}: {exc}") from None
+        if not has_sp[i]:
+            c = _with_spring_ir(c, _or(context.spring_installation_ratio[i], 1.0))
+        cp = c.alignment["contact_patch_m"]
+        if abs(cp[2]) > 0.01:
+            raise InputError(f"{name}: the contact patch is {cp[2] * 1e3:.1f} mm off the ground "
+                             "(z = 0): wheel centre height and loaded radius disagree",
+                             file=where)
+        if abs(2 * abs(cp[1]) - context.track_m) > 0.01:
+            raise InputError(f"{name}: the hardpoints put the contact patch at y = "
+                             f"{cp[1] * 1e3:.1f} mm (track {2e3 * abs(cp[1]):.0f} mm) but the "
+                             f"axle's track is {context.track_m * 1e3:.0f} mm", file=where)
+        corners.append(c)
+    return IndependentAxle(corners[0], corners[1], context.static_camber_rad,
+                           context.static_toe_in_rad)
+
+
+def _with_spring_ir(c, ir: float):
+    """A hardpoint corner without a spring in its geometry: constant IR from the car file."""
+    from .table import _IDX
+
+    idx_t, idx_ir = _IDX["spring_travel"], _IDX["spring_ir"]
+    coef = c._pp.c
+    coef[:, :, idx_t] = 0.0
+    coef[:, :, idx_ir] = 0.0
+    x0 = c._pp.x[:-1]
+    coef[-1, :, idx_t] = ir * x0
+    coef[-2, :, idx_t] = ir
+    coef[-1, :, idx_ir] = ir
+    c._dpp = c._pp.derivative()
+    c.static_spring_ir = ir
+    return c
+
+
+# -- solid axle ------------------------------------------------------------------------------
+@KINEMATICS_TYPES.register("solid_axle", "beam axle with Panhard bar or Watt's link")
+def build_solid_axle(section: Section, *, context: AxleContext) -> AxleKinematics:
+    """Solid axle: ``spring_base_m``, ``locating``, Panhard or Watt's keys, ``roll_steer``."""
+    from .solid_axle import SolidAxle
+
+    section.string("type", None)
+    t = context.track_m
+    b = section.number("spring_base_m", positive=True, max=t)
+    loc = section.string("locating", "panhard", choices=("panhard", "watts"))
+    kw: dict = {}
+    if loc == "panhard":
+        kw["panhard_body_end_height_m"] = section.number("panhard_body_end_height_m", min=0.0,
+                                                         max=2.0)
+        kw["panhard_axle_end_height_m"] = section.number("panhard_axle_end_height_m", min=0.0,
+                                                         max=2.0)
+        kw["panhard_body_side"] = section.string("panhard_body_side", choices=("left", "right"))
+        kw["panhard_length_m"] = section.number("panhard_length_m", t, positive=True)
+    else:
+        kw["watts_pivot_height_m"] = section.number("watts_pivot_height_m", min=0.0, max=2.0)
+        kw["watts_pivot_on"] = section.string("watts_pivot_on", "axle", choices=("axle", "body"))
+    kw["roll_steer_deg_per_deg"] = section.number("roll_steer_deg_per_deg", 0.0, min=-1.0,
+                                                  max=1.0)
+    bar_base = section.number("bar_base_m", None, positive=True)
+    rng = section.number_list("travel_range_m", 2, None)
+    section.finish()
+    irs = context.spring_installation_ratio
+    return SolidAxle(track_m=t, spring_base_m=b, locating=loc,
+                     spring_ir=(_or(irs[0], 1.0), _or(irs[1], 1.0)), bar_base_m=bar_base,
+                     bar_ir=_or(context.bar_installation_ratio, 1.0),
+                     static_camber_rad=(_or(context.static_camber_rad[0], 0.0),
+                                        _or(context.static_camber_rad[1], 0.0)),
+                     static_toe_in_rad=(_or(context.static_toe_in_rad[0], 0.0),
+                                        _or(context.static_toe_in_rad[1], 0.0)),
+                     travel_range_m=tuple(rng) if rng else (-0.15, 0.15), **kw)

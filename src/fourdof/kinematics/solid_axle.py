@@ -1,0 +1,186 @@
+"""Solid (beam) axle located laterally by a Panhard bar or a Watt's link.
+
+Both wheels are fixed to the axle, so the axle has two motions relative to
+the body, from the two wheel travels ``s_L, s_R`` [m] (bump positive):
+
+* heave ``z_a = (s_L + s_R) / 2``
+* roll relative to the body ``psi = (s_L - s_R) / t`` [rad] (about +x: the
+  axle's left end rises relative to the body; small-angle)
+
+Springs at a spring base ``b`` (narrower than the track) see
+``spring travel_L = IR * (z_a + (b/2) psi)``, ``travel_R = IR * (z_a - (b/2) psi)``,
+the 2x2 ``spring_jacobian``; so the spring roll stiffness is ``k b^2 / 2``
+(per radian, with ``IR = 1``) rather than ``k t^2 / 2``. The same for a bar
+with ``bar_base``.
+
+Camber: the wheels stay perpendicular to the axle, so relative to the body
+``camber_L = c0_L - psi`` and ``camber_R = c0_R + psi``. The solver adds body
+roll to get camber to the road (``camber_road_L = camber_L - phi``,
+``camber_road_R = camber_R + phi``); in pure body roll with rigid tyres,
+``s_L = -(t/2) phi``, ``s_R = +(t/2) phi``, so ``psi = -phi`` and the camber to
+the road stays at its static value.
+
+Roll steer: both wheels steer (about +z) by ``kappa * psi``, kappa [deg/deg]
+= axle steer per axle roll relative to the body.
+
+Roll centre and jacking. The whole axle's lateral link force
+``F = F_L + F_R`` is reacted by the locating link. A Panhard bar is a
+two-force member: the force it puts on the body is along the bar,
+``(F, F tan(theta))`` with ``tan(theta) = dz/dy`` of the bar; its line crosses
+the centreline at ``h_p`` (the roll centre). Taking moments about the
+centreline at the ground, the tyre load changes that carry it are
+
+    dFz_L = -h_p F / t + F tan(theta) / 2,   dFz_R = +h_p F / t + F tan(theta) / 2
+
+so ``G = [[-h/t + tan/2, -h/t + tan/2], [h/t + tan/2, h/t + tan/2]]`` and
+``sum_i y_i dFz_i = -h_p F``: the roll moment on the body equals the force
+applied at the roll-centre height. The bar's axle end moves with the axle, so
+h_p and tan(theta) move with heave and axle roll. A Watt's link has its roll
+centre at the centre pivot (on the axle by default: it moves with heave) and
+no vertical component (tan = 0).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .base import AxleKinematics, AxleState, CornerState
+
+
+class SolidAxle(AxleKinematics):
+    """Beam axle kinematics (see module docstring).
+
+    Parameters
+    ----------
+    track_m : wheel track [m]
+    spring_base_m : lateral distance between the two springs [m]
+    locating : "panhard" or "watts"
+    panhard_body_end_height_m, panhard_axle_end_height_m : heights above ground at static [m]
+    panhard_body_side : "left" or "right": the side of the car the body end is on
+    panhard_length_m : lateral length of the bar [m] (its ends at +-length/2)
+    watts_pivot_height_m : centre-pivot height [m]; watts_pivot_on : "axle" | "body"
+    roll_steer_deg_per_deg : axle steer per axle roll relative to the body [-]
+    spring_ir : IR of each spring relative to the axle's motion at the spring [-]
+    bar_base_m, bar_ir : the bar's arm-end base [m] and IR (None: no bar, IR 1 at spring base)
+    static_camber_rad, static_toe_in_rad : per side (left, right) [rad]
+    """
+
+    roll_centre_method = "solid_axle"
+
+    def __init__(self, *, track_m: float, spring_base_m: float, locating: str = "panhard",
+                 panhard_body_end_height_m: float = 0.25, panhard_axle_end_height_m: float = 0.25,
+                 panhard_body_side: str = "right", panhard_length_m: float | None = None,
+                 watts_pivot_height_m: float = 0.25, watts_pivot_on: str = "axle",
+                 roll_steer_deg_per_deg: float = 0.0, spring_ir: tuple[float, float] = (1.0, 1.0),
+                 bar_base_m: float | None = None, bar_ir: float = 1.0,
+                 static_camber_rad: tuple[float, float] = (0.0, 0.0),
+                 static_toe_in_rad: tuple[float, float] = (0.0, 0.0),
+                 travel_range_m: tuple[float, float] = (-0.15, 0.15)) -> None:
+        if locating not in ("panhard", "watts"):
+            raise ValueError(f"locating must be 'panhard' or 'watts', got {locating!r}")
+        if panhard_body_side not in ("left", "right"):
+            raise ValueError("panhard_body_side must be 'left' or 'right'")
+        if watts_pivot_on not in ("axle", "body"):
+            raise ValueError("watts_pivot_on must be 'axle' or 'body'")
+        self.t = float(track_m)
+        self.b = float(spring_base_m)
+        self.locating = locating
+        self.h_body = float(panhard_body_end_height_m)
+        self.h_axle = float(panhard_axle_end_height_m)
+        self.body_side = panhard_body_side
+        self.L_p = float(panhard_length_m if panhard_length_m is not None else track_m)
+        self.h_watts = float(watts_pivot_height_m)
+        self.watts_on = watts_pivot_on
+        self.kappa = float(roll_steer_deg_per_deg)
+        self.ir = (float(spring_ir[0]), float(spring_ir[1]))
+        self.bar_b = float(bar_base_m if bar_base_m is not None else spring_base_m)
+        self.bar_ir = float(bar_ir)
+        self.c0 = (float(static_camber_rad[0]), float(static_camber_rad[1]))
+        self.toe0 = (float(static_toe_in_rad[0]), float(static_toe_in_rad[1]))
+        self._range = travel_range_m
+
+    @property
+    def travel_range_m(self) -> tuple[float, float]:
+        return self._range
+
+    def locator(self, sl, sr) -> tuple[np.ndarray, np.ndarray]:
+        """Roll-centre height [m] and the locating link's slope dz/dy at travels (sl, sr)."""
+        z_a = 0.5 * (sl + sr)
+        psi = (sl - sr) / self.t
+        if self.locating == "watts":
+            h = self.h_watts + (z_a if self.watts_on == "axle" else 0.0)
+            return h + 0.0 * psi, 0.0 * h
+        sb = 1.0 if self.body_side == "left" else -1.0
+        y_b, y_a = sb * 0.5 * self.L_p, -sb * 0.5 * self.L_p
+        z_b = self.h_body + 0.0 * z_a
+        z_ax = self.h_axle + z_a + y_a * psi  # the axle end moves with the axle
+        tan = (z_b - z_ax) / (y_b - y_a)
+        h = z_ax + tan * (0.0 - y_a)
+        return h, tan
+
+    def evaluate(self, travel_left: ArrayLike, travel_right: ArrayLike,
+                 rack_m: ArrayLike = 0.0) -> AxleState:
+        sl, sr = np.broadcast_arrays(np.asarray(travel_left, float),
+                                     np.asarray(travel_right, float))
+        t, half = self.t, 0.5 * self.t
+        z_a = 0.5 * (sl + sr)
+        psi = (sl - sr) / t
+        one = np.ones_like(sl)
+        h, tan = self.locator(sl, sr)
+        steer = self.kappa * psi
+        rb = self.b / t
+        rbb = self.bar_b / t
+        jl = np.array([0.5 * (1 + rb), 0.5 * (1 - rb)])
+        jbl = np.array([0.5 * (1 + rbb), 0.5 * (1 - rbb)])
+        sj = np.array([[self.ir[0] * jl[0], self.ir[0] * jl[1]],
+                       [self.ir[1] * jl[1], self.ir[1] * jl[0]]])
+        bj = self.bar_ir * np.array([[jbl[0], jbl[1]], [jbl[1], jbl[0]]])
+        shape = sl.shape
+        sj_b = np.broadcast_to(sj, (*shape, 2, 2)).copy()
+        bj_b = np.broadcast_to(bj, (*shape, 2, 2)).copy()
+        g_l = -h / t + 0.5 * tan
+        g_r = h / t + 0.5 * tan
+        G = np.stack([np.stack([g_l, g_l], -1), np.stack([g_r, g_r], -1)], -2)
+        corners = []
+        for i, sgn in enumerate((1.0, -1.0)):
+            spring_tr = self.ir[i] * (z_a + sgn * 0.5 * self.b * psi)
+            bar_tr = self.bar_ir * (z_a + sgn * 0.5 * self.bar_b * psi)
+            corners.append(CornerState(
+                camber_rad=self.c0[i] - sgn * psi,
+                steer_rad=-sgn * self.toe0[i] + steer,
+                cp_y_m=sgn * half * one,
+                force_line_tan=-sgn * h / half,
+                spring_travel_m=spring_tr,
+                spring_ir=self.ir[i] * (jl[0]) * one,
+                bar_travel_m=bar_tr, bar_ir=self.bar_ir * jbl[0] * one,
+                ic_y_m=0.0 * one, ic_z_m=h * one))
+        return AxleState(left=corners[0], right=corners[1], spring_jacobian=sj_b,
+                         bar_jacobian=bj_b, jacking_matrix=G, roll_centre_height_m=h * one,
+                         roll_centre_lateral_m=0.0 * one,
+                         roll_centre_parallel=np.zeros(shape, bool))
+
+    def frozen_motion_ratio(self) -> SolidAxle:
+        """The spring base makes the installation constant already: the same axle."""
+        return self
+
+    def describe(self) -> dict:
+        d = {"type": "solid_axle", "track_m": self.t, "spring_base_m": self.b,
+             "locating": self.locating, "roll_steer_deg_per_deg": self.kappa,
+             "spring_ir": list(self.ir), "bar_base_m": self.bar_b, "bar_ir": self.bar_ir,
+             "roll_centre_method": self.roll_centre_method}
+        h, tan = self.locator(np.asarray(0.0), np.asarray(0.0))
+        d["static_roll_centre_height_m"] = float(h)
+        d["locating_link_slope"] = float(tan)
+        if self.locating == "panhard":
+            d.update(panhard_body_end_height_m=self.h_body,
+                     panhard_axle_end_height_m=self.h_axle,
+                     panhard_body_side=self.body_side, panhard_length_m=self.L_p)
+        else:
+            d.update(watts_pivot_height_m=self.h_watts, watts_pivot_on=self.watts_on)
+        return d
+
+    def spring_roll_stiffness(self, spring_rate_N_per_m: float) -> float:
+        """Spring roll stiffness [N m/rad] of two springs at the spring base (body roll)."""
+        half_b = 0.5 * self.b
+        return spring_rate_N_per_m * (self.ir[0] ** 2 + self.ir[1] ** 2) * half_b ** 2
