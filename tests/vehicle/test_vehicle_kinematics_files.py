@@ -99,3 +99,28 @@ def test_solid_axle_needs_the_spring_installation_ratio(car_with):
                  ("rate_N_per_m = 70000\ninstallation_ratio = 0.8", "rate_N_per_m = 70000"))
     with pytest.raises(FourDofError, match=r"rear\.spring\.installation_ratio"):
         load_vehicle(p)
+
+
+def test_tir_tyre_beside_the_car(car_with, tmp_path):
+    from fourdof.registry import TIRE_TYPES
+    from fourdof.tire.base import MirroredTire
+
+    if "tir" not in TIRE_TYPES.names():
+        pytest.skip("tyre type 'tir' not available")
+    (tmp_path / "front.tir").write_text(
+        (REPO / "examples" / "tires" / "ff_front_treaded.tir").read_text())
+    p = car_with(('[front.tire]\ntype = "linear"\ncornering_stiffness_N_per_deg = 500',
+                  '[front.tire]\ntype = "tir"\nfile = "front.tir"'))
+    v = load_vehicle(p)
+    left, right = v.front.tires
+    assert isinstance(right, MirroredTire) and right.base is not left
+    assert v.front.loaded_radius_m[0] == pytest.approx(left.unloaded_radius_m)
+    assert "front loaded radius not given; taken as the tyre's unloaded radius" in v.notes
+    if left.vertical_stiffness_N_per_m is not None:
+        assert v.front.tire_vertical_rate_N_per_m[0] == left.vertical_stiffness_N_per_m
+        assert "front left tyre vertical rate from the tyre model" in v.notes
+    p = car_with(('[front.tire]\ntype = "linear"\ncornering_stiffness_N_per_deg = 500',
+                  '[front.tire]\ntype = "tir"\nfile = "missing.tir"'))
+    with pytest.raises(FourDofError) as ei:
+        load_vehicle(p)
+    assert str(p) in str(ei.value) and "front.tire.file" in str(ei.value)

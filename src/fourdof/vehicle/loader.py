@@ -358,10 +358,13 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
 
     kz_file = per_side(sec, "tire_vertical_rate_N_per_m", None, positive=True, allow_inf=True)
     kz = []
-    for i in range(2):
+    for i, side in enumerate(_SIDES):
         k = kz_file[i]
         if k is None:
             k = tires[i].vertical_stiffness_N_per_m
+            if k is not None and math.isfinite(k):
+                notes.append(f"{name} {side} tyre vertical rate from the tyre model: "
+                             f"{k / 1000:.0f} N/mm")
         kz.append(math.inf if k is None else float(k))
 
     camber = per_side(sec, "static_camber_deg", None, min=math.radians(-15), max=math.radians(15))
