@@ -14,6 +14,11 @@ import numpy as np
 
 from .conventions import AXLES, CORNERS, G0
 
+RESIDUAL_FAMILIES = ("lateral_force_N", "yaw_moment_N_m", "vertical_force_N", "pitch_moment_N_m",
+                     "roll_moment_front_N_m", "roll_moment_rear_N_m", "wheel_load_FL_N",
+                     "wheel_load_FR_N", "wheel_load_RL_N", "wheel_load_RR_N")
+"""Names of the residual families, in state-vector order (N for forces, N m for moments)."""
+
 RAD2DEG = 180.0 / math.pi
 
 MODEL_SCOPE = (
@@ -48,6 +53,8 @@ class SolveResult:
     @classmethod
     def build(cls, asm, op, X, rec) -> SolveResult:
         R, d = asm.evaluate(X, op, full=True)
+        rec.residuals = {name: float(R[i]) for i, name in enumerate(RESIDUAL_FAMILIES)}
+        rec.max_scaled_residual = float(np.max(np.abs(R / asm.scale)))
         v = asm.vehicle
         corners = {}
         kin = d["kin"]

@@ -35,14 +35,12 @@ import numpy as np
 from . import balance, chassis, roll, springs
 from .conventions import CORNERS, G0, SIDE_SIGN
 from .errors import ConvergenceError, InputError, LimitExceededError
+from .result import RESIDUAL_FAMILIES
 from .tire.base import MirroredTire
 
 N_STATES = 10
 STATE_NAMES = ("steer", "body_slip", "heave_front", "heave_rear", "roll_front", "roll_rear",
                "load_FL", "load_FR", "load_RL", "load_RR")
-RESIDUAL_FAMILIES = ("lateral_force_N", "yaw_moment_N_m", "vertical_force_N", "pitch_moment_N_m",
-                     "roll_moment_front_N_m", "roll_moment_rear_N_m", "wheel_load_FL_N",
-                     "wheel_load_FR_N", "wheel_load_RL_N", "wheel_load_RR_N")
 
 
 @dataclass(frozen=True)
@@ -450,10 +448,6 @@ def _fd_jacobian(asm: Assembly, X, op, R0):
     return (Rb - R0[None, :]).T / h[None, :]
 
 
-def _residual_dict(asm: Assembly, R_phys) -> dict[str, float]:
-    return {name: float(R_phys[i]) for i, name in enumerate(RESIDUAL_FAMILIES)}
-
-
 def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
     o = asm.options
     max_it = o.max_iterations or 60
@@ -606,10 +600,7 @@ def solve(vehicle, ay: float | None = None, speed: float | None = None,
     else:
         X = _fixed_point(asm, op, X0, rec)
     rec.wall_time_s = time.perf_counter() - t0
-    R_phys = asm.evaluate(X, op)
-    rec.residuals = _residual_dict(asm, R_phys)
-    rec.max_scaled_residual = float(np.max(np.abs(R_phys / asm.scale)))
-    result = SolveResult.build(asm, op, X, rec)
+    result = SolveResult.build(asm, op, X, rec)  # also records the final residuals
     limit = diagnose_limit(asm, op, X, result)
     if limit:
         result.limit_causes.extend(limit)

@@ -1,0 +1,71 @@
+"""The chain of ownership: which block takes what and gives which outputs.
+
+Each output name is a key of ``SolveResult.to_dict()`` (``corners.*`` per corner,
+``axles.*`` per axle, ``body.*``). The convergence ladder uses this table to
+check that each pass changes only what its new block owns, and
+``fourdof check --ownership`` prints it. DESIGN.md section 1 is the source.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Block:
+    name: str
+    module: str
+    takes: tuple[str, ...]
+    gives: tuple[str, ...]
+
+
+BLOCKS: tuple[Block, ...] = (
+    Block("tyre", "fourdof.tire",
+          takes=("corners.slip_angle_deg", "corners.inclination_deg", "corners.normal_load_N"),
+          gives=("corners.lateral_force_N", "corners.aligning_moment_N_m")),
+    Block("kinematics", "fourdof.kinematics",
+          takes=("corners.wheel_travel_m",),
+          gives=("corners.camber_deg", "corners.inclination_deg", "corners.steer_deg",
+                 "corners.contact_patch_y_m", "corners.installation_ratio",
+                 "corners.bar_installation_ratio", "axles.roll_centre_height_m",
+                 "axles.roll_centre_lateral_m")),
+    Block("springs & bars", "fourdof.springs",
+          takes=("corners.installation_ratio", "corners.bar_installation_ratio",
+                 "corners.wheel_travel_m"),
+          gives=("corners.wheel_rate_N_per_m", "corners.elastic_force_N", "corners.bar_force_N",
+                 "corners.bump_stop_force_N", "axles.roll_stiffness_N_m_per_deg",
+                 "axles.spring_roll_stiffness_N_m_per_deg", "axles.bar_roll_stiffness_N_m_per_deg")),
+    Block("roll / load transfer", "fourdof.roll",
+          takes=("corners.lateral_force_N", "corners.elastic_force_N", "axles.roll_centre_height_m",
+                 "lateral acceleration", "masses and CG heights"),
+          gives=("corners.normal_load_N", "corners.jacking_force_N", "corners.wheel_travel_m",
+                 "body.roll_front_deg", "body.roll_rear_deg", "body.heave_front_m",
+                 "body.heave_rear_m", "body.pitch_deg", "axles.load_transfer_N")),
+    Block("chassis", "fourdof.chassis",
+          takes=("body.roll_front_deg", "body.roll_rear_deg", "axles.roll_stiffness_N_m_per_deg"),
+          gives=("body.chassis_torque_N_m",)),
+    Block("lateral & yaw balance", "fourdof.balance",
+          takes=("corners.lateral_force_N", "speed", "radius"),
+          gives=("body.steer_deg", "body.body_slip_deg", "corners.slip_angle_deg",
+                 "axles.lateral_force_N")),
+    Block("solver", "fourdof.solver",
+          takes=("all blocks",),
+          gives=("converged", "convergence")),
+)
+
+
+def owner_of(output: str) -> str | None:
+    """The block that gives ``output`` (e.g. ``"corners.camber_deg"``), or None."""
+    for b in BLOCKS:
+        if output in b.gives:
+            return b.name
+    return None
+
+
+def ownership_table() -> str:
+    """The ownership chain as text."""
+    lines = [f"{'block':24s} {'gives':s}"]
+    for b in BLOCKS:
+        lines.append(f"{b.name:24s} {', '.join(b.gives)}")
+        lines.append(f"{'':24s} takes: {', '.join(b.takes)}")
+    return "\n".join(lines)
