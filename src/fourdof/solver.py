@@ -35,7 +35,6 @@ import numpy as np
 from . import balance, chassis, roll, springs
 from .conventions import CORNERS, G0, SIDE_SIGN
 from .errors import ConvergenceError, InputError, LimitExceededError
-from .result import RESIDUAL_FAMILIES
 from .tire.base import MirroredTire
 
 N_STATES = 10
