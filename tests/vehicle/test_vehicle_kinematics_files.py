@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import pytest
@@ -113,12 +114,19 @@ def test_tir_tyre_beside_the_car(car_with, tmp_path):
                   '[front.tire]\ntype = "tir"\nfile = "front.tir"'))
     v = load_vehicle(p)
     left, right = v.front.tires
-    assert isinstance(right, MirroredTire) and right.base is not left
+    # one specification for both sides: the same model, mounted mirrored on the right
+    assert isinstance(right, MirroredTire) and right.base is left
     assert v.front.loaded_radius_m[0] == pytest.approx(left.unloaded_radius_m)
     assert "front loaded radius not given; taken as the tyre's unloaded radius" in v.notes
+    # absent = rigid tyre, even when the .tir file has a vertical stiffness
+    assert v.front.tire_vertical_rate_N_per_m == (math.inf, math.inf)
     if left.vertical_stiffness_N_per_m is not None:
-        assert v.front.tire_vertical_rate_N_per_m[0] == left.vertical_stiffness_N_per_m
-        assert "front left tyre vertical rate from the tyre model" in v.notes
+        p2 = car_with(('[front.tire]\ntype = "linear"\ncornering_stiffness_N_per_deg = 500',
+                       '[front.tire]\ntype = "tir"\nfile = "front.tir"'),
+                      ('track_m = 1.50', 'track_m = 1.50\ntire_vertical_rate_N_per_m = "from_tire"'))
+        v2 = load_vehicle(p2)
+        assert v2.front.tire_vertical_rate_N_per_m[0] == left.vertical_stiffness_N_per_m
+        assert "front left tyre vertical rate from the tyre model" in v2.notes
     p = car_with(('[front.tire]\ntype = "linear"\ncornering_stiffness_N_per_deg = 500',
                   '[front.tire]\ntype = "tir"\nfile = "missing.tir"'))
     with pytest.raises(FourDofError) as ei:

@@ -320,7 +320,12 @@ def _tires(sec: Section, *, mirror: bool) -> tuple[TireModel, TireModel]:
     _, fl = _builder(TIRE_TYPES, tl_sec)
     _, fr = _builder(TIRE_TYPES, tr_sec)
     left = _call(fl, tl_sec, side="left")
-    right = _call(fr, tr_sec, side="right")
+    if tl_sec.data == tr_sec.data:
+        # one tyre specification for both sides: one model, mounted mirrored on the right
+        _call(fr, tr_sec, side="right")  # still validates the right-side table
+        right = left
+    else:
+        right = _call(fr, tr_sec, side="right")
     if mirror:
         right = right.mirrored()
     return left, right
@@ -356,15 +361,24 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
             notes.append(f"{name} {side}loaded radius not given; {why[i - 1]} "
                          f"{radius[i - 1] * 1000:.0f} mm")
 
-    kz_file = per_side(sec, "tire_vertical_rate_N_per_m", None, positive=True, allow_inf=True)
+    # absent = rigid tyre; "from_tire" takes the tyre model's own rate (a .tir VERTICAL_STIFFNESS)
+    from_tire = sec.data.get("tire_vertical_rate_N_per_m") == "from_tire"
+    if from_tire:
+        sec.raw("tire_vertical_rate_N_per_m")
+        kz_file = (None, None)
+    else:
+        kz_file = per_side(sec, "tire_vertical_rate_N_per_m", None, positive=True, allow_inf=True)
     kz = []
     for i, side in enumerate(_SIDES):
         k = kz_file[i]
-        if k is None:
+        if k is None and from_tire:
             k = tires[i].vertical_stiffness_N_per_m
-            if k is not None and math.isfinite(k):
-                notes.append(f"{name} {side} tyre vertical rate from the tyre model: "
-                             f"{k / 1000:.0f} N/mm")
+            if k is None:
+                raise sec.error("tire_vertical_rate_N_per_m",
+                                f"found 'from_tire', but the {side} tyre model has no vertical "
+                                "stiffness; give a rate in N/m")
+            notes.append(f"{name} {side} tyre vertical rate from the tyre model: "
+                         f"{k / 1000:.0f} N/mm")
         kz.append(math.inf if k is None else float(k))
 
     camber = per_side(sec, "static_camber_deg", None, min=math.radians(-15), max=math.radians(15))
