@@ -21,15 +21,16 @@ def roll_travels(track_m: float, roll_deg: ArrayLike) -> tuple[np.ndarray, np.nd
 
 
 def roll_centre_migration(axle_kin: AxleKinematics, track_m: float,
-                          roll_deg: ArrayLike = np.linspace(-3.0, 3.0, 31),
+                          roll_deg: ArrayLike | None = None,
                           heave_m: ArrayLike | None = None) -> dict[str, np.ndarray]:
     """Roll-centre height and lateral position [m] vs body roll [deg] and vs body heave [m].
 
     Returns arrays ``roll_deg``, ``rc_height_vs_roll_m``, ``rc_lateral_vs_roll_m``,
-    ``heave_m``, ``rc_height_vs_heave_m``, ``rc_lateral_vs_heave_m``. The heave
+    ``heave_m``, ``rc_height_vs_heave_m``, ``rc_lateral_vs_heave_m``. Roll defaults to
+    -3..3 deg in 31 steps; the heave
     range defaults to +-80 % of the axle's valid travel, at most +-40 mm.
     """
-    roll = np.asarray(roll_deg, float)
+    roll = np.linspace(-3.0, 3.0, 31) if roll_deg is None else np.asarray(roll_deg, float)
     if heave_m is None:
         lo, hi = axle_kin.travel_range_m
         lim = min(0.04, 0.8 * min(-lo, hi))

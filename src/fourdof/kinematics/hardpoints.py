@@ -191,12 +191,12 @@ class Linkage:
         q0 = np.zeros(self.n)
         q0[0:3], q0[3:6], q0[6:9] = P["lower_outer"], P["upper_outer"], P["tie_rod_outer"]
         self.q0 = q0
-        lo, e1, e2, n = self._upright_frame(q0)
+        _lo, e1, e2, n = self._upright_frame(q0)
         if np.linalg.norm(n) < 1e-6 * max(np.linalg.norm(e1), 1e-3) ** 2:
             raise KinematicsError(f"{name}: lower outer, upper outer and tie-rod outer points "
                                   "are collinear; the upright is undefined")
         for mem in ("lower", "upper"):
-            _, f, g, m = self._wishbone_frame(q0, mem)
+            _, _f, _g, m = self._wishbone_frame(q0, mem)
             if np.linalg.norm(m) < 1e-9:
                 raise KinematicsError(f"{name}: the {mem} wishbone's three points are collinear")
         self.wc = _Point(self, "upright", P["wheel_centre"], q0)
@@ -353,7 +353,7 @@ class Linkage:
     # -- outputs ------------------------------------------------------------------------
     def pose(self, q: np.ndarray, s: float, rack: float = 0.0, J: np.ndarray | None = None) -> dict:
         """Every corner quantity at a solved pose, with derivatives from the linearisation."""
-        c, J_, dcs, dcr = self.residual(q, s, rack)
+        _c, J_, dcs, dcr = self.residual(q, s, rack)
         J = J_ if J is None else J
         dq_ds = np.linalg.solve(J, -dcs)
         dq_dr = np.linalg.solve(J, -dcr)
@@ -379,7 +379,7 @@ class Linkage:
         cp_pt = _Point(self, "upright", cp, q)
         _, dcp = cp_pt(q)
         v = dcp @ dq_ds
-        lo, e1, e2, _n = self._upright_frame(q)
+        _lo, e1, e2, _n = self._upright_frame(q)
         de1 = (dq_ds[3:6] - dq_ds[0:3])
         de2 = (dq_ds[6:9] - dq_ds[0:3])
         A = np.vstack([-_skew(e1), -_skew(e2)])
@@ -414,7 +414,7 @@ class Linkage:
         """IC where the two wishbone planes meet the wheel's transverse plane x = x_wc."""
         rows, rhs = [], []
         for mem in ("lower", "upper"):
-            fi, f, g, m = self._wishbone_frame(q, mem)
+            fi, _f, _g, m = self._wishbone_frame(q, mem)
             m = m / np.linalg.norm(m)
             rows.append(m)
             rhs.append(m @ fi)
@@ -497,7 +497,7 @@ class HardpointCorner(TableCorner):
         if link.bar is not None:
             q, _ = link.solve(0.0, 0.0, link.q0)
             link.bar_sign = 1.0 if link.pose(q, 0.0)["bar_ir"] >= 0 else -1.0
-        n_lo, n_hi = int(round(-lo / step_m)), int(round(hi / step_m))
+        n_lo, n_hi = round(-lo / step_m), round(hi / step_m)
         s = np.concatenate([np.linspace(lo, 0.0, n_lo + 1)[:-1], np.linspace(0.0, hi, n_hi + 1)])
         poses = link.sweep(s)
         self.poses = poses
