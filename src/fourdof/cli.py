@@ -15,7 +15,7 @@ import sys
 from .errors import FourDofError
 
 #: command modules, in the order ``fourdof --help`` lists them
-COMMANDS = ("tire", "check", "kinematics", "solve", "sweep", "compare", "sensitivity", "ymd",
+COMMANDS = ("blocks", "tire", "check", "kinematics", "solve", "sweep", "compare", "sensitivity", "ymd",
             "report", "ladder", "audit")
 
 
