@@ -16,7 +16,7 @@ $(STAMP): $(BIN)/python pyproject.toml
 	@touch $(STAMP)
 
 run: $(STAMP)
-	$(BIN)/fourdof solve examples/formula_ford_a/vehicle.toml --ay 1.3 --radius 60
+	@if [ -f examples/formula_ford_a/vehicle.toml ]; then car=examples/formula_ford_a/vehicle.toml; else car=examples/minimal/vehicle.toml; fi; $(BIN)/fourdof solve $$car --ay 1.3 --radius 60
 
 test: $(STAMP)
 	$(BIN)/python -m ruff check src tests benchmarks
