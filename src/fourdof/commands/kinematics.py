@@ -1,0 +1,182 @@
+"""``fourdof kinematics VEHICLE --axle front [--json [FILE] | --csv FILE] [--plot FILE.png]``.
+
+Prints an axle's kinematics: the static alignment of each corner (kingpin
+inclination, caster, scrub radius, mechanical trail, camber, toe; where the
+corner type has them), the travel sweep of each corner (camber, toe-in,
+scrub, spring and bar installation ratios, jacking angle) and the roll
+centre's height and lateral position vs body roll and vs body heave.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from typing import Any
+
+import numpy as np
+
+from ..kinematics.analysis import axle_sweep, corner_sweep, roll_centre_migration
+from ..kinematics.base import AxleKinematics, IndependentAxle
+
+
+def register(subparsers: Any) -> None:
+    from ._common import add_outputs, add_vehicle
+
+    p = subparsers.add_parser("kinematics", help="alignment, travel sweeps and roll-centre "
+                              "migration of one axle", description=__doc__.split("\n")[0])
+    add_vehicle(p)
+    p.add_argument("--axle", choices=("front", "rear"), default="front")
+    p.add_argument("--travel-mm", type=float, default=40.0,
+                   help="sweep +- this wheel travel (default 40 mm, clipped to the valid range)")
+    p.add_argument("--roll-deg", type=float, default=3.0, help="sweep body roll +- this (deg)")
+    add_outputs(p)
+    p.set_defaults(func=run)
+
+
+def _f(v: Any) -> Any:
+    if isinstance(v, dict):
+        return {k: _f(x) for k, x in v.items()}
+    if isinstance(v, list | tuple):
+        return [_f(x) for x in v]
+    if isinstance(v, np.ndarray):
+        return _f(v.tolist())
+    if isinstance(v, float | np.floating):
+        return float(v) if math.isfinite(v) else None
+    return v
+
+
+def kinematics_report(kin: AxleKinematics, track_m: float, *, axle: str = "front",
+                      travel_mm: float = 40.0, roll_deg: float = 3.0, n: int = 21) -> dict:
+    """Everything ``fourdof kinematics`` shows, as a JSON-ready dict (SI, degrees where named)."""
+    lo, hi = kin.travel_range_m
+    lim = min(travel_mm * 1e-3, 0.999 * -lo, 0.999 * hi)
+    s = np.linspace(-lim, lim, n)
+    out: dict[str, Any] = {"axle": axle, "type": kin.describe().get("type"),
+                           "roll_centre_method": kin.roll_centre_method, "corners": {}}
+    if isinstance(kin, IndependentAxle):
+        for name, c in (("left", kin.left), ("right", kin.right)):
+            d: dict[str, Any] = {"type": c.describe().get("type")}
+            if hasattr(c, "alignment"):
+                d["static_alignment"] = {k: v for k, v in c.alignment.items()
+                                         if not isinstance(v, list)}
+            d["sweep"] = corner_sweep(c, s)
+            out["corners"][name] = d
+    else:
+        sw = axle_sweep(kin, s)
+        for name in ("left", "right"):
+            out["corners"][name] = {"type": out["type"], "sweep": sw[name]}
+        out["describe"] = kin.describe()
+    m = roll_centre_migration(kin, track_m, roll_deg=np.linspace(-roll_deg, roll_deg, 13),
+                              heave_m=np.linspace(-lim, lim, 13))
+    out["roll_centre"] = m
+    st0 = kin.evaluate(0.0, 0.0)
+    out["static_roll_centre_height_m"] = float(st0.roll_centre_height_m)
+    out["static_roll_centre_lateral_m"] = float(st0.roll_centre_lateral_m)
+    return _f(out)
+
+
+def report_frame(rep: dict):
+    """Tidy table: one row per corner and travel."""
+    import pandas as pd
+
+    rows = []
+    for name, d in rep["corners"].items():
+        sw = d["sweep"]
+        for i in range(len(sw["travel_m"])):
+            rows.append({"axle": rep["axle"], "corner": name,
+                         **{k: v[i] for k, v in sw.items()}})
+    return pd.DataFrame(rows)
+
+
+def format_report(rep: dict) -> str:
+    lines = [f"{rep['axle']} axle kinematics ({rep['type']}, roll centre: "
+             f"{rep['roll_centre_method']})",
+             f"static roll centre: height {1e3 * rep['static_roll_centre_height_m']:.1f} mm, "
+             f"lateral {1e3 * rep['static_roll_centre_lateral_m']:.1f} mm"]
+    for name, d in rep["corners"].items():
+        al = d.get("static_alignment")
+        if al:
+            lines.append(f"{name}: KPI {al['kingpin_inclination_deg']:.2f} deg, caster "
+                         f"{al['caster_deg']:.2f} deg, scrub radius "
+                         f"{1e3 * al['scrub_radius_m']:.1f} mm, mechanical trail "
+                         f"{1e3 * al['mechanical_trail_m']:.1f} mm, camber "
+                         f"{al['camber_deg']:.2f} deg, toe-in {al['toe_deg']:.3f} deg")
+    for name, d in rep["corners"].items():
+        sw = d["sweep"]
+        lines.append(f"\n{name} corner sweep")
+        lines.append(f"{'travel mm':>10} {'camber deg':>11} {'toe-in deg':>11} {'scrub mm':>9} "
+                     f"{'spring IR':>10} {'bar IR':>8} {'jacking deg':>12}")
+        for i in range(0, len(sw["travel_m"]), 2):
+            lines.append(f"{1e3 * sw['travel_m'][i]:10.1f} {sw['camber_deg'][i]:11.3f} "
+                         f"{sw['toe_deg'][i]:11.4f} {1e3 * sw['scrub_m'][i]:9.2f} "
+                         f"{sw['spring_ir'][i]:10.4f} {sw['bar_ir'][i]:8.4f} "
+                         f"{sw['jacking_angle_deg'][i]:12.3f}")
+    m = rep["roll_centre"]
+    lines.append("\nroll centre vs body roll (left rises in positive roll)")
+    lines.append(f"{'roll deg':>9} {'height mm':>10} {'lateral mm':>11}")
+    for r, h, y in zip(m["roll_deg"], m["rc_height_vs_roll_m"], m["rc_lateral_vs_roll_m"]):
+        lines.append(f"{r:9.2f} {_mm(h):>10} {_mm(y):>11}")
+    lines.append("\nroll centre vs body heave (body up positive = wheels in droop)")
+    lines.append(f"{'heave mm':>9} {'height mm':>10} {'lateral mm':>11}")
+    for z, h, y in zip(m["heave_m"], m["rc_height_vs_heave_m"], m["rc_lateral_vs_heave_m"]):
+        lines.append(f"{1e3 * z:9.1f} {_mm(h):>10} {_mm(y):>11}")
+    return "\n".join(lines)
+
+
+def _mm(v: float | None) -> str:
+    return "parallel" if v is None else f"{1e3 * v:.1f}"
+
+
+def report_figure(rep: dict):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axs = plt.subplots(2, 3, figsize=(13, 7))
+    for name, d in rep["corners"].items():
+        sw = d["sweep"]
+        t = 1e3 * np.asarray(sw["travel_m"], float)
+        for ax, key, lab in ((axs[0, 0], "camber_deg", "camber [deg]"),
+                             (axs[0, 1], "toe_deg", "toe-in [deg]"),
+                             (axs[0, 2], "spring_ir", "spring IR [-]"),
+                             (axs[1, 0], "jacking_angle_deg", "jacking angle [deg]")):
+            ax.plot(t, np.asarray(sw[key], float), label=name)
+            ax.set_xlabel("wheel travel [mm] (bump +)")
+            ax.set_ylabel(lab)
+    m = rep["roll_centre"]
+    axs[1, 1].plot(m["roll_deg"], 1e3 * np.asarray(m["rc_height_vs_roll_m"], float), label="height")
+    axs[1, 1].plot(m["roll_deg"], 1e3 * np.asarray(m["rc_lateral_vs_roll_m"], float),
+                   label="lateral")
+    axs[1, 1].set_xlabel("body roll [deg]")
+    axs[1, 1].set_ylabel("roll centre [mm]")
+    axs[1, 2].plot(1e3 * np.asarray(m["heave_m"], float),
+                   1e3 * np.asarray(m["rc_height_vs_heave_m"], float), label="height")
+    axs[1, 2].set_xlabel("body heave [mm] (up +)")
+    axs[1, 2].set_ylabel("roll-centre height [mm]")
+    for ax in axs.flat:
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(f"{rep['axle']} axle kinematics ({rep['type']})")
+    fig.tight_layout()
+    return fig
+
+
+def run(args: argparse.Namespace) -> int:
+    from ._common import emit_csv, emit_json, emit_plot, load
+
+    v = load(args)
+    axle = v.front if args.axle == "front" else v.rear
+    rep = kinematics_report(axle.kinematics, axle.track_m, axle=args.axle,
+                            travel_mm=args.travel_mm, roll_deg=args.roll_deg)
+    if args.json is None and not args.csv:
+        print(format_report(rep))
+    emit_json(args.json, rep)
+    emit_csv(args.csv, report_frame(rep) if args.csv else None)
+    if args.plot:
+        import matplotlib.pyplot as plt
+
+        fig = report_figure(rep)
+        emit_plot(args.plot, fig)
+        plt.close(fig)
+    return 0
