@@ -197,6 +197,49 @@ def _solve_constant_steer(vehicle, delta0: float, ay: float, initial, one, vmax:
                        last)
 
 
+# -- which axle saturates --------------------------------------------------------------------
+def axle_margins(vehicle, res: SolveResult, options=None) -> dict[str, dict[str, float]]:
+    """Per axle at ``res``: lateral force, peak force at these loads/inclinations, utilisation
+    (force / peak) and the axle's cornering stiffness dFy/dalpha [N/rad] (vehicle frame, sign
+    such that a positive value means the axle still gains force with slip)."""
+    from ..result import _peak_fy
+    from ..solver import SolveOptions, get_assembly
+
+    asm = get_assembly(vehicle, options or SolveOptions())
+    d = res.details
+    fz = np.maximum(d["Fz"], 0.0)
+    h = 1e-5
+    fy0, _ = asm.tire_forces(d["alpha"], d["gamma"], fz)
+    fy1, _ = asm.tire_forces(d["alpha"] - h, d["gamma"], fz)
+    slope = (fy1 - fy0) / h * np.cos(d["steer"])
+    pos, neg = _peak_fy(asm, d["gamma"], fz)
+    sgn = 1.0 if res.lateral_acceleration_m_s2 >= 0 else -1.0
+    cap = pos if sgn > 0 else neg
+    out = {}
+    for i, name in enumerate(("front", "rear")):
+        sl = slice(2 * i, 2 * i + 2)
+        f = float(np.sum(d["fy"][sl])) * sgn
+        peak = float(np.sum(cap[sl]))
+        out[name] = {"lateral_force_N": f, "peak_force_N": peak,
+                     "utilisation": f / peak if peak > 0 else float("nan"),
+                     "cornering_stiffness_N_per_rad": float(np.sum(slope[sl])) * sgn}
+    return out
+
+
+def _saturating_axle(vehicle, first: SolveResult, last: SolveResult, options) -> tuple[str, dict]:
+    """The axle whose cornering stiffness has fallen most (relative to the first point)."""
+    m0 = axle_margins(vehicle, first, options)
+    m1 = axle_margins(vehicle, last, options)
+    ratios = {}
+    for name in ("front", "rear"):
+        k0 = m0[name]["cornering_stiffness_N_per_rad"]
+        m1[name]["stiffness_ratio_to_first_point"] = (m1[name]["cornering_stiffness_N_per_rad"] / k0
+                                                      if k0 > 0 else float("nan"))
+        ratios[name] = m1[name]["stiffness_ratio_to_first_point"]
+    worst = min(ratios, key=lambda k: ratios[k] if math.isfinite(ratios[k]) else math.inf)
+    return worst, m1
+
+
 # -- events -----------------------------------------------------------------------------------
 def point_events(vehicle, res: SolveResult) -> list[str]:
     """Bump stops in contact and wheel travel outside the kinematics' travel range at ``res``."""
@@ -465,6 +508,18 @@ def sweep(vehicle, spec: SweepSpec | None = None, *, radius_m: float | None = No
                 cause = "travel limit"
                 detail = "; ".join(ev) + f" (then: {failure.detail})"
             limit = {"cause": cause, "detail": detail, "bracket_g": [lo / G0, hi / G0]}
+            if cause in ("front axle saturation", "rear axle saturation", "solver failure"):
+                worst, margins = _saturating_axle(vehicle, points[0], lo_res, options)
+                limit["axles"] = margins
+                util = margins[worst]["utilisation"]
+                if cause != "solver failure" or util > 0.97:
+                    if f"{worst} axle saturation" != cause:
+                        limit["solver_diagnosis"] = cause
+                    limit["cause"] = f"{worst} axle saturation"
+                    limit["detail"] = (f"{worst} axle at {100 * util:.1f} % of its peak force, its "
+                                       "cornering stiffness down to "
+                                       f"{100 * margins[worst]['stiffness_ratio_to_first_point']:.0f}"
+                                       " % of the first point's (then: " + detail + ")")
     last = points[-1]
     limit.update({
         "lateral_acceleration_m_s2": last.lateral_acceleration_m_s2,

@@ -1,0 +1,74 @@
+"""``fourdof compare BASE.toml [CHANGED.toml] [--set KEY=VALUE ...]``: the balance audit of a change."""
+
+from __future__ import annotations
+
+import argparse
+
+from . import _common
+
+
+def register(sub) -> None:
+    p = sub.add_parser("compare", help="balance audit: base vs changed car on the same points",
+                       description="Run the same ISO 4138 test on a base and a changed car and "
+                                   "report the change in load-transfer split, roll, loads, steer, "
+                                   "understeer gradient and limit, with a one-line verdict. "
+                                   "--set changes the CHANGED car (the base file itself when only "
+                                   "one file is given); --set-both changes both.")
+    p.add_argument("vehicle", metavar="BASE", help="base vehicle TOML file")
+    p.add_argument("changed", metavar="CHANGED", nargs="?", default=None,
+                   help="changed vehicle TOML file (default: BASE with the --set overrides)")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a key of the changed car, e.g. front.bar.bench_rate_N_per_m=12000 "
+                        "(repeatable)")
+    p.add_argument("--set-both", dest="overrides_both", action="append", default=[],
+                   metavar="KEY=VALUE", help="override a key of both cars (repeatable)")
+    p.add_argument("--ay", type=float, default=None, metavar="G",
+                   help="reference lateral acceleration [g] (default 1.0, or 80 %% of the lower "
+                        "limit when that is lower)")
+    from ..analyses.cli_args import add_test
+
+    add_test(p)
+    _common.add_solver(p)
+    _common.add_outputs(p)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from ..analyses.cli_args import solve_options, spec_from_args, sweep_kwargs
+    from ..analyses.compare import compare
+    from ..errors import InputError
+    from ..vehicle.loader import load_vehicle, parse_set_options
+
+    spec = spec_from_args(args)
+    kw = sweep_kwargs(args)
+    options = solve_options(args)
+    both = parse_set_options(args.overrides_both)
+    changes = parse_set_options(args.overrides)
+    if args.changed is None and not changes:
+        raise InputError("give a CHANGED file or at least one --set override to compare against")
+    for f in (args.vehicle, args.changed):
+        if f is not None and not Path(f).exists():
+            raise InputError(f"vehicle file '{f}' not found")
+    base = load_vehicle(args.vehicle, overrides=both or None)
+    changed = load_vehicle(args.changed or args.vehicle, overrides={**both, **changes} or None)
+    res = compare(base, changed, spec, ay_ref_g=args.ay, changes=changes, options=options,
+                  progress=True, **kw)
+    if args.json:
+        _common.emit_json(args.json, res.to_dict())
+    _common.emit_csv(args.csv, res.to_pandas())
+    if args.plot:
+        import matplotlib.pyplot as plt
+
+        fig = res.plot()
+        try:
+            _common.emit_plot(args.plot, fig)
+        finally:
+            plt.close(fig)
+    if args.json != "-":
+        print(res.table())
+        for what, target in (("JSON", args.json), ("CSV", args.csv), ("plot", args.plot)):
+            if target and target != "-":
+                print(f"wrote {what} {target}")
+    return 0

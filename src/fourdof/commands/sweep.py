@@ -1,0 +1,49 @@
+"""``fourdof sweep VEHICLE --radius 50 | --speed 40 | --steer 3``: an ISO 4138 test to the limit."""
+
+from __future__ import annotations
+
+import argparse
+
+from . import _common
+
+
+def register(sub) -> None:
+    p = sub.add_parser("sweep", help="ISO 4138 steady-state circular test to the limit",
+                       description="Step the lateral acceleration from near zero to the limit on "
+                                   "a constant radius, at a constant speed or at a constant steer "
+                                   "angle; bracket the limit; report gradients.")
+    _common.add_vehicle(p)
+    from ..analyses.cli_args import add_test
+
+    add_test(p)
+    _common.add_solver(p)
+    _common.add_outputs(p)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..analyses.cli_args import solve_options, spec_from_args, sweep_kwargs
+    from ..analyses.sweep import sweep
+
+    spec = spec_from_args(args)
+    kw = sweep_kwargs(args)
+    options = solve_options(args)
+    vehicle = _common.load(args)
+    res = sweep(vehicle, spec, options=options, progress=True, **kw)
+    if args.json:
+        _common.emit_json(args.json, res.to_dict())
+    _common.emit_csv(args.csv, res.to_pandas())
+    if args.plot:
+        import matplotlib.pyplot as plt
+
+        fig = res.plot()
+        try:
+            _common.emit_plot(args.plot, fig)
+        finally:
+            plt.close(fig)
+    if args.json != "-":
+        print(res.table())
+        for what, target in (("JSON", args.json), ("CSV", args.csv), ("plot", args.plot)):
+            if target and target != "-":
+                print(f"wrote {what} {target}")
+    return 0
