@@ -38,6 +38,7 @@ from .errors import ConvergenceError, InputError, LimitExceededError
 from .tire.base import MirroredTire
 
 N_STATES = 10
+_SCALAR_LOOP_MAX = 8
 STATE_NAMES = ("steer", "body_slip", "heave_front", "heave_rear", "roll_front", "roll_rear",
                "load_FL", "load_FR", "load_RL", "load_RR")
 
@@ -215,6 +216,8 @@ class Assembly:
             groups[id(t)][1].append(i)
             groups[id(t)][2].append(sign)
         self.tire_groups = [(t, np.array(idx), np.array(sg)) for t, idx, sg in groups.values()]
+        self._scalar_ok = {id(t): bool(getattr(t, "fast_scalar", False)) for t, _, _ in
+                           self.tire_groups}
         self.pressure = [a.pressure_Pa[j] for a in self.axles for j in range(2)]
         self._static_roll = (
             np.maximum(np.array([springs.static_rates(ax)["roll_stiffness_N_m_per_rad"]
@@ -237,6 +240,14 @@ class Assembly:
                 f = tire.forces(a, g, fz[..., idx], pressure=p)
                 fy[..., idx] = f.fy * sign
                 mz[..., idx] = f.mz * sign
+            elif a.size <= _SCALAR_LOOP_MAX and self._scalar_ok[id(tire)]:
+                # a handful of contact patches: the tyre's scalar path is several times
+                # cheaper than its array path (same equations, same results)
+                fl = tire.lateral_force
+                fzi = fz[..., idx]
+                vals = [float(fl(aa, gg, ff, pressure=p)) for aa, gg, ff in
+                        zip(a.ravel().tolist(), g.ravel().tolist(), fzi.ravel().tolist())]
+                fy[..., idx] = np.array(vals).reshape(a.shape) * sign
             else:
                 fy[..., idx] = tire.lateral_force(a, g, fz[..., idx], pressure=p) * sign
         return fy, mz

@@ -1,40 +1,11 @@
-"""Shared geometry for the kinematics tests."""
+"""Fixtures for the kinematics tests (helpers are in kinhelpers.py)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
 import pytest
-
-from fourdof.kinematics.hardpoints import Attachment, Hardpoints, Rocker
-
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "hardpoints"
-
-
-def A(*v: float) -> np.ndarray:
-    return np.array(v, float)
-
-
-def parallel_hp(**kw) -> Hardpoints:
-    """Equal-length parallel horizontal wishbones (a parallelogram), wheel centre at y = 0.7 m."""
-    base = dict(lower_front_inner=A(0.15, 0.2, 0.1), lower_rear_inner=A(-0.15, 0.2, 0.1),
-                lower_outer=A(0, 0.6, 0.1), upper_front_inner=A(0.15, 0.2, 0.4),
-                upper_rear_inner=A(-0.15, 0.2, 0.4), upper_outer=A(0, 0.6, 0.4),
-                tie_rod_inner=A(-0.1, 0.2, 0.25), tie_rod_outer=A(-0.1, 0.6, 0.25),
-                wheel_centre=A(0, 0.7, 0.28), loaded_radius_m=0.28,
-                spring=Attachment("lower", A(0, 0.5, 0.1), A(0, 0.5, 0.5)))
-    base.update(kw)
-    return Hardpoints(**base)
-
-
-def rocker_hp(a: float = 0.1, b: float = 0.08) -> Hardpoints:
-    """Parallelogram + vertical pushrod on the upright to a rocker with arms a (pushrod), b (spring)."""
-    return parallel_hp(
-        spring=Attachment("rocker", None, A(0, 0.1, 0.6 + b)),
-        pushrod=Attachment("upright", A(0, 0.5, 0.3), None),
-        rocker=Rocker(pivot=A(0, 0.5 - a, 0.6), axis=A(1, 0, 0), pushrod_pickup=A(0, 0.5, 0.6),
-                      spring_pickup=A(0, 0.5 - a, 0.6 + b)))
+from kinhelpers import EXAMPLES
 
 
 @pytest.fixture

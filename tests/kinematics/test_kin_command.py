@@ -5,8 +5,8 @@ from __future__ import annotations
 import json
 
 import numpy as np
+from kinhelpers import parallel_hp
 
-from conftest import parallel_hp
 from fourdof.commands.kinematics import format_report, kinematics_report, report_figure, report_frame
 from fourdof.io import dumps_json
 from fourdof.kinematics.base import IndependentAxle

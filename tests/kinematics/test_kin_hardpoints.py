@@ -7,8 +7,8 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from kinhelpers import EXAMPLES, A, parallel_hp, rocker_hp
 
-from conftest import EXAMPLES, A, parallel_hp, rocker_hp
 from fourdof.config import Section
 from fourdof.errors import InputError, KinematicsError
 from fourdof.kinematics import builders  # noqa: F401

@@ -7,8 +7,8 @@ import time
 
 import numpy as np
 import pytest
+from kinhelpers import parallel_hp
 
-from conftest import parallel_hp
 from fourdof.config import Section
 from fourdof.errors import InputError, KinematicsError
 from fourdof.kinematics import builders  # noqa: F401

@@ -82,6 +82,36 @@ def _pad(c: np.ndarray, order: int = 5) -> np.ndarray:
     return np.concatenate([np.zeros((order - c.shape[0],) + c.shape[1:]), c], axis=0)
 
 
+class _FastPoly:
+    """A piecewise polynomial (cubic or quartic) with many channels, evaluated without scipy overhead.
+
+    Same polynomial pieces and end extrapolation as ``scipy.interpolate.PPoly``; the
+    solver calls it thousands of times on small arrays, where scipy's per-call cost dominates.
+    """
+
+    def __init__(self, pp: PPoly) -> None:
+        self.pp = pp
+        self.x = np.asarray(pp.x, float)
+        c = np.asarray(pp.c, float)  # (4, n-1, m), highest degree first
+        self.c = np.ascontiguousarray(np.moveaxis(c, 0, -2))  # (n-1, order, m)
+        self.order = c.shape[0]
+        self.nseg = c.shape[1]
+
+    def __call__(self, s):
+        s = np.asarray(s, float)
+        i = np.searchsorted(self.x, s, side="right") - 1
+        i = np.clip(i, 0, self.nseg - 1)
+        t = (s - self.x[i])[..., None]
+        c = self.c[i]  # (..., order, m), highest degree first
+        v = c[..., 0, :]
+        for k in range(1, self.order):
+            v = v * t + c[..., k, :]
+        return v
+
+    def derivative(self):
+        return self.pp.derivative()
+
+
 class TableCorner(CornerKinematics):
     """One wheel station from tabulated curves (see module docstring).
 
@@ -159,7 +189,7 @@ class TableCorner(CornerKinematics):
                 c_tr, c_ir = cs.c, cs.derivative().c
             coefs[_IDX[f"{kind}_travel"]] = _pad(c_tr)
             coefs[_IDX[f"{kind}_ir"]] = _pad(c_ir)
-        self._pp = PPoly(np.stack(coefs, axis=-1), s, extrapolate=True)
+        self._pp = _FastPoly(PPoly(np.stack(coefs, axis=-1), s, extrapolate=True))
         self._dpp = self._pp.derivative()
         st0 = self._pp(0.0)
         self.static_spring_ir = float(st0[_IDX["spring_ir"]])

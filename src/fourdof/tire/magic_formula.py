@@ -124,6 +124,10 @@ class MagicFormula(TireModel):
     name : label for reports
     """
 
+    #: the scalar path (math module) gives the same results as the array path, cheaper
+    #: for a handful of contact patches; the solver uses it for single-point evaluations
+    fast_scalar = True
+
     def __init__(self, params: dict[str, float], mf_version: str = "6.1", *,
                  limits: str = "none", alpha_star: bool = False, name: str = "MF",
                  source: str | None = None, tyreside: str = "LEFT") -> None:
