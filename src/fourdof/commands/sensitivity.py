@@ -1,0 +1,61 @@
+"""``fourdof sensitivity VEHICLE --param KEY --range 0.5x:2x --steps 9 [--param2 ... --range2 ...]``."""
+
+from __future__ import annotations
+
+import argparse
+
+from . import _common
+
+
+def register(sub) -> None:
+    p = sub.add_parser("sensitivity", help="balance vs one or two setup parameters",
+                       description="Sweep a vehicle-file key (and optionally a second one) over a "
+                                   "range and run the ISO 4138 test at every value: understeer "
+                                   "gradient, limit lateral acceleration and front share of "
+                                   "lateral load transfer. Ranges: A:B in the key's unit or "
+                                   "Ax:Bx as factors of the file's value.")
+    _common.add_vehicle(p)
+    p.add_argument("--param", required=True, metavar="KEY",
+                   help="dotted vehicle-file key, e.g. front.bar.bench_rate_N_per_m")
+    p.add_argument("--range", dest="range_", required=True, metavar="A:B",
+                   help="5000:20000 (absolute) or 0.5x:2x (factors of the base value)")
+    p.add_argument("--steps", type=int, default=9, help="number of values (default 9)")
+    p.add_argument("--param2", default=None, metavar="KEY", help="second key for a 2-D map")
+    p.add_argument("--range2", default=None, metavar="A:B", help="range of the second key")
+    p.add_argument("--steps2", type=int, default=None, help="values of the second key (default --steps)")
+    from ..analyses.cli_args import add_test
+
+    add_test(p)
+    _common.add_solver(p)
+    _common.add_outputs(p)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..analyses.cli_args import solve_options, spec_from_args, sweep_kwargs
+    from ..analyses.sensitivity import sensitivity
+
+    spec = spec_from_args(args)
+    kw = sweep_kwargs(args)
+    options = solve_options(args)
+    vehicle = _common.load(args)
+    res = sensitivity(vehicle, args.param, args.range_, args.steps, param2=args.param2,
+                      range2=args.range2, steps2=args.steps2, spec=spec, options=options,
+                      progress=True, **kw)
+    if args.json:
+        _common.emit_json(args.json, res.to_dict())
+    _common.emit_csv(args.csv, res.to_pandas())
+    if args.plot:
+        import matplotlib.pyplot as plt
+
+        fig = res.plot()
+        try:
+            _common.emit_plot(args.plot, fig)
+        finally:
+            plt.close(fig)
+    if args.json != "-":
+        print(res.table())
+        for what, target in (("JSON", args.json), ("CSV", args.csv), ("plot", args.plot)):
+            if target and target != "-":
+                print(f"wrote {what} {target}")
+    return 0
