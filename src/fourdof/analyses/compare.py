@@ -247,7 +247,7 @@ def compare(base, changed, spec: SweepSpec | None = None, *, ay_ref_g: float | N
                          direction=direction, verdict=verdict)
 
 
-def _options(sw: SweepResult, options):  # noqa: ARG001
+def _options(sw: SweepResult, options):
     """The options a sweep was run with (the sweep default when none were given)."""
     if options is not None:
         return options

@@ -6,10 +6,10 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from ..conventions import CORNERS  # noqa: E402
+from ..conventions import CORNERS
 
 PART_STYLE = {"geometric": ":", "elastic": "-", "unsprung": "-."}
 

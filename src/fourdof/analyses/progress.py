@@ -65,7 +65,7 @@ class Progress:
         el = now - self._t0
         if self.total:
             frac = min(self.count / self.total, 1.0)
-            fill = int(round(frac * self.width))
+            fill = round(frac * self.width)
             bar = "#" * fill + "-" * (self.width - fill)
             eta = el / frac - el if frac > 0 else 0.0
             text = (f"\r{self.label} [{bar}] {self.count}/{self.total} "

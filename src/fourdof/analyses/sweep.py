@@ -64,7 +64,7 @@ MAX_STEP_M_S2 = 0.5
 SWEEP_MAX_ITERATIONS = 20
 
 
-class PointFailure(Exception):
+class PointFailedError(Exception):
     """A sweep point that could not be held (internal; carries a cause and detail)."""
 
     def __init__(self, cause: str, detail: str, result: SolveResult | None = None) -> None:
@@ -129,7 +129,7 @@ class SweepSpec:
 
 def _check_result(res: SolveResult) -> None:
     if not res.converged:
-        raise PointFailure(classify_causes(res.limit_causes), res.convergence.message or
+        raise PointFailedError(classify_causes(res.limit_causes), res.convergence.message or
                            "did not converge", res)
 
 
@@ -137,7 +137,7 @@ def solve_point(vehicle, spec: SweepSpec, ay: float, initial: SolveResult | None
                 options=None, max_speed_m_s: float = 150.0) -> SolveResult:
     """Solve the sweep's operating point at lateral acceleration ``ay`` [m/s^2].
 
-    Raises ``PointFailure`` (with a cause category) when the point cannot be held.
+    Raises ``PointFailedError`` (with a cause category) when the point cannot be held.
     """
     from ..solver import solve
 
@@ -147,13 +147,13 @@ def solve_point(vehicle, spec: SweepSpec, ay: float, initial: SolveResult | None
         except ConvergenceError as exc:
             r = exc.result
             causes = r.limit_causes if r is not None else []
-            raise PointFailure(classify_causes(causes), str(exc), r) from None
+            raise PointFailedError(classify_causes(causes), str(exc), r) from None
         except KinematicsError as exc:
-            raise PointFailure("travel limit", f"kinematics: {exc}") from None
+            raise PointFailedError("travel limit", f"kinematics: {exc}") from None
         except InputError:
             raise
         except FourDofError as exc:
-            raise PointFailure("solver failure", str(exc)) from None
+            raise PointFailedError("solver failure", str(exc)) from None
         _check_result(res)
         return res
 
@@ -178,10 +178,10 @@ def _solve_constant_steer(vehicle, delta0: float, ay: float, initial, one, vmax:
     k_prev = f_prev = None
     for _ in range(40):
         if not k * ay > 0:
-            raise PointFailure("no steady state", "at this steer the required radius is infinite "
+            raise PointFailedError("no steady state", "at this steer the required radius is infinite "
                                "(the steer is used up by understeer)", last)
         if math.sqrt(ay / k) > vmax:
-            raise PointFailure("speed cap", f"the speed would exceed {vmax:g} m/s", last)
+            raise PointFailedError("speed cap", f"the speed would exceed {vmax:g} m/s", last)
         res = one(last, radius=1.0 / k)
         f = float(res.state[0]) - delta0
         if abs(f) < 1e-9:
@@ -193,7 +193,7 @@ def _solve_constant_steer(vehicle, delta0: float, ay: float, initial, one, vmax:
         k_prev, f_prev = k, f
         last = res
         k = k - f / slope
-    raise PointFailure("solver failure", "the constant-steer radius iteration did not converge",
+    raise PointFailedError("solver failure", "the constant-steer radius iteration did not converge",
                        last)
 
 
@@ -454,7 +454,7 @@ def sweep(vehicle, spec: SweepSpec | None = None, *, radius_m: float | None = No
                              "event": e}
 
     a = start_m_s2
-    failure: PointFailure | None = None
+    failure: PointFailedError | None = None
     fail_a = None
     prev = None
     with bar:
@@ -463,7 +463,7 @@ def sweep(vehicle, spec: SweepSpec | None = None, *, radius_m: float | None = No
                 break
             try:
                 res = attempt(a, prev)
-            except PointFailure as exc:
+            except PointFailedError as exc:
                 failure, fail_a = exc, a
                 break
             record(res, "step")
@@ -493,7 +493,7 @@ def sweep(vehicle, spec: SweepSpec | None = None, *, radius_m: float | None = No
                 mid = 0.5 * (lo + hi)
                 try:
                     r = attempt(mid, lo_res)
-                except PointFailure as exc:
+                except PointFailedError as exc:
                     hi, failure = mid, exc
                 else:
                     lo, lo_res = mid, r
