@@ -1,0 +1,435 @@
+"""Yaw moment diagram (Milliken moment method) at constant speed.
+
+A grid of body slip beta and road-wheel steer delta is solved with
+``fourdof.solver.solve_batch``: at every point steer and slip are held, the
+yaw balance is released, and the lateral acceleration, body heave/roll and
+the four wheel loads (so the load, roll and kinematics blocks) are solved.
+The yaw moment that remains is normalised as
+
+    C_N = ΣMz / (W L)      (W = m g the weight [N], L the wheelbase [m])
+
+and plotted against the lateral acceleration ay = V r [g] (path-normal).
+Grid rows are continued from neighbours: points that fail from the bicycle
+estimate are retried from a converged neighbour's state; points that still
+fail are kept as NaN with ``converged`` False (never dropped or filled).
+
+* iso-steer lines: constant delta, beta varying; iso-slip lines: constant beta.
+* trim line: ΣMz = 0. On every iso-steer line each sign change of C_N between
+  two converged neighbours is refined by a secant iteration in beta (batched).
+* stability derivative dC_N/dbeta [1/deg] (at constant delta and V, ay free,
+  along the iso-steer line) and control derivative dC_N/ddelta [1/deg] (at
+  constant beta and V) by central differences (0.05 deg) at trim points at a
+  few lateral accelerations. ISO 8855 signs: dC_N/dbeta > 0 is a restoring
+  (directionally stable) moment; dC_N/ddelta > 0 for front steer.
+* limit balance: the diagram's maximum lateral acceleration (left turns) and
+  C_N there: C_N < 0 is a moment out of the turn (limit understeer: the car
+  cannot be yawed further at its maximum ay), C_N > 0 limit oversteer; and the
+  maximum lateral acceleration reached on the trim line (the trim limit).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from types import SimpleNamespace
+from typing import Any
+
+import numpy as np
+
+from ..conventions import CORNERS, G0
+from ..errors import InputError
+from .progress import Progress, make_progress
+
+DEG = math.pi / 180.0
+H_DERIV_DEG = 0.05
+
+
+def parse_span(text: str | tuple[float, float], name: str) -> tuple[float, float]:
+    """``"-6:6"`` -> (-6.0, 6.0) (degrees)."""
+    if isinstance(text, tuple | list):
+        a, b = float(text[0]), float(text[1])
+    else:
+        parts = str(text).replace(" ", "").split(":")
+        try:
+            a, b = (float(p) for p in parts)
+        except ValueError:
+            raise InputError(f"{name} '{text}': expected LOW:HIGH in degrees, e.g. -6:6") from None
+    if not (math.isfinite(a) and math.isfinite(b)) or not a < b:
+        raise InputError(f"{name} '{text}': expected LOW:HIGH with LOW < HIGH (degrees)")
+    if max(abs(a), abs(b)) > 45:
+        raise InputError(f"{name} '{text}': angles beyond 45 deg are outside a handling model")
+    return a, b
+
+
+@dataclass
+class YMDResult:
+    """The diagram: grids indexed [i_slip, j_steer] (NaN where a point failed)."""
+
+    vehicle: str
+    speed_m_s: float
+    weight_N: float
+    wheelbase_m: float
+    slip_deg: np.ndarray
+    steer_deg: np.ndarray
+    ay_g: np.ndarray
+    yaw_moment_N_m: np.ndarray
+    C_N: np.ndarray
+    converged: np.ndarray
+    iterations: np.ndarray
+    max_scaled_residual: np.ndarray
+    states: np.ndarray
+    trim: dict[str, np.ndarray]
+    derivatives: list[dict[str, float]]
+    limit: dict[str, Any]
+    settings: dict[str, Any] = field(default_factory=dict)
+    wall_time_s: float = 0.0
+
+    @property
+    def n_failed(self) -> int:
+        return int((~self.converged).sum())
+
+    def to_pandas(self):
+        import pandas as pd
+
+        B, D = np.meshgrid(self.slip_deg, self.steer_deg, indexing="ij")
+        st = self.states
+        cols = {
+            "body_slip_deg": B.ravel(), "steer_deg": D.ravel(),
+            "speed_m_s": np.full(B.size, self.speed_m_s),
+            "lateral_acceleration_g": self.ay_g.ravel(),
+            "lateral_acceleration_m_s2": self.ay_g.ravel() * G0,
+            "yaw_moment_N_m": self.yaw_moment_N_m.ravel(),
+            "yaw_moment_coefficient": self.C_N.ravel(),
+            "converged": self.converged.ravel(),
+            "iterations": self.iterations.ravel(),
+            "max_scaled_residual": self.max_scaled_residual.ravel(),
+            "roll_front_deg": st[..., 4].ravel() / DEG, "roll_rear_deg": st[..., 5].ravel() / DEG,
+        }
+        for k, c in enumerate(CORNERS):
+            cols[f"{c}_normal_load_N"] = st[..., 6 + k].ravel()
+        return pd.DataFrame(cols)
+
+    def to_dict(self) -> dict[str, Any]:
+        def lst(a):
+            return [[None if not np.isfinite(x) else float(x) for x in row] for row in a]
+
+        return {
+            "vehicle": self.vehicle, "speed_m_s": self.speed_m_s,
+            "normalisation": "C_N = sum Mz / (W L)", "weight_N": self.weight_N,
+            "wheelbase_m": self.wheelbase_m,
+            "body_slip_deg": self.slip_deg.tolist(), "steer_deg": self.steer_deg.tolist(),
+            "lateral_acceleration_g": lst(self.ay_g), "yaw_moment_coefficient": lst(self.C_N),
+            "yaw_moment_N_m": lst(self.yaw_moment_N_m),
+            "converged": self.converged.tolist(), "iterations": self.iterations.tolist(),
+            "failed_points": self.n_failed,
+            "trim": {k: [float(x) for x in v] for k, v in self.trim.items()},
+            "derivatives": [dict(d) for d in self.derivatives],
+            "limit": dict(self.limit), "settings": dict(self.settings),
+            "wall_time_s": self.wall_time_s,
+        }
+
+    def table(self) -> str:
+        lim = self.limit
+        n = self.converged.size
+        lines = [f"{self.vehicle}: yaw moment diagram at {self.speed_m_s:g} m/s, "
+                 f"{self.slip_deg.size} slip x {self.steer_deg.size} steer points "
+                 f"({n - self.n_failed} converged, {self.n_failed} failed, flagged NaN), "
+                 f"{self.wall_time_s:.2f} s",
+                 "C_N = ΣMz / (W L); ay = V r [g]", ""]
+        lines.append(f"maximum lateral acceleration {lim['max_ay_g']:.3f} g at slip "
+                     f"{lim['max_ay_slip_deg']:.2f} deg, steer {lim['max_ay_steer_deg']:.2f} deg, "
+                     f"C_N there {lim['C_N_at_max_ay']:+.4f} ({lim['balance']})")
+        if lim.get("trim_max_ay_g") is not None:
+            lines.append(f"trim limit (ΣMz = 0): {lim['trim_max_ay_g']:.3f} g at steer "
+                         f"{lim['trim_max_ay_steer_deg']:.2f} deg, slip "
+                         f"{lim['trim_max_ay_slip_deg']:.2f} deg")
+        lines.append("")
+        lines.append(f"  {'ay [g]':>8s}{'steer [deg]':>12s}{'slip [deg]':>12s}"
+                     f"{'dC_N/dβ [1/deg]':>17s}{'dC_N/dδ [1/deg]':>17s}")
+        for d in self.derivatives:
+            lines.append(f"  {d['lateral_acceleration_g']:8.3f}{d['steer_deg']:12.3f}"
+                         f"{d['body_slip_deg']:12.3f}{d['stability_per_deg']:17.5f}"
+                         f"{d['control_per_deg']:17.5f}")
+        lines.append("  (ISO 8855: dC_N/dβ > 0 restoring, i.e. directionally stable)")
+        tr = self.trim
+        if tr["steer_deg"].size:
+            lines.append("")
+            lines.append("trim line (stable branch marked *)")
+            lines.append(f"  {'steer [deg]':>12s}{'slip [deg]':>12s}{'ay [g]':>9s}")
+            for s, b, a, st in zip(tr["steer_deg"], tr["body_slip_deg"], tr["lateral_acceleration_g"],
+                                   tr["stable"]):
+                lines.append(f"  {s:12.3f}{b:12.3f}{a:9.3f} {'*' if st else ''}")
+        return "\n".join(lines)
+
+    def plot(self, *, max_lines: int = 21):
+        """C_N vs ay with iso-steer, iso-slip and trim lines; returns the figure."""
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(9, 7))
+        ni, nj = self.C_N.shape
+        si = max(1, math.ceil(ni / max_lines))
+        sj = max(1, math.ceil(nj / max_lines))
+        for j in range(0, nj, sj):
+            ax.plot(self.ay_g[:, j], self.C_N[:, j], "-", color="C0", lw=0.8)
+            k = np.where(np.isfinite(self.C_N[:, j]))[0]
+            if k.size:
+                ax.annotate(f"δ {self.steer_deg[j]:g}", (self.ay_g[k[-1], j], self.C_N[k[-1], j]),
+                            fontsize=6, color="C0")
+        for i in range(0, ni, si):
+            ax.plot(self.ay_g[i, :], self.C_N[i, :], "-", color="C3", lw=0.8)
+            k = np.where(np.isfinite(self.C_N[i, :]))[0]
+            if k.size:
+                ax.annotate(f"β {self.slip_deg[i]:g}", (self.ay_g[i, k[-1]], self.C_N[i, k[-1]]),
+                            fontsize=6, color="C3")
+        tr = self.trim
+        if tr["steer_deg"].size:
+            st = tr["stable"].astype(bool)
+            order = np.argsort(tr["steer_deg"][st])
+            ax.plot(tr["lateral_acceleration_g"][st][order], np.zeros(order.size), "k-", lw=2.5,
+                    label="trim ΣMz = 0 (stable)")
+            if (~st).any():
+                ax.plot(tr["lateral_acceleration_g"][~st], np.zeros((~st).sum()), "kx",
+                        label="trim, unstable")
+        lim = self.limit
+        ax.plot([lim["max_ay_g"]], [lim["C_N_at_max_ay"]], "ko", mfc="none", ms=10,
+                label=f"max ay {lim['max_ay_g']:.3f} g, C_N {lim['C_N_at_max_ay']:+.3f}")
+        ax.plot([], [], color="C0", label="iso-steer (δ, deg)")
+        ax.plot([], [], color="C3", label="iso-slip (β, deg)")
+        ax.axhline(0, color="grey", lw=0.6)
+        ax.axvline(0, color="grey", lw=0.6)
+        ax.set_xlabel("lateral acceleration ay = V r [g]")
+        ax.set_ylabel("yaw moment coefficient C_N = ΣMz / (W L)")
+        ax.set_title(f"{self.vehicle}: yaw moment diagram at {self.speed_m_s:g} m/s "
+                     f"({self.n_failed} of {self.C_N.size} points failed, not drawn)", fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="best")
+        fig.tight_layout()
+        return fig
+
+
+def _cn(batch, W: float, L: float) -> np.ndarray:
+    return np.where(batch.converged, batch.yaw_moment_N_m / (W * L), np.nan)
+
+
+def _solve(vehicle, V, delta, beta, options, initial=None):
+    from ..solver import solve_batch
+
+    return solve_batch(vehicle, V, delta, beta, options=options, initial=initial)
+
+
+def _continue_from_neighbours(vehicle, V, D, B, res, options, max_passes: int = 6) -> None:
+    """Retry failed grid points from a converged neighbour's state (in place on ``res`` arrays)."""
+    conv = res.converged
+    for _ in range(max_passes):
+        bad = np.argwhere(~conv)
+        if bad.size == 0:
+            return
+        pts, src = [], []
+        for i, j in bad:
+            for di, dj in ((0, -1), (0, 1), (-1, 0), (1, 0)):
+                a, b = i + di, j + dj
+                if 0 <= a < conv.shape[0] and 0 <= b < conv.shape[1] and conv[a, b]:
+                    pts.append((i, j))
+                    src.append((a, b))
+                    break
+        if not pts:
+            return
+        pi = np.array(pts)
+        si = np.array(src)
+        init = SimpleNamespace(states=res.states[si[:, 0], si[:, 1]],
+                               lateral_acceleration_m_s2=res.lateral_acceleration_m_s2[si[:, 0],
+                                                                                       si[:, 1]])
+        r = _solve(vehicle, V, D[pi[:, 0], pi[:, 1]], B[pi[:, 0], pi[:, 1]], options, init)
+        ok = r.converged
+        if not ok.any():
+            return
+        for name in ("lateral_acceleration_m_s2", "yaw_moment_N_m", "max_scaled_residual",
+                     "states"):
+            getattr(res, name)[pi[ok, 0], pi[ok, 1]] = getattr(r, name)[ok]
+        res.iterations[pi[:, 0], pi[:, 1]] += r.iterations
+        conv[pi[ok, 0], pi[ok, 1]] = True
+
+
+def _refine_trim(vehicle, V, delta, b0, b1, c0, c1, options, W, L, n_iter: int = 12):
+    """Secant in beta on C_N(beta; delta) = 0 for many crossings at once; returns the batch."""
+    bl, bh, cl, ch = b0.copy(), b1.copy(), c0.copy(), c1.copy()
+    b = bl - cl * (bh - bl) / (ch - cl)
+    r = None
+    for _ in range(n_iter):
+        r = _solve(vehicle, V, delta, b, options)
+        c = _cn(r, W, L)
+        if np.all(np.abs(np.nan_to_num(c, nan=0.0)) < 1e-10):
+            break
+        # keep the bracket (regula falsi, Illinois) so a flat C_N cannot throw the step away
+        left = np.sign(c) == np.sign(cl)
+        bl = np.where(left, b, bl)
+        cl = np.where(left, c, cl * np.where(left, 1.0, 0.5))
+        bh = np.where(~left, b, bh)
+        ch = np.where(~left, c, ch * np.where(~left, 1.0, 0.5))
+        nb = bl - cl * (bh - bl) / (ch - cl)
+        b = np.where(np.isfinite(nb) & np.isfinite(c), nb, b)
+    return b, r
+
+
+def ymd(vehicle, speed_m_s: float, *, slip_range_deg: str | tuple[float, float] = (-6.0, 6.0),
+        steer_range_deg: str | tuple[float, float] = (-10.0, 10.0), n: int = 41,
+        n_steer: int | None = None, options=None, derivative_fractions=(0.25, 0.5, 0.75, 0.9),
+        progress: bool | Progress | None = False) -> YMDResult:
+    """The constant-speed yaw moment diagram (see the module docstring).
+
+    ``speed_m_s`` [m/s]; ranges in degrees (``"-6:6"`` or a pair); ``n`` slip
+    values and ``n_steer`` (default ``n``) steer values.
+    """
+    if not (isinstance(speed_m_s, int | float) and math.isfinite(speed_m_s) and speed_m_s > 0):
+        raise InputError(f"speed {speed_m_s} m/s must be positive", key="speed")
+    b_lo, b_hi = parse_span(slip_range_deg, "--slip-range")
+    d_lo, d_hi = parse_span(steer_range_deg, "--steer-range")
+    n_steer = n if n_steer is None else n_steer
+    for name, k in (("--n", n), ("--n-steer", n_steer)):
+        if isinstance(k, bool) or not isinstance(k, int) or not 3 <= k <= 401:
+            raise InputError(f"{name}: {k} points, expected an integer from 3 to 401")
+    t0 = time.perf_counter()
+    W = vehicle.weight_N
+    L = vehicle.wheelbase_m
+    V = float(speed_m_s)
+    slip = np.linspace(b_lo, b_hi, n)
+    steer = np.linspace(d_lo, d_hi, n_steer)
+    B, D = np.meshgrid(slip * DEG, steer * DEG, indexing="ij")
+    bar = make_progress(progress, 4, f"ymd {n}x{n_steer}")
+    with bar:
+        res = _solve(vehicle, V, D, B, options)
+        bar.update(1, "grid")
+        _continue_from_neighbours(vehicle, V, D, B, res, options)
+        bar.update(1, "neighbours")
+        C = _cn(res, W, L)
+        ay = np.where(res.converged, res.lateral_acceleration_m_s2 / G0, np.nan)
+        trim = _trim_line(vehicle, V, slip, steer, C, options, W, L)
+        bar.update(1, "trim")
+        derivs = _derivatives(vehicle, V, trim, options, W, L, derivative_fractions)
+        bar.update(1, "derivatives")
+    limit = _limit(slip, steer, ay, C, trim)
+    return YMDResult(
+        vehicle=vehicle.name, speed_m_s=V, weight_N=W, wheelbase_m=L, slip_deg=slip,
+        steer_deg=steer, ay_g=ay, yaw_moment_N_m=np.where(res.converged, res.yaw_moment_N_m, np.nan),
+        C_N=C, converged=res.converged.copy(), iterations=res.iterations.copy(),
+        max_scaled_residual=res.max_scaled_residual.copy(),
+        states=np.where(res.converged[..., None], res.states, np.nan), trim=trim,
+        derivatives=derivs, limit=limit,
+        settings={"slip_range_deg": [b_lo, b_hi], "steer_range_deg": [d_lo, d_hi], "n_slip": n,
+                  "n_steer": n_steer, "derivative_step_deg": H_DERIV_DEG,
+                  "tolerance": res.tolerance},
+        wall_time_s=time.perf_counter() - t0)
+
+
+def _trim_line(vehicle, V, slip, steer, C, options, W, L) -> dict[str, np.ndarray]:
+    js, b0, b1, c0, c1 = [], [], [], [], []
+    for j in range(steer.size):
+        c = C[:, j]
+        for i in range(slip.size - 1):
+            if np.isfinite(c[i]) and np.isfinite(c[i + 1]):
+                if c[i] == 0.0:
+                    js.append(j)
+                    b0.append(slip[i])
+                    b1.append(slip[i] + 1e-6)
+                    c0.append(0.0)
+                    c1.append(1e-12)
+                elif c[i] * c[i + 1] < 0:
+                    js.append(j)
+                    b0.append(slip[i])
+                    b1.append(slip[i + 1])
+                    c0.append(c[i])
+                    c1.append(c[i + 1])
+    empty = {k: np.zeros(0) for k in ("steer_deg", "body_slip_deg", "lateral_acceleration_g",
+                                       "yaw_moment_coefficient", "stable")}
+    if not js:
+        return empty
+    js = np.array(js)
+    delta = steer[js] * DEG
+    b0, b1 = np.array(b0) * DEG, np.array(b1) * DEG
+    c0, c1 = np.array(c0), np.array(c1)
+    b, r = _refine_trim(vehicle, V, delta, b0, b1, c0, c1, options, W, L)
+    ok = r.converged
+    cn = _cn(r, W, L)
+    # slope sign of C_N along the iso-steer line at the crossing (from the bracketing points)
+    stable = (c1 - c0) / (b1 - b0) > 0
+    return {"steer_deg": steer[js][ok], "body_slip_deg": b[ok] / DEG,
+            "lateral_acceleration_g": r.lateral_acceleration_m_s2[ok] / G0,
+            "yaw_moment_coefficient": cn[ok], "stable": stable[ok].astype(float)}
+
+
+def _derivatives(vehicle, V, trim, options, W, L, fractions) -> list[dict[str, float]]:
+    st = trim["stable"].astype(bool)
+    ay = trim["lateral_acceleration_g"][st]
+    pos = (ay > -1e-9) & (trim["steer_deg"][st] >= 0)
+    if pos.sum() < 2:
+        return []
+    d = trim["steer_deg"][st][pos]
+    b = trim["body_slip_deg"][st][pos]
+    a = ay[pos]
+    # the rising branch only: from straight running up to the steer of the trim limit
+    order = np.argsort(d)
+    a, d, b = a[order], d[order], b[order]
+    top = int(np.argmax(a))
+    a, d, b = a[: top + 1], d[: top + 1], b[: top + 1]
+    keep = np.concatenate([[True], np.diff(a) > 0])
+    a, d, b = a[keep], d[keep], b[keep]
+    if a.size < 2:
+        return []
+    targets = [f * a.max() for f in fractions]
+    dd = np.interp(targets, a, d)
+    bb = np.interp(targets, a, b)
+    # put each point on trim: regula falsi in beta at its steer
+    w = 0.3
+    rb = _solve(vehicle, V, np.concatenate([dd, dd]) * DEG, np.concatenate([bb - w, bb + w]) * DEG,
+                options)
+    cb = _cn(rb, W, L).reshape(2, -1)
+    okb = np.isfinite(cb).all(0) & (cb[0] * cb[1] < 0)
+    if okb.any():
+        bref, _ = _refine_trim(vehicle, V, dd[okb] * DEG, (bb[okb] - w) * DEG, (bb[okb] + w) * DEG,
+                               cb[0, okb], cb[1, okb], options, W, L)
+        bb = bb.copy()
+        bb[okb] = bref / DEG
+    h = H_DERIV_DEG
+    delta = np.concatenate([dd, dd, dd + h, dd - h]) * DEG
+    beta = np.concatenate([bb + h, bb - h, bb, bb]) * DEG
+    r = _solve(vehicle, V, delta, beta, options)
+    c = _cn(r, W, L).reshape(4, -1)
+    r0 = _solve(vehicle, V, dd * DEG, bb * DEG, options)
+    out = []
+    for k in range(len(targets)):
+        out.append({"lateral_acceleration_g": float(r0.lateral_acceleration_m_s2[k] / G0)
+                    if r0.converged[k] else float("nan"),
+                    "steer_deg": float(dd[k]), "body_slip_deg": float(bb[k]),
+                    "C_N": float(_cn(r0, W, L)[k]),
+                    "stability_per_deg": float((c[0, k] - c[1, k]) / (2 * h)),
+                    "control_per_deg": float((c[2, k] - c[3, k]) / (2 * h))})
+    return out
+
+
+def _limit(slip, steer, ay, C, trim) -> dict[str, Any]:
+    if not np.isfinite(ay).any():
+        return {"max_ay_g": float("nan"), "C_N_at_max_ay": float("nan"), "balance": "no point solved",
+                "max_ay_slip_deg": float("nan"), "max_ay_steer_deg": float("nan"),
+                "trim_max_ay_g": None}
+    k = np.nanargmax(ay)
+    i, j = np.unravel_index(k, ay.shape)
+    cn = float(C[i, j])
+    bal = ("limit understeer (moment out of the turn at the maximum ay)" if cn < -1e-4 else
+           "limit oversteer (moment into the turn at the maximum ay)" if cn > 1e-4 else
+           "neutral at the limit")
+    out: dict[str, Any] = {"max_ay_g": float(ay[i, j]), "C_N_at_max_ay": cn,
+                           "max_ay_slip_deg": float(slip[i]), "max_ay_steer_deg": float(steer[j]),
+                           "balance": bal, "trim_max_ay_g": None}
+    edge = i in (0, slip.size - 1) or j in (0, steer.size - 1)
+    if edge:
+        out["note"] = "the maximum is on the edge of the grid: widen the ranges to be sure"
+    if trim["steer_deg"].size:
+        t = int(np.argmax(trim["lateral_acceleration_g"]))
+        out.update({"trim_max_ay_g": float(trim["lateral_acceleration_g"][t]),
+                    "trim_max_ay_steer_deg": float(trim["steer_deg"][t]),
+                    "trim_max_ay_slip_deg": float(trim["body_slip_deg"][t])})
+    return out
