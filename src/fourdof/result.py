@@ -51,8 +51,9 @@ class SolveResult:
 
     # -- construction ---------------------------------------------------------------
     @classmethod
-    def build(cls, asm, op, X, rec) -> SolveResult:
-        R, d = asm.evaluate(X, op, full=True)
+    def build(cls, asm, op, X, rec, details=None) -> SolveResult:
+        """The result at state X; ``details`` = (residuals, blocks' intermediates) if already evaluated."""
+        R, d = details if details is not None else asm.evaluate(X, op, full=True)
         rec.residuals = {name: float(R[i]) for i, name in enumerate(RESIDUAL_FAMILIES)}
         rec.max_scaled_residual = float(np.max(np.abs(R / asm.scale)))
         v = asm.vehicle
@@ -261,7 +262,7 @@ def diagnose_limit(asm, op, X, result: SolveResult) -> list[str]:
     if result.converged:
         # a solution on the far side of an axle's peak is not a holdable steady state
         h = 1e-5
-        fy0, _ = asm.tire_forces(d["alpha"], d["gamma"], np.maximum(Fz, 0.0))
+        fy0 = d["fy"]
         fy1, _ = asm.tire_forces(d["alpha"] + h, d["gamma"], np.maximum(Fz, 0.0))
         slope = (fy1 - fy0) / h * np.cos(d["steer"])
         for ax, name in enumerate(AXLES):

@@ -141,6 +141,7 @@ class ConvergenceRecord:
     history: list[dict[str, float]] = field(default_factory=list)
     message: str = ""
     function_evaluations: int = 0
+    jacobian_evaluations: int = 0
     wall_time_s: float = 0.0
 
     def to_dict(self) -> dict:
@@ -148,6 +149,7 @@ class ConvergenceRecord:
                 "converged": self.converged, "residuals": dict(self.residuals),
                 "max_scaled_residual": self.max_scaled_residual, "message": self.message,
                 "function_evaluations": self.function_evaluations,
+                "jacobian_evaluations": self.jacobian_evaluations,
                 "wall_time_s": self.wall_time_s, "history": list(self.history)}
 
 
@@ -216,6 +218,11 @@ class Assembly:
             groups[id(t)][1].append(i)
             groups[id(t)][2].append(sign)
         self.tire_groups = [(t, np.array(idx), np.array(sg)) for t, idx, sg in groups.values()]
+        # unsprung load transfer per unit lateral acceleration (roll block's formula, a = 1)
+        self._unsprung_coef = np.concatenate([
+            np.array(roll.unsprung_transfer(2 * self.m_u[2 * i], self.h_u[i], self.track[i], 1.0))
+            for i in range(2)])
+        self._aero_cache: dict[float, tuple] = {}
         self._scalar_ok = {id(t): bool(getattr(t, "fast_scalar", False)) for t, _, _ in
                            self.tire_groups}
         self.pressure = [a.pressure_Pa[j] for a in self.axles for j in range(2)]
@@ -307,8 +314,7 @@ class Assembly:
         V = op.speed_m_s
         fz_t = np.maximum(Fz, 0.0)
         fy, mz = self.tire_forces(alpha, gamma, fz_t)
-        fx = np.zeros_like(fy)
-        fx_v, fy_v = balance.to_vehicle_frame(fx, fy, steer)
+        fx_v, fy_v = balance.to_vehicle_frame(0.0, fy, steer)
         r_y, r_mz = balance.balance_residuals(fx_v, fy_v, mz, self.x, y_cp, self.m, a, beta,
                                               self.x_cg, self.y_cg)
         # link forces and jacking
@@ -316,10 +322,10 @@ class Assembly:
         R = np.empty(shp + (N_STATES,))
         R[..., 0] = r_y
         R[..., 1] = r_mz
-        df, dr_ = v.aero.downforce_N(V)
+        df, dr_ = self._downforce(V)
         dq = np.empty_like(Fz)
         jack = np.empty_like(Fz)
-        unspr = np.empty_like(Fz)
+        unspr = self._unsprung_coef * ay_v[..., None]
         parts = []
         for i in range(2):
             st = sts[i]
@@ -330,25 +336,24 @@ class Assembly:
                 dq[..., sl] = ef.total
                 parts.append(ef)
                 G = st.jacking_matrix
-                jack[..., sl] = np.einsum("...ij,...j->...i", G, f_link[..., sl])
+                f0, f1 = f_link[..., 2 * i], f_link[..., 2 * i + 1]
+                jack[..., 2 * i] = G[..., 0, 0] * f0 + G[..., 0, 1] * f1
+                jack[..., 2 * i + 1] = G[..., 1, 0] * f0 + G[..., 1, 1] * f1
             else:
                 parts.append(None)
                 dq[..., sl] = 0.0
                 jack[..., sl] = 0.0
-            ul, ur = roll.unsprung_transfer(2 * self.m_u[2 * i], self.h_u[i], self.track[i], ay_v)
-            unspr[..., 2 * i] = ul
-            unspr[..., 2 * i + 1] = ur
         if body_on:
             susp = dq + jack
-            R[..., 2] = np.sum(susp, -1) - (df + dr_)
-            R[..., 3] = np.sum(self.x * susp, -1) + self.L * dr_
+            R[..., 2] = (susp).sum(-1) - (df + dr_)
+            R[..., 3] = (self.x * susp).sum(-1) + self.L * dr_
             t_f, t_r = chassis.torsion_moments(phi[..., 0], phi[..., 1], self.k_ch)
             rc_h = [sts[0].roll_centre_height_m, sts[1].roll_centre_height_m]
             rr = []
             for i, tors in enumerate((t_f, t_r)):
                 sl = slice(2 * i, 2 * i + 2)
                 lever = self.y0[sl] * np.cos(phi[..., i])[..., None]
-                m_susp = (np.sum(lever * (self.Q_static[sl] + dq[..., sl]), -1)
+                m_susp = ((lever * (self.Q_static[sl] + dq[..., sl])).sum(-1)
                           + np.sum(y_cp[..., sl] * jack[..., sl], -1))
                 rr.append(roll.half_body_roll_residual(
                     self.m_half[i], ay_v, self.h_s, rc_h[i], phi[..., i], m_susp,
@@ -368,8 +373,8 @@ class Assembly:
             aero = np.stack(np.broadcast_arrays(df / 2, df / 2, dr_ / 2, dr_ / 2), -1)
             if o.loads == "rigid_split":
                 h = v.mass.cg_height_m
-                lt_f = np.sum(fy_v[..., 0:2], -1) * h / self.track[0]
-                lt_r = np.sum(fy_v[..., 2:4], -1) * h / self.track[1]
+                lt_f = (fy_v[..., 0:2]).sum(-1) * h / self.track[0]
+                lt_r = (fy_v[..., 2:4]).sum(-1) * h / self.track[1]
                 lt = np.stack([-lt_f, lt_f, -lt_r, lt_r], -1)
                 fz_model = self.Fz_static + aero + lt
                 unspr = np.zeros_like(Fz)
@@ -387,6 +392,16 @@ class Assembly:
                        fx_v=fx_v, mz=mz, travel=travel, dq=dq, jack=jack, unsprung=unspr,
                        kin=sts, elastic=parts, y_cp=y_cp, Fz=Fz, f_link=f_link, downforce=(df, dr_),
                        ay_vehicle=ay_v)
+
+    def _downforce(self, V):
+        if np.ndim(V):
+            return self.vehicle.aero.downforce_N(V)
+        hit = self._aero_cache.get(V)
+        if hit is None:
+            if len(self._aero_cache) > 64:
+                self._aero_cache.clear()
+            hit = self._aero_cache[V] = tuple(float(x) for x in self.vehicle.aero.downforce_N(V))
+        return hit
 
     def scaled(self, X, op):
         return self.evaluate(X, op) / self.scale
@@ -459,11 +474,21 @@ def _fd_jacobian(asm: Assembly, X, op, R0):
 
 
 def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
+    """Newton's method with a backtracking line search.
+
+    The Jacobian is a batched forward difference; between fresh Jacobians it is
+    carried by Broyden's rank-one update, and refreshed whenever a step does not
+    reduce the residual well (so the cheap update never hides a poor model).
+    Returns (X, details of the evaluation at X).
+    """
     o = asm.options
     max_it = o.max_iterations or 60
     X = X0.copy()
-    R = asm.scaled(X, op)
+    Rp, det = asm.evaluate(X, op, full=True)
+    R = Rp / asm.scale
     nfev = 1
+    J = None
+    n_jac = 0
     for it in range(max_it + 1):
         norm = float(np.max(np.abs(R)))
         rec.history.append({"iteration": it, "max_scaled_residual": norm})
@@ -478,8 +503,10 @@ def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
             rec.iterations = it
             rec.message = f"no convergence in {max_it} Newton iterations"
             break
-        J = _fd_jacobian(asm, X, op, R)
-        nfev += 1
+        if J is None:
+            J = _fd_jacobian(asm, X, op, R)
+            nfev += 1
+            n_jac += 1
         try:
             dx = np.linalg.solve(J, -R)
         except np.linalg.LinAlgError:
@@ -491,16 +518,23 @@ def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
         t = 1.0
         while True:
             Xn = X + t * dx
-            Rn = asm.scaled(Xn, op)
+            Rpn, detn = asm.evaluate(Xn, op, full=True)
+            Rn = Rpn / asm.scale
             nfev += 1
             nn = float(np.max(np.abs(Rn)))
             if np.isfinite(nn) and (nn < (1 - 1e-4 * t) * norm or t < 1.0 / 64):
                 break
             t *= 0.5
-        X, R = Xn, Rn
+        if t == 1.0 and nn < 0.1 * norm:
+            step = Xn - X
+            J = J + np.outer(Rn - R - J @ step, step) / float(step @ step)  # Broyden update
+        else:
+            J = None  # refresh the Jacobian at the new point
+        X, R, Rp, det = Xn, Rn, Rpn, detn
         rec.iterations = it + 1
     rec.function_evaluations = nfev
-    return X
+    rec.jacobian_evaluations = n_jac
+    return X, (Rp, det)
 
 
 def _fixed_point(asm: Assembly, op, X0, rec: ConvergenceRecord):
@@ -567,7 +601,7 @@ def _fixed_point(asm: Assembly, op, X0, rec: ConvergenceRecord):
             X[body] -= w * (Kb_inv @ Rb[body])
         rec.iterations = it + 1
     rec.function_evaluations = nfev
-    return X
+    return X, None
 
 
 def solve(vehicle, ay: float | None = None, speed: float | None = None,
@@ -606,11 +640,11 @@ def solve(vehicle, ay: float | None = None, speed: float | None = None,
         X0 = np.array(initial, float)
     rec = ConvergenceRecord(method=options.method, tolerance=options.tolerance)
     if options.method == "newton":
-        X = _newton(asm, op, X0, rec)
+        X, det = _newton(asm, op, X0, rec)
     else:
-        X = _fixed_point(asm, op, X0, rec)
+        X, det = _fixed_point(asm, op, X0, rec)
     rec.wall_time_s = time.perf_counter() - t0
-    result = SolveResult.build(asm, op, X, rec)  # also records the final residuals
+    result = SolveResult.build(asm, op, X, rec, details=det)  # records the final residuals
     limit = diagnose_limit(asm, op, X, result)
     if limit:
         result.limit_causes.extend(limit)

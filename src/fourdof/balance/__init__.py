@@ -55,6 +55,6 @@ def balance_residuals(fx_v, fy_v, mz, x, y, mass_kg: float, accel, beta, x_cg: f
     Moments are taken about the CG (x_cg, y_cg), where the inertial force acts,
     so the steady-state yaw balance is simply ΣMz = 0.
     """
-    r_y = np.sum(fy_v, -1) - mass_kg * accel * np.cos(beta)
-    r_mz = np.sum((x - x_cg) * fy_v - (y - y_cg) * fx_v + mz, -1)
+    r_y = fy_v.sum(-1) - mass_kg * accel * np.cos(beta)
+    r_mz = ((x - x_cg) * fy_v - (y - y_cg) * fx_v + mz).sum(-1)
     return r_y, r_mz

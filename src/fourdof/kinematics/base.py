@@ -150,6 +150,9 @@ def roll_centre_from_lines(y_left, tan_left, y_right, tan_right, *, parallel_tol
     yl, tl, yr, tr = (np.asarray(v, float) for v in (y_left, tan_left, y_right, tan_right))
     den = tl - tr
     parallel = np.abs(den) < parallel_tol
+    if not parallel.any():
+        y = (tl * yl - tr * yr) / den
+        return tl * (y - yl), y, parallel
     safe = np.where(parallel, 1.0, den)
     y = np.where(parallel, 0.0, (tl * yl - tr * yr) / safe)
     z_par = 0.5 * (tl * (0.0 - yl) + tr * (0.0 - yr))

@@ -92,6 +92,7 @@ class _FastPoly:
     def __init__(self, pp: PPoly) -> None:
         self.pp = pp
         self.x = np.asarray(pp.x, float)
+        self.x_inner = self.x[1:-1].copy()
         c = np.asarray(pp.c, float)  # (4, n-1, m), highest degree first
         self.c = np.ascontiguousarray(np.moveaxis(c, 0, -2))  # (n-1, order, m)
         self.order = c.shape[0]
@@ -99,8 +100,7 @@ class _FastPoly:
 
     def __call__(self, s):
         s = np.asarray(s, float)
-        i = np.searchsorted(self.x, s, side="right") - 1
-        i = np.clip(i, 0, self.nseg - 1)
+        i = np.searchsorted(self.x_inner, s, side="right")  # 0 .. nseg-1, ends extrapolate
         t = (s - self.x[i])[..., None]
         c = self.c[i]  # (..., order, m), highest degree first
         v = c[..., 0, :]
@@ -207,9 +207,9 @@ class TableCorner(CornerKinematics):
     def _values(self, s: np.ndarray) -> np.ndarray:
         lo, hi = self.travel_range_m
         tol = 1e-9
-        out_lo, out_hi = s < lo - tol, s > hi + tol
-        if not (out_lo.any() or out_hi.any()):
+        if s.size == 0 or (s.min() >= lo - tol and s.max() <= hi + tol):
             return self._pp(s)
+        out_lo, out_hi = s < lo - tol, s > hi + tol
         if self.extrapolate == "error":
             bad = s[out_lo | out_hi]
             raise KinematicsError(

@@ -63,6 +63,16 @@ def spring_preloads(axle, static_sprung_loads_N) -> np.ndarray:
     return np.linalg.solve(J.T, np.asarray(static_sprung_loads_N, float))
 
 
+def _stop_constants(axle):
+    """(rates, gaps, force at static) of the axle's bump stops, or None without stops."""
+    if not any(st is not None and st.rate_N_per_m > 0 for st in axle.bump_stops):
+        return None
+    k = np.array([st.rate_N_per_m if st is not None else 0.0 for st in axle.bump_stops])
+    g = np.array([st.gap_m if st is not None else 0.0 for st in axle.bump_stops])
+    # remove the (tiny) smoothed force at static so that static stays static
+    return k, g, k * _softplus(-g, BUMP_STOP_SMOOTHING_M)
+
+
 def _softplus(x, eps):
     return eps * np.logaddexp(0.0, x / eps)
 
@@ -91,13 +101,12 @@ def elastic_forces(axle, state: AxleState, travel, preload_N, static_generalised
         bar = fb[..., None] * (Jb[..., 0, :] - Jb[..., 1, :])
     else:
         bar = np.zeros_like(spring)
-    bs = np.zeros_like(spring)
-    for i, stop in enumerate(axle.bump_stops):
-        if stop is not None and stop.rate_N_per_m > 0.0:
-            bs[..., i] = stop.rate_N_per_m * _softplus(travel[..., i] - stop.gap_m,
-                                                       BUMP_STOP_SMOOTHING_M)
-            # remove the (tiny) smoothed force at static so static stays static
-            bs[..., i] -= stop.rate_N_per_m * _softplus(-stop.gap_m, BUMP_STOP_SMOOTHING_M)
+    stops = _stop_constants(axle)
+    if stops is None:
+        bs = np.zeros_like(spring)
+    else:
+        k_bs, gap, f0 = stops
+        bs = k_bs * _softplus(travel - gap, BUMP_STOP_SMOOTHING_M) - f0
     return ElasticForces(spring=spring, bar=bar, bump_stop=bs)
 
 
