@@ -1,0 +1,750 @@
+"""The calibration audit: the lesson's cues as named PASS / FAIL / N/A checks with their numbers.
+
+Checks (each a :class:`~fourdof.analyses.ladder.Check`):
+
+* ``outside loads rise, inside loads fall`` — ay in small steps at constant speed
+  (the limit speed at the audit radius, so downforce is constant);
+* ``roll grows in the direction of the turn``;
+* ``tyre load sensitivity`` — 2·Fy(Fz/2) against Fy(Fz) at the operating slip and
+  inclination of each axle's outside tyre. A load-sensitive tyre gives a ratio above 1
+  (two half-loaded tyres make more force than one fully loaded one). A tyre whose
+  force does not depend on load at all (the linear tyre) is reported **N/A**: it is
+  not load sensitive, the balance cannot respond to the load-transfer distribution,
+  and the car must not be used for balance questions at the limit (the lesson's
+  "linear tyre shortcut"); a load-proportional tyre (ratio 1) or one with the
+  opposite sensitivity is a FAIL;
+* ``camber and steer follow the kinematics`` — the solved camber to the road and
+  steer equal the kinematics block evaluated at the wheel travel recomputed from
+  heave, roll and tyre deflection, plus body roll and the steer input;
+* ``axle balance directionality`` — softer front / stiffer rear roll path moves the
+  steer at constant radius toward oversteer (less steer), the reverse toward
+  understeer (bar and spring rates through ``--set``-style overrides);
+* ``roll-centre sensitivity`` — raising a roll centre (linear: ``roll_centre_height_m``;
+  double wishbone: lower inner pickups; solid axle: the Panhard bar) raises that
+  axle's geometric load transfer, changes its jacking force and lowers the roll;
+* ``iteration behaviour`` — fixed-point iterations with the motion ratio frozen and
+  active; on a rocker (pushrod/pullrod) car the active case must need more; a
+  one-iteration convergence of the full model FAILs (stale values);
+* ``bar change against its converted wheel rate`` — the change in front elastic load
+  transfer from a +50 % bar against the closed form
+  ``dK_f/(K_f + K_r) · m_s·a·h1/t_f`` (series tyre rate, gravity term; rigid chassis);
+* ``chassis stiffness: setup change reaches the other axle`` — delivered fraction of
+  the load-transfer-distribution change at the car's K_ch against a rigid chassis,
+  compared with the two-half-body closed form, and Deakin et al. (SAE 2000-01-3554)'s
+  80 % criterion reported (the criterion is information, not a FAIL);
+* ``left/right symmetry`` — a symmetric car's right turn mirrors its left turn; N/A
+  for an asymmetric car, with the asymmetries listed.
+
+Units: N, m, deg and g as the keys say.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .. import balance as _balance
+from .. import springs
+from ..conventions import CORNERS, G0, SIDE_SIGN
+from ..result import SolveResult
+from ..solver import solve
+from ..units import from_si, to_si, unit_of_key
+from ..vehicle.loader import with_overrides
+from .ladder import Check, _jsonable, default_radius, find_limit
+
+#: fraction of the limit at which the balance, roll-centre and setup checks are run
+OPERATING_FRACTION = 0.7
+#: tolerance of the bar-change closed form (relative)
+BAR_CLOSED_FORM_TOLERANCE = 0.20
+#: tolerance of the chassis delivered fraction against the two-half-body closed form
+DELIVERED_FRACTION_TOLERANCE = 0.10
+DEAKIN_CRITERION = 0.80
+
+
+@dataclass
+class AuditResult:
+    """The audit of one car: its checks and the operating point they used."""
+
+    vehicle: str
+    radius_m: float
+    limit_g: float
+    operating_g: float
+    checks: list[Check]
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def passed(self) -> bool:
+        return all(c.passed for c in self.checks)
+
+    def check(self, name: str) -> Check:
+        for c in self.checks:
+            if c.name == name:
+                return c
+        raise KeyError(name)
+
+    def to_dict(self) -> dict:
+        return _jsonable({"vehicle": self.vehicle, "radius_m": self.radius_m,
+                          "limit_g": self.limit_g, "operating_g": self.operating_g,
+                          "passed": self.passed, "checks": [c.to_dict() for c in self.checks],
+                          "notes": list(self.notes)})
+
+    def to_pandas(self):
+        import pandas as pd
+
+        return pd.DataFrame([{"check": c.name, "status": c.status, "detail": c.detail}
+                             for c in self.checks])
+
+    def plot(self, fig=None):
+        """A bar of PASS/FAIL/N/A per check (matplotlib figure)."""
+        import matplotlib
+
+        matplotlib.use("Agg", force=False)
+        import matplotlib.pyplot as plt
+
+        if fig is None:
+            fig, ax = plt.subplots(figsize=(9, 0.4 * len(self.checks) + 1))
+        else:
+            ax = fig.subplots()
+        colours = {"PASS": "tab:green", "FAIL": "tab:red", "N/A": "tab:gray"}
+        y = np.arange(len(self.checks))
+        ax.barh(y, [1] * len(self.checks), color=[colours[c.status] for c in self.checks])
+        ax.set_yticks(y, [f"{c.name} [{c.status}]" for c in self.checks])
+        ax.set_xticks([])
+        ax.invert_yaxis()
+        ax.set_title(f"{self.vehicle}: calibration audit")
+        fig.tight_layout()
+        return fig
+
+    def table(self) -> str:
+        L = [f"{self.vehicle}: calibration audit at R {self.radius_m:.1f} m; limit "
+             f"{self.limit_g:.3f} g (full model), checks at {self.operating_g:.3f} g "
+             f"({100 * OPERATING_FRACTION:.0f} % of the limit) unless stated"]
+        for c in self.checks:
+            L.append(f"  [{c.status:4s}] {c.name}")
+            L.append(f"         {c.detail}")
+        for n in self.notes:
+            L.append(f"  note: {n}")
+        L.append(f"  audit {'PASSED' if self.passed else 'FAILED'}"
+                 f" ({sum(c.status == 'PASS' for c in self.checks)} pass, "
+                 f"{sum(c.status == 'FAIL' for c in self.checks)} fail, "
+                 f"{sum(c.status == 'N/A' for c in self.checks)} n/a)")
+        return "\n".join(L)
+
+
+# -- helpers --------------------------------------------------------------------------------
+def _solve(vehicle, ay: float, *, radius: float | None = None, speed: float | None = None,
+           initial=None, **kw) -> SolveResult:
+    return solve(vehicle, ay=ay, radius=radius, speed=speed, raise_on_failure=False,
+                 initial=initial, **kw)
+
+
+def _get(data: dict, dotted: str) -> Any:
+    node: Any = data
+    for p in dotted.split("."):
+        if not isinstance(node, dict) or p not in node:
+            return None
+        node = node[p]
+    return node
+
+
+def scaled_overrides(vehicle, dotted: str, factor: float) -> dict[str, Any]:
+    """Overrides that scale the file's value at ``dotted`` (number, string with units or
+    ``{left, right}``; or per-side ``.left``/``.right`` tables) by ``factor``. Empty if absent."""
+    data = vehicle.source_data or {}
+    parent, key = dotted.rsplit(".", 1)
+    unit = unit_of_key(key) or "1"
+
+    def scale(v: Any) -> Any:
+        if isinstance(v, dict):
+            return {k: scale(x) for k, x in v.items()}
+        return from_si(to_si(v, unit) * factor, unit)
+
+    v = _get(data, dotted)
+    if v is not None:
+        return {dotted: scale(v)}
+    out = {}
+    for side in ("left", "right"):
+        vs = _get(data, f"{parent}.{side}.{key}")
+        if vs is not None:
+            out[f"{parent}.{side}.{key}"] = scale(vs)
+    return out
+
+
+def _roll_path(vehicle, axle: str, factor: float) -> tuple[dict[str, Any], str]:
+    """Overrides changing an axle's roll stiffness: its bar if it has one, else its springs."""
+    ov = scaled_overrides(vehicle, f"{axle}.bar.bench_rate_N_per_m", factor)
+    what = "bar bench rate"
+    if not ov:
+        for k in ("torsional_rate_N_m_per_deg", "torsional_rate_N_m_per_rad"):
+            ov = scaled_overrides(vehicle, f"{axle}.bar.{k}", factor)
+            if ov:
+                what = "bar torsional rate"
+                break
+    if not ov and _get(vehicle.source_data or {}, f"{axle}.bar.diameter_m") is not None:
+        ov = scaled_overrides(vehicle, f"{axle}.bar.diameter_m", factor ** 0.25)
+        what = "bar diameter (rate ~ d^4)"
+    if not ov:
+        ov = scaled_overrides(vehicle, f"{axle}.spring.rate_N_per_m", factor)
+        what = "spring rates"
+    return ov, what
+
+
+def tyre_is_load_independent(tyre, alpha: float, gamma: float, fz: float) -> bool:
+    """True when the tyre's Fy does not depend on load at all (e.g. the linear tyre)."""
+    f1 = float(np.asarray(tyre.lateral_force(alpha, gamma, fz)))
+    f2 = float(np.asarray(tyre.lateral_force(alpha, gamma, 0.5 * fz)))
+    return abs(f1 - f2) <= 1e-9 * max(abs(f1), 1.0)
+
+
+def _is_rocker(axle) -> bool:
+    k = axle.kinematics
+    for c in (getattr(k, "left", None), getattr(k, "right", None)):
+        link = getattr(c, "linkage", None)
+        if link is not None and getattr(link, "rocker", None) is not None:
+            return True
+    return False
+
+
+def _oversteer_direction(d_steer: float) -> str:
+    if abs(d_steer) < 1e-6:
+        return "no change"
+    return "toward oversteer" if d_steer < 0 else "toward understeer"
+
+
+# -- the checks -----------------------------------------------------------------------------
+def check_monotonic(vehicle, sweep: list[SolveResult]) -> list[Check]:
+    """Outside loads rise, inside fall, roll grows: over an ay sweep (left turn)."""
+    ay = [r.operating_point["lateral_acceleration_g"] for r in sweep]
+    loads = {c: [r.corners[c]["normal_load_N"] for r in sweep] for c in CORNERS}
+    bad = []
+    for c in CORNERS:
+        d = np.diff(loads[c])
+        want = 1.0 if c in ("FR", "RR") else -1.0
+        if not np.all(want * d > 0):
+            i = int(np.argmin(want * d))
+            bad.append(f"{c} {'rose' if want < 0 else 'fell'} by {abs(d[i]):.1f} N between "
+                       f"{ay[i]:.3f} and {ay[i + 1]:.3f} g")
+    nums = {"ay_g": ay, "loads_N": loads}
+    checks = [Check("outside loads rise, inside loads fall", "FAIL" if bad else "PASS",
+                    "; ".join(bad) if bad else
+                    f"{len(ay)} steps {ay[0]:.2f}-{ay[-1]:.2f} g at "
+                    f"{sweep[0].operating_point['speed_m_s']:.1f} m/s: FR {loads['FR'][0]:.0f}->"
+                    f"{loads['FR'][-1]:.0f} N, RR {loads['RR'][0]:.0f}->"
+                    f"{loads['RR'][-1]:.0f} N rise; FL {loads['FL'][0]:.0f}->{loads['FL'][-1]:.0f} N, "
+                    f"RL {loads['RL'][0]:.0f}->{loads['RL'][-1]:.0f} N fall", nums)]
+    rf = [r.body["roll_front_deg"] for r in sweep]
+    rr = [r.body["roll_rear_deg"] for r in sweep]
+    ok = all(x > 0 for x in rf + rr) and np.all(np.diff(rf) > 0) and np.all(np.diff(rr) > 0)
+    checks.append(Check(
+        "roll grows in the direction of the turn", "PASS" if ok else "FAIL",
+        f"left turn (roll + = left side up): front roll {rf[0]:.3f}->{rf[-1]:.3f} deg, rear "
+        f"{rr[0]:.3f}->{rr[-1]:.3f} deg, {'positive and rising' if ok else 'NOT positive and rising'}"
+        f"; roll gradient {(rf[-1] - rf[0]) / (ay[-1] - ay[0]):.3f} deg/g (front)",
+        {"ay_g": ay, "roll_front_deg": rf, "roll_rear_deg": rr}))
+    return checks
+
+
+def check_load_sensitivity(vehicle, res: SolveResult) -> Check:
+    """2·Fy(Fz/2) vs Fy(Fz) at each axle's outside-tyre operating slip and inclination."""
+    rows, statuses = {}, []
+    for name, i in (("front", 1), ("rear", 3)):
+        c = CORNERS[i]
+        axle = (vehicle.front, vehicle.rear)[i // 2]
+        tyre = axle.tires[i % 2]
+        cr = res.corners[c]
+        a, g = math.radians(cr["slip_angle_deg"]), math.radians(cr["inclination_deg"])
+        fz = cr["normal_load_N"]
+        f1 = float(np.asarray(tyre.lateral_force(a, g, fz)))
+        fh = float(np.asarray(tyre.lateral_force(a, g, 0.5 * fz)))
+        ratio = 2.0 * fh / f1 if f1 else math.nan
+        if tyre_is_load_independent(tyre, a, g, fz):
+            st = "N/A"
+        elif ratio > 1.001:
+            st = "PASS"
+        else:
+            st = "FAIL"
+        statuses.append(st)
+        rows[name] = {"corner": c, "tyre": tyre.name, "load_N": fz, "slip_deg": cr["slip_angle_deg"],
+                      "inclination_deg": cr["inclination_deg"], "Fy_N": f1, "Fy_half_load_N": fh,
+                      "two_half_over_full": ratio, "status": st}
+    status = "FAIL" if "FAIL" in statuses else ("N/A" if "N/A" in statuses else "PASS")
+    parts = []
+    for name, r in rows.items():
+        if r["status"] == "N/A":
+            parts.append(f"{name} ({r['corner']}) tyre is NOT load sensitive: its Fy does not "
+                         "depend on load, so the load-transfer distribution cannot move the balance "
+                         "(reported N/A, not PASS: do not use it for limit-balance questions)")
+        else:
+            parts.append(f"{name} ({r['corner']}): 2·Fy(Fz/2) / Fy(Fz) = {r['two_half_over_full']:.3f} "
+                         f"at {r['load_N']:.0f} N, slip {r['slip_deg']:.2f} deg"
+                         + ("" if r["status"] == "PASS" else " (not load sensitive)"))
+    return Check("tyre load sensitivity", status, "; ".join(parts), rows)
+
+
+def kinematic_recompute(vehicle, res: SolveResult) -> dict[str, dict[str, float]]:
+    """Camber to the road and steer of each corner, recomputed from the kinematics block.
+
+    Travel = tyre deflection change − (axle heave + static contact-patch y · sin roll);
+    camber to road = camber(body) − side · roll; steer = kinematic steer + steer input
+    (Ackermann split) at steered corners.
+    """
+    out = {}
+    delta = math.radians(res.body["steer_deg"])
+    dl, dr = _balance.wheel_steer_front(delta, vehicle.front.track_m, vehicle.wheelbase_m,
+                                        vehicle.steering.ackermann)
+    fz0 = vehicle.static_loads_N
+    for ax, axle in enumerate((vehicle.front, vehicle.rear)):
+        name = ("front", "rear")[ax]
+        phi = math.radians(res.body[f"roll_{name}_deg"])
+        z = res.body[f"heave_{name}_m"]
+        st0 = axle.kinematics.evaluate(0.0, 0.0)
+        y0 = (float(st0.left.cp_y_m), float(st0.right.cp_y_m))
+        travel = []
+        for j in range(2):
+            i = 2 * ax + j
+            k = axle.tire_vertical_rate_N_per_m[j]
+            comp = 0.0 if math.isinf(k) else 1.0 / k
+            travel.append(comp * (res.corners[CORNERS[i]]["normal_load_N"] - fz0[i])
+                          - (z + y0[j] * math.sin(phi)))
+        st = axle.kinematics.evaluate(travel[0], travel[1])
+        for j, cs in enumerate((st.left, st.right)):
+            i = 2 * ax + j
+            steer = float(cs.steer_rad) + ((dl, dr)[j] if axle.steered else 0.0)
+            out[CORNERS[i]] = {"travel_m": travel[j],
+                               "camber_deg": math.degrees(float(cs.camber_rad) - SIDE_SIGN[i] * phi),
+                               "steer_deg": math.degrees(steer)}
+    return out
+
+
+def check_kinematics_followed(vehicle, sweep: list[SolveResult]) -> Check:
+    worst = {"travel_m": 0.0, "camber_deg": 0.0, "steer_deg": 0.0}
+    where = {}
+    for r in sweep:
+        rec = kinematic_recompute(vehicle, r)
+        for c in CORNERS:
+            for k, solved in (("travel_m", r.corners[c]["wheel_travel_m"]),
+                              ("camber_deg", r.corners[c]["camber_deg"]),
+                              ("steer_deg", r.corners[c]["steer_deg"])):
+                d = abs(rec[c][k] - solved)
+                if d >= worst[k]:
+                    worst[k] = d
+                    where[k] = f"{c} at {r.operating_point['lateral_acceleration_g']:.3f} g"
+    ok = worst["travel_m"] < 1e-7 and worst["camber_deg"] < 1e-5 and worst["steer_deg"] < 1e-5
+    last = sweep[-1]
+    rec = kinematic_recompute(vehicle, last)
+    fr = last.corners["FR"]
+    return Check(
+        "camber and steer follow the kinematics", "PASS" if ok else "FAIL",
+        f"largest difference solved vs recomputed over {len(sweep)} points: travel "
+        f"{worst['travel_m'] * 1e3:.2e} mm, camber {worst['camber_deg']:.2e} deg, steer "
+        f"{worst['steer_deg']:.2e} deg; e.g. FR at {last.operating_point['lateral_acceleration_g']:.2f} g:"
+        f" travel {fr['wheel_travel_m'] * 1e3:.1f} mm, camber {fr['camber_deg']:.3f} (recomputed "
+        f"{rec['FR']['camber_deg']:.3f}) deg, steer {fr['steer_deg']:.3f} deg",
+        {"max_difference": worst, "where": where})
+
+
+def check_axle_balance(vehicle, base: SolveResult, ay: float, radius: float,
+                       load_sensitive: bool) -> Check:
+    """Softer front / stiffer rear -> less steer (toward oversteer); the reverse -> more."""
+    cases = (("front", 0.6, -1.0), ("front", 1.5, 1.0), ("rear", 1.5, -1.0), ("rear", 0.6, 1.0))
+    d0 = base.body["steer_deg"]
+    s0 = base.balance["lateral_load_transfer_front_share"]
+    rows, bad = [], []
+    for axle, f, want in cases:
+        ov, what = _roll_path(vehicle, axle, f)
+        if not ov:
+            rows.append({"change": f"{axle} x{f}", "skipped": "nothing to override"})
+            continue
+        v2 = with_overrides(vehicle, ov)
+        r = _solve(v2, ay, radius=radius, initial=base)
+        if not r.converged:
+            bad.append(f"{axle} {what} x{f}: not converged")
+            continue
+        dd = r.body["steer_deg"] - d0
+        ds = r.balance["lateral_load_transfer_front_share"] - s0
+        rows.append({"change": f"{axle} {what} x{f}", "overrides": ov, "d_steer_deg": dd,
+                     "d_lt_front_share": ds})
+        if not (want * dd > 0):
+            bad.append(f"{axle} {what} x{f}: steer {dd:+.4f} deg, expected "
+                       f"{'more' if want > 0 else 'less'}")
+    txt = "; ".join(f"{r['change']}: steer {r['d_steer_deg']:+.4f} deg "
+                    f"({_oversteer_direction(r['d_steer_deg'])}), front LT share "
+                    f"{100 * r['d_lt_front_share']:+.2f} pt" for r in rows if "d_steer_deg" in r)
+    if not load_sensitive:
+        return Check("axle balance directionality", "N/A",
+                     "the tyres are not load sensitive, so the roll-stiffness distribution "
+                     f"cannot move the balance through the tyre loads ({txt})",
+                     {"baseline_steer_deg": d0, "cases": rows})
+    return Check("axle balance directionality", "FAIL" if bad else "PASS",
+                 ("; ".join(bad) + " | " + txt) if bad else
+                 f"at {ay / G0:.3f} g on R {radius:.0f} m, steer {d0:.3f} deg: " + txt,
+                 {"baseline_steer_deg": d0, "baseline_lt_front_share": s0, "cases": rows})
+
+
+def _raised_roll_centre(vehicle, axle: str) -> tuple[dict[str, Any] | None, str]:
+    """Overrides that raise an axle's roll centre, by what its kinematics supports."""
+    data = vehicle.source_data or {}
+    ax = getattr(vehicle, axle)
+    kt = ax.kinematics_type
+    ksec = data.get(axle, {}).get("kinematics", {})
+    if kt == "linear":
+        h = to_si(ksec["roll_centre_height_m"], "m")
+        return {f"{axle}.kinematics.roll_centre_height_m": h + 0.03}, "roll_centre_height_m +30 mm"
+    if kt == "solid_axle":
+        ov = {}
+        for k in ("panhard_body_end_height_m", "panhard_axle_end_height_m", "watts_pivot_height_m"):
+            if k in ksec:
+                ov[f"{axle}.kinematics.{k}"] = to_si(ksec[k], "m") + 0.05
+        return ov, "Panhard bar / Watt's pivot +50 mm"
+    if kt == "double_wishbone":
+        inline = {k: v for k, v in ksec.items() if k != "hardpoints"}
+        spec = dict(ksec)
+        if "hardpoints" in ksec:
+            base = Path(vehicle.source_file).parent if vehicle.source_file else Path(".")
+            spec = tomllib.loads((base / ksec["hardpoints"]).read_text(encoding="utf-8"))
+            for k in ("title", "source", "notes", "representative"):
+                spec.pop(k, None)
+        dz = 10.0
+        for side in ("left", "right"):
+            if side not in spec:
+                continue
+            s = dict(spec[side])
+            for p in ("lower_front_inner", "lower_rear_inner"):
+                if f"{p}_mm" in s:
+                    x, y, zz = s[f"{p}_mm"]
+                    s[f"{p}_mm"] = [x, y, zz + dz]
+                elif f"{p}_m" in s:
+                    x, y, zz = s[f"{p}_m"]
+                    s[f"{p}_m"] = [x, y, zz + dz / 1000]
+            spec[side] = s
+        inline.update({k: v for k, v in spec.items()})
+        return {f"{axle}.kinematics": inline}, "lower wishbone inner pickups +10 mm"
+    return None, f"{kt} kinematics: no generic roll-centre move (edit the tables)"
+
+
+def check_roll_centre(vehicle, base: SolveResult, ay: float, radius: float) -> Check:
+    """A higher roll centre: more geometric LT on that axle, other jacking, less roll."""
+    rows, bad, na = [], [], []
+    for axle in ("front", "rear"):
+        ov, what = _raised_roll_centre(vehicle, axle)
+        if not ov:
+            na.append(f"{axle}: {what}")
+            continue
+        v2 = with_overrides(vehicle, ov)
+        rc0 = float(getattr(vehicle, axle).kinematics.evaluate(0.0, 0.0).roll_centre_height_m)
+        rc1 = float(getattr(v2, axle).kinematics.evaluate(0.0, 0.0).roll_centre_height_m)
+        r = _solve(v2, ay, radius=radius, initial=base)
+        if not r.converged:
+            bad.append(f"{axle}: not converged after {what}")
+            continue
+        a0, a1 = base.axles[axle], r.axles[axle]
+        c = ("FL", "FR") if axle == "front" else ("RL", "RR")
+        j0 = sum(base.corners[k]["jacking_force_N"] for k in c)
+        j1 = sum(r.corners[k]["jacking_force_N"] for k in c)
+        row = {"axle": axle, "change": what, "static_rc_height_m": [rc0, rc1],
+               "solved_rc_height_m": [a0["roll_centre_height_m"], a1["roll_centre_height_m"]],
+               "geometric_lt_N": [a0["load_transfer_N"]["geometric"], a1["load_transfer_N"]["geometric"]],
+               "elastic_lt_N": [a0["load_transfer_N"]["elastic"], a1["load_transfer_N"]["elastic"]],
+               "axle_jacking_N": [j0, j1],
+               "roll_deg": [base.body[f"roll_{axle}_deg"], r.body[f"roll_{axle}_deg"]],
+               "lt_front_share": [base.balance["lateral_load_transfer_front_share"],
+                                  r.balance["lateral_load_transfer_front_share"]]}
+        rows.append(row)
+        dg = row["geometric_lt_N"][1] - row["geometric_lt_N"][0]
+        dphi = row["roll_deg"][1] - row["roll_deg"][0]
+        if rc1 - rc0 < 0.002:
+            bad.append(f"{axle}: {what} moved the static roll centre only {1e3 * (rc1 - rc0):.1f} mm")
+        if not dg > 0.5:
+            bad.append(f"{axle}: geometric LT changed {dg:+.1f} N (expected a rise)")
+        if not dphi < 0:
+            bad.append(f"{axle}: roll changed {dphi:+.4f} deg (expected less)")
+        if abs(j1 - j0) < 0.1:
+            bad.append(f"{axle}: jacking force unchanged")
+    txt = "; ".join(
+        f"{r['axle']} {r['change']}: RC {1e3 * r['static_rc_height_m'][0]:.0f}->"
+        f"{1e3 * r['static_rc_height_m'][1]:.0f} mm static, geometric LT "
+        f"{r['geometric_lt_N'][0]:.0f}->{r['geometric_lt_N'][1]:.0f} N, elastic "
+        f"{r['elastic_lt_N'][0]:.0f}->{r['elastic_lt_N'][1]:.0f} N, jacking "
+        f"{r['axle_jacking_N'][0]:.0f}->{r['axle_jacking_N'][1]:.0f} N, roll "
+        f"{r['roll_deg'][0]:.3f}->{r['roll_deg'][1]:.3f} deg" for r in rows)
+    if na:
+        txt += ("; " if txt else "") + "; ".join(na)
+    status = "FAIL" if bad else ("N/A" if not rows else "PASS")
+    return Check("roll-centre sensitivity", status,
+                 ("; ".join(bad) + " | " + txt) if bad else txt, {"cases": rows, "not_applicable": na})
+
+
+def check_iterations(vehicle, ay: float, radius: float) -> Check:
+    """Fixed-point iterations, motion ratio frozen vs active; one-pass convergence flagged."""
+    kw = {"method": "fixed-point", "max_iterations": 400}
+    fr = _solve(vehicle, ay, radius=radius, freeze_motion_ratio=True, **kw)
+    ac = _solve(vehicle, ay, radius=radius, freeze_motion_ratio=False, **kw)
+    nf, na = fr.convergence.iterations, ac.convergence.iterations
+    rocker = [a for a in ("front", "rear") if _is_rocker(getattr(vehicle, a))]
+    irs = [ac.corners[c]["installation_ratio"] for c in CORNERS]
+    irs0 = [fr.corners[c]["installation_ratio"] for c in CORNERS]
+    nums = {"frozen_iterations": nf, "active_iterations": na, "rocker_axles": rocker,
+            "frozen_converged": fr.converged, "active_converged": ac.converged,
+            "installation_ratio_frozen": irs0, "installation_ratio_active": irs}
+    problems = []
+    if not (fr.converged and ac.converged):
+        problems.append(f"not converged (frozen {fr.converged}, active {ac.converged})")
+    if min(nf, na) <= 1:
+        problems.append("the full model converged in one fixed-point iteration: stale values?")
+    if rocker and not na > nf:
+        problems.append(f"rocker car ({', '.join(rocker)}): active motion ratio needed {na} "
+                        f"iterations, frozen {nf}; expected more")
+    txt = (f"at {ay / G0:.3f} g: fixed-point {nf} iterations frozen, {na} with the motion ratio "
+           f"active; IR FL {irs0[0]:.3f}->{irs[0]:.3f}, RR {irs0[3]:.3f}->{irs[3]:.3f}; "
+           + (f"bell-crank on the {' and '.join(rocker)} axle" if rocker else
+              "no bell-crank: the count need not rise"))
+    return Check("iteration behaviour", "FAIL" if problems else "PASS",
+                 ("; ".join(problems) + " | " + txt) if problems else txt, nums)
+
+
+def _axle_roll_stiffness_series(axle) -> tuple[float, float]:
+    """Suspension roll stiffness [N m/rad] and the same in series with the tyres."""
+    ks = springs.static_rates(axle)["roll_stiffness_N_m_per_rad"]
+    kt = [k for k in axle.tire_vertical_rate_N_per_m]
+    if any(math.isinf(k) for k in kt):
+        return ks, ks
+    k_tyre = 0.5 * float(np.mean(kt)) * axle.track_m ** 2
+    return ks, springs.series(ks, k_tyre)
+
+
+def _two_half_body(vehicle, kf: float, kr: float, kch: float, ay: float) -> tuple[float, float]:
+    """Elastic roll moments (K_f φ_f, K_r φ_r) [N m] of the two-half-body model at ay [m/s^2]."""
+    v = vehicle
+    q = v.static_sprung_loads_N
+    m_h = np.array([q[0] + q[1], q[2] + q[3]]) / G0
+    hs = v.sprung_cg[2]
+    rc = [float(a.kinematics.evaluate(0.0, 0.0).roll_centre_height_m) for a in v.axles]
+    M = np.array([m_h[i] * ay * (hs - rc[i]) for i in range(2)])
+    G = np.array([m_h[i] * G0 * (hs - rc[i]) for i in range(2)])  # gravity term per rad
+    if math.isinf(kch):
+        phi = M.sum() / (kf + kr - G.sum())
+        return kf * phi, kr * phi
+    A = np.array([[kf + kch - G[0], -kch], [-kch, kr + kch - G[1]]])
+    phi = np.linalg.solve(A, M)
+    return kf * phi[0], kr * phi[1]
+
+
+def check_bar_closed_form(vehicle, base_rigid: SolveResult, ay: float, radius: float) -> Check:
+    """+50 % front bar: solved d(front elastic LT) vs the closed-form elastic split (rigid chassis)."""
+    ov, what = _roll_path(vehicle, "front", 1.5)
+    rigid = vehicle.replace(chassis_torsional_stiffness_N_m_per_rad=math.inf)
+    v2 = with_overrides(vehicle, ov).replace(chassis_torsional_stiffness_N_m_per_rad=math.inf)
+    r = _solve(v2, ay, radius=radius, initial=base_rigid)
+    kf0, kf0s = _axle_roll_stiffness_series(rigid.front)
+    kf1, kf1s = _axle_roll_stiffness_series(v2.front)
+    _, krs = _axle_roll_stiffness_series(rigid.rear)
+    e0 = _two_half_body(rigid, kf0s, krs, math.inf, ay)[0] / rigid.front.track_m
+    e1 = _two_half_body(v2, kf1s, krs, math.inf, ay)[0] / rigid.front.track_m
+    d_cf = e1 - e0
+    d_sv = (r.axles["front"]["load_transfer_N"]["elastic"]
+            - base_rigid.axles["front"]["load_transfer_N"]["elastic"])
+    rel = abs(d_sv - d_cf) / max(abs(d_cf), 1e-9)
+    bar = vehicle.front.bar
+    rates = springs.static_rates(vehicle.front)
+    hand = None
+    if bar is not None:
+        irb = rates["bar_installation_ratio"]
+        y = [float(vehicle.front.kinematics.evaluate(0.0, 0.0).left.cp_y_m),
+             float(vehicle.front.kinematics.evaluate(0.0, 0.0).right.cp_y_m)]
+        t = y[0] - y[1]
+        if not vehicle.front.solid:
+            hand = bar.bench_rate_N_per_m * irb[0] * irb[1] * t * t
+    ok = r.converged and d_sv > 0 and rel <= BAR_CLOSED_FORM_TOLERANCE
+    bar_txt = ""
+    if hand is not None:
+        bar_txt = (f"; bar roll stiffness k_bench·IR_bar²·t² = {math.radians(hand):.0f} N·m/deg, "
+                   f"block {math.radians(rates['bar_roll_stiffness_N_m_per_rad']):.0f} N·m/deg")
+    return Check(
+        "bar change against its converted wheel rate", "PASS" if ok else "FAIL",
+        f"front {what} x1.5 (rigid chassis, {ay / G0:.3f} g): front roll stiffness "
+        f"{math.radians(kf0):.0f}->{math.radians(kf1):.0f} N·m/deg (with tyres "
+        f"{math.radians(kf0s):.0f}->{math.radians(kf1s):.0f}); d(front elastic LT) solved "
+        f"{d_sv:+.1f} N, closed form {d_cf:+.1f} N ({100 * rel:.1f} % apart, tolerance "
+        f"{100 * BAR_CLOSED_FORM_TOLERANCE:.0f} %)" + bar_txt,
+        {"overrides": ov, "d_elastic_solved_N": d_sv, "d_elastic_closed_form_N": d_cf,
+         "relative_difference": rel, "front_roll_stiffness_N_m_per_deg": [math.radians(kf0),
+                                                                           math.radians(kf1)],
+         "bar_roll_stiffness_hand_N_m_per_deg": None if hand is None else math.radians(hand)})
+
+
+def _elastic_share(res: SolveResult, vehicle) -> float:
+    ef = res.axles["front"]["load_transfer_N"]["elastic"] * vehicle.front.track_m
+    er = res.axles["rear"]["load_transfer_N"]["elastic"] * vehicle.rear.track_m
+    return ef / (ef + er)
+
+
+def chassis_sweep(vehicle, ay: float, radius: float, factor: float = 1.5,
+                  k_values_N_m_per_deg: list[float] | None = None) -> dict[str, Any]:
+    """Front roll-path change (x ``factor``) at several chassis stiffnesses: delivered fractions.
+
+    Returns per K_ch [N m/deg] the change of the front share of lateral load transfer
+    (total and elastic) and its fraction of the rigid-chassis change, with the
+    two-half-body closed form beside it.
+    """
+    from ..chassis import delivered_fraction
+
+    ov, what = _roll_path(vehicle, "front", factor)
+    stiff = with_overrides(vehicle, ov)
+    _, kfs = _axle_roll_stiffness_series(vehicle.front)
+    _, krs = _axle_roll_stiffness_series(vehicle.rear)
+    _, kfs1 = _axle_roll_stiffness_series(stiff.front)
+    k_tot = kfs + krs
+    k_car = vehicle.chassis_torsional_stiffness_N_m_per_rad
+    if k_values_N_m_per_deg is None:
+        ks = [math.radians(k_tot) * f for f in (0.5, 1.0, 2.0, 5.0)]
+        k_values_N_m_per_deg = [*sorted({*ks, math.radians(k_car)})]
+    rows = []
+    for kd in [*k_values_N_m_per_deg, math.inf]:
+        k = math.degrees(kd) if math.isfinite(kd) else math.inf
+        a = _solve(vehicle.replace(chassis_torsional_stiffness_N_m_per_rad=k), ay, radius=radius)
+        b = _solve(stiff.replace(chassis_torsional_stiffness_N_m_per_rad=k), ay, radius=radius,
+                   initial=a)
+        cf0 = _two_half_body(vehicle, kfs, krs, k, ay)
+        cf1 = _two_half_body(vehicle, kfs1, krs, k, ay)
+        rows.append({"k_chassis_N_m_per_deg": kd, "converged": a.converged and b.converged,
+                     "d_lt_front_share": b.balance["lateral_load_transfer_front_share"]
+                     - a.balance["lateral_load_transfer_front_share"],
+                     "d_elastic_front_share": _elastic_share(b, stiff) - _elastic_share(a, vehicle),
+                     "d_elastic_front_share_closed_form": cf1[0] / sum(cf1) - cf0[0] / sum(cf0),
+                     "d_steer_deg": b.body["steer_deg"] - a.body["steer_deg"],
+                     "deakin_delivered_fraction": delivered_fraction(
+                         k_tot, k, kfs / k_tot) if math.isfinite(k) else 1.0})
+    rig = rows[-1]
+    for r in rows:
+        r["delivered_fraction"] = r["d_lt_front_share"] / rig["d_lt_front_share"]
+        r["delivered_fraction_closed_form"] = (r["d_elastic_front_share_closed_form"]
+                                               / rig["d_elastic_front_share_closed_form"])
+    return {"change": f"front {what} x{factor}", "overrides": ov, "k_total_N_m_per_deg":
+            math.radians(k_tot), "k_car_N_m_per_deg": math.radians(k_car), "rows": rows}
+
+
+def check_chassis(vehicle, ay: float, radius: float) -> Check:
+    k_car = vehicle.chassis_torsional_stiffness_N_m_per_rad
+    if math.isinf(k_car):
+        return Check("chassis stiffness: setup change reaches the other axle", "N/A",
+                     "the car's chassis is rigid (infinite torsional stiffness): every setup "
+                     "change reaches the other axle by construction")
+    sw = chassis_sweep(vehicle, ay, radius)
+    rows = sw["rows"]
+    car = next(r for r in rows if math.isclose(r["k_chassis_N_m_per_deg"], sw["k_car_N_m_per_deg"]))
+    rig = rows[-1]
+    bad = []
+    if not all(r["converged"] for r in rows):
+        bad.append("a sweep point did not converge")
+    if not rig["d_lt_front_share"] > 0:
+        bad.append(f"a stiffer front roll path moved the front LT share {rig['d_lt_front_share']:+.4f}"
+                   " with a rigid chassis (expected a rise)")
+    dev = abs(car["delivered_fraction"] - car["delivered_fraction_closed_form"])
+    if dev > DELIVERED_FRACTION_TOLERANCE:
+        bad.append(f"delivered fraction {car['delivered_fraction']:.3f} vs two-half-body "
+                   f"{car['delivered_fraction_closed_form']:.3f}")
+    if not -0.05 <= car["delivered_fraction"] <= 1.05:
+        bad.append(f"delivered fraction {car['delivered_fraction']:.3f} outside [0, 1]")
+    f = car["delivered_fraction"]
+    verdict = ("stiff enough" if f >= DEAKIN_CRITERION else "NOT stiff enough")
+    sweep_txt = ", ".join(f"{r['k_chassis_N_m_per_deg']:.0f}: {100 * r['delivered_fraction']:.0f} %"
+                          for r in rows[:-1])
+    txt = (f"{sw['change']} at {ay / G0:.3f} g: front LT share +{100 * rig['d_lt_front_share']:.2f} pt "
+           f"rigid, +{100 * car['d_lt_front_share']:.2f} pt at the car's K_ch "
+           f"{sw['k_car_N_m_per_deg']:.0f} N·m/deg (K_ch/K_tot = "
+           f"{sw['k_car_N_m_per_deg'] / sw['k_total_N_m_per_deg']:.2f}): delivered {100 * f:.1f} % "
+           f"(two-half-body {100 * car['delivered_fraction_closed_form']:.1f} %, Deakin-type "
+           f"{100 * car['deakin_delivered_fraction']:.1f} %) -> {verdict} by Deakin et al. "
+           f"SAE 2000-01-3554's 80 % criterion; sweep K_ch [N·m/deg]: {sweep_txt}")
+    return Check("chassis stiffness: setup change reaches the other axle",
+                 "FAIL" if bad else "PASS", ("; ".join(bad) + " | " + txt) if bad else txt, sw)
+
+
+def asymmetries(vehicle) -> list[str]:
+    """Why a car is not left/right symmetric (empty when it is)."""
+    out = []
+    q = vehicle.static_loads_N
+    if abs(q[0] - q[1]) > 0.5 or abs(q[2] - q[3]) > 0.5:
+        left = (q[0] + q[2]) / q.sum()
+        out.append(f"static loads: left side {100 * left:.1f} %, cross (FR+RL) "
+                   f"{100 * (q[1] + q[2]) / q.sum():.1f} %")
+    for a in vehicle.axles:
+        if a.springs[0].rate_N_per_m != a.springs[1].rate_N_per_m:
+            out.append(f"{a.name} springs left {a.springs[0].rate_N_per_m / 1e3:.1f} / right "
+                       f"{a.springs[1].rate_N_per_m / 1e3:.1f} N/mm")
+        if abs(a.loaded_radius_m[0] - a.loaded_radius_m[1]) > 1e-6:
+            out.append(f"{a.name} tyre radius left {1e3 * a.loaded_radius_m[0]:.1f} / right "
+                       f"{1e3 * a.loaded_radius_m[1]:.1f} mm (stagger)")
+        s1 = a.kinematics.evaluate(0.01, -0.01)
+        s2 = a.kinematics.evaluate(-0.01, 0.01)
+        if (abs(float(s1.left.camber_rad) - float(s2.right.camber_rad)) > 1e-9
+                or abs(float(s1.left.steer_rad) + float(s2.right.steer_rad)) > 1e-9
+                or abs(float(s1.left.spring_ir) - float(s2.right.spring_ir)) > 1e-9):
+            out.append(f"{a.name} kinematics: left and right differ")
+    return out
+
+
+def check_symmetry(vehicle, ay: float, radius: float, left: SolveResult) -> Check:
+    asym = asymmetries(vehicle)
+    if asym:
+        return Check("left/right symmetry", "N/A",
+                     "asymmetric car, so a right turn is not a mirrored left turn: " + "; ".join(asym),
+                     {"asymmetries": asym})
+    right = _solve(vehicle, -ay, radius=-radius)
+    pairs = (("FL", "FR"), ("FR", "FL"), ("RL", "RR"), ("RR", "RL"))
+    worst = 0.0
+    for a, b in pairs:
+        ca, cb = left.corners[a], right.corners[b]
+        for k, sgn in (("normal_load_N", 1), ("lateral_force_N", -1), ("camber_deg", 1),
+                       ("steer_deg", -1), ("slip_angle_deg", -1)):
+            scale = max(abs(ca[k]), 1.0)
+            worst = max(worst, abs(ca[k] - sgn * cb[k]) / scale)
+    for k in ("steer_deg", "roll_front_deg", "roll_rear_deg", "body_slip_deg"):
+        worst = max(worst, abs(left.body[k] + right.body[k]) / max(abs(left.body[k]), 1e-3))
+    ok = right.converged and worst < 1e-5
+    return Check("left/right symmetry", "PASS" if ok else "FAIL",
+                 f"right turn at {-ay / G0:.3f} g mirrors the left turn: largest relative "
+                 f"difference {worst:.1e} (loads, Fy, camber, steer, slip, roll)",
+                 {"max_relative_difference": worst})
+
+
+# -- the audit ----------------------------------------------------------------------------
+def run_audit(vehicle, *, radius_m: float | None = None, steps: int = 9) -> AuditResult:
+    """Run every check on ``vehicle`` at path radius ``radius_m`` [m] (default 100 m)."""
+    radius = float(abs(radius_m)) if radius_m is not None else default_radius(vehicle)
+    limit = find_limit(vehicle, radius)
+    ay = OPERATING_FRACTION * limit * G0
+    base = _solve(vehicle, ay, radius=radius)
+    notes = []
+    v_lim = math.sqrt(limit * G0 * radius)
+    sweep, prev = [], None
+    for f in np.linspace(0.1, 0.9, steps):
+        r = _solve(vehicle, f * limit * G0, speed=v_lim, initial=prev)
+        if r.converged:
+            sweep.append(r)
+            prev = r
+    checks = check_monotonic(vehicle, sweep)
+    ls = check_load_sensitivity(vehicle, base)
+    checks.append(ls)
+    checks.append(check_kinematics_followed(vehicle, sweep))
+    checks.append(check_axle_balance(vehicle, base, ay, radius, load_sensitive=ls.status != "N/A"))
+    checks.append(check_roll_centre(vehicle, base, ay, radius))
+    checks.append(check_iterations(vehicle, 0.9 * limit * G0, radius))
+    rigid = vehicle.replace(chassis_torsional_stiffness_N_m_per_rad=math.inf)
+    base_rigid = _solve(rigid, ay, radius=radius, initial=base)
+    checks.append(check_bar_closed_form(vehicle, base_rigid, ay, radius))
+    checks.append(check_chassis(vehicle, ay, radius))
+    checks.append(check_symmetry(vehicle, ay, radius, base))
+    if len(sweep) < steps:
+        notes.append(f"{steps - len(sweep)} of the {steps} monotonic-sweep points did not converge")
+    return AuditResult(vehicle=vehicle.name, radius_m=radius, limit_g=limit,
+                       operating_g=ay / G0, checks=checks, notes=notes)
+
+
+__all__ = ["AuditResult", "asymmetries", "chassis_sweep", "kinematic_recompute", "run_audit",
+           "scaled_overrides"]
