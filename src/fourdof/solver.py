@@ -279,7 +279,8 @@ class Assembly:
         # wheel travel of each corner from body heave/roll and tyre deflection
         zc = z[..., self._axle_of_corner]
         phic = phi[..., self._axle_of_corner]
-        w = self.compliance * (Fz - self.Fz_static)
+        # a tyre compresses under load, so its wheel drops: w = -(Fz - Fz_static) / k_tyre
+        w = -self.compliance * (Fz - self.Fz_static)
         travel = w - (zc + self.y0 * np.sin(phic))
         if not (body_on and kin_on):
             travel_k = np.zeros_like(travel) if not kin_on else travel

@@ -128,3 +128,41 @@ def test_sign_conventions_left_turn():
     assert c["FL"]["wheel_travel_m"] < 0 < c["FR"]["wheel_travel_m"]  # inside droop, outside bump
     assert res.body["steer_deg"] > 0
     assert all(c[n]["lateral_force_N"] > 0 for n in ("FL", "FR", "RL", "RR"))
+
+
+def test_tyre_vertical_compliance_in_series_with_the_suspension():
+    """Roll centres at ground, rigid chassis, compliant tyres: suspension and tyre roll in series.
+
+    Body roll φ (to the ground); each axle's unsprung mass rolls θ_i on its tyres. The
+    suspension carries K_s,i (φ - θ_i); the tyres carry that plus the unsprung moment:
+    K_t,i θ_i = K_s,i (φ - θ_i) + m_u,i a h_u,i; the body: Σ K_s,i (φ - θ_i) = m_s a h_s + m_s g h_s φ.
+    """
+    kw = dict(BASE, rcf=0.0, rcr=0.0)
+    kt = 150e3  # N/m per tyre
+    car = make_car(**kw, ktyre=kt)
+    ay = 6.0
+    res = solve(car, ay=ay, radius=300.0)
+    ay_v = ay * math.cos(math.radians(res.body["body_slip_deg"]))
+    g = 9.80665
+    m = kw["mass"]
+    muf, mur = kw["muf"], kw["mur"]
+    ms = m - muf - mur
+    hs = (m * kw["h"] - muf * kw["huf"] - mur * kw["hur"]) / ms
+    t = np.array([kw["tf"], kw["tr"]])
+    Ks = np.array([kw["kf"] * kw["irf"] ** 2 * t[0] ** 2 / 2 + kw["barf"] * kw["bar_irf"] ** 2 * t[0] ** 2,
+                   kw["kr"] * kw["irr"] ** 2 * t[1] ** 2 / 2 + kw["barr"] * kw["bar_irr"] ** 2 * t[1] ** 2])
+    Kt = kt * t**2 / 2
+    Mu = np.array([muf * kw["huf"], mur * kw["hur"]]) * ay_v
+    # θ_i = (K_s,i φ + M_u,i) / (K_t,i + K_s,i); substitute into the body equation (linear in φ)
+    a_coef = np.sum(Ks * (1 - Ks / (Kt + Ks)))
+    b_coef = np.sum(Ks * Mu / (Kt + Ks))
+    phi = (ms * ay_v * hs + b_coef) / (a_coef - ms * g * hs)
+    theta = (Ks * phi + Mu) / (Kt + Ks)
+    assert math.radians(res.body["roll_front_deg"]) == pytest.approx(phi, rel=2e-3)
+    for i, name in enumerate(("front", "rear")):
+        lt = res.axles[name]["load_transfer_N"]
+        assert lt["elastic"] == pytest.approx(Ks[i] * (phi - theta[i]) / t[i], rel=2e-3)
+        assert lt["total"] == pytest.approx(Kt[i] * theta[i] / t[i], rel=2e-3)
+    # the compliant car rolls more than the rigid-tyre one
+    rigid = solve(make_car(**kw), ay=ay, radius=300.0)
+    assert res.body["roll_front_deg"] > rigid.body["roll_front_deg"]
