@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from ..errors import ConvergenceError
+from ..errors import ConvergenceError, InputError
 from . import _common
 
 
@@ -28,6 +28,10 @@ def register(sub) -> None:
 def run(args: argparse.Namespace) -> int:
     from ..solver import solve
 
+    given = [f"--{n}" for n in ("ay", "speed", "radius") if getattr(args, n) is not None]
+    if len(given) != 2:
+        raise InputError("give exactly two of --ay, --speed and --radius (got "
+                         + (", ".join(given) if given else "none") + ")")
     vehicle = _common.load(args)
     kw = _common.solver_kwargs(args)
     method = kw.pop("method")
