@@ -36,12 +36,15 @@ def add_solver(p: argparse.ArgumentParser) -> None:
     p.add_argument("--max-iterations", type=int, default=None)
     p.add_argument("--freeze-motion-ratio", action="store_true",
                    help="hold every installation ratio at its static value")
+    p.add_argument("--aligning-moment", action="store_true",
+                   help="include the tyres' aligning moments in the yaw balance")
 
 
 def solver_kwargs(args: argparse.Namespace) -> dict:
     return {"method": args.method, "relaxation": args.relaxation, "tolerance": args.tolerance,
             "max_iterations": args.max_iterations,
-            "freeze_motion_ratio": args.freeze_motion_ratio}
+            "freeze_motion_ratio": args.freeze_motion_ratio,
+            "aligning_moment": args.aligning_moment}
 
 
 def load(args: argparse.Namespace, path: str | None = None):
