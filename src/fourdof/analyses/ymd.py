@@ -255,24 +255,33 @@ def _continue_from_neighbours(vehicle, V, D, B, res, options, max_passes: int = 
 
 
 def _refine_trim(vehicle, V, delta, b0, b1, c0, c1, options, W, L, n_iter: int = 12):
-    """Secant in beta on C_N(beta; delta) = 0 for many crossings at once; returns the batch."""
+    """Secant in beta on C_N(beta; delta) = 0 for many bracketed crossings at once (a step that
+    would leave the bracket is replaced by bisection). Returns (beta [rad], the last batch)."""
     bl, bh, cl, ch = b0.copy(), b1.copy(), c0.copy(), c1.copy()
+    xa, fa = b0.copy(), c0.copy()
+    xb, fb = b1.copy(), c1.copy()
     b = bl - cl * (bh - bl) / (ch - cl)
     r = None
+    b_eval = b
     for _ in range(n_iter):
         r = _solve(vehicle, V, delta, b, options)
+        b_eval = b
         c = _cn(r, W, L)
-        if np.all(np.abs(np.nan_to_num(c, nan=0.0)) < 1e-10):
+        if np.all(np.abs(np.nan_to_num(c, nan=0.0)) < 1e-12):
             break
-        # keep the bracket (regula falsi, Illinois) so a flat C_N cannot throw the step away
-        left = np.sign(c) == np.sign(cl)
-        bl = np.where(left, b, bl)
-        cl = np.where(left, c, cl * np.where(left, 1.0, 0.5))
-        bh = np.where(~left, b, bh)
-        ch = np.where(~left, c, ch * np.where(~left, 1.0, 0.5))
-        nb = bl - cl * (bh - bl) / (ch - cl)
-        b = np.where(np.isfinite(nb) & np.isfinite(c), nb, b)
-    return b, r
+        ok = np.isfinite(c)
+        left = ok & (np.sign(c) == np.sign(cl))
+        right = ok & ~left
+        bl, cl = np.where(left, b, bl), np.where(left, c, cl)
+        bh, ch = np.where(right, b, bh), np.where(right, c, ch)
+        xa, fa, xb, fb = xb, fb, np.where(ok, b, xb), np.where(ok, c, fb)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            sec = xb - fb * (xb - xa) / (fb - fa)
+        lo, hi = np.minimum(bl, bh), np.maximum(bl, bh)
+        inside = np.isfinite(sec) & (sec > lo) & (sec < hi)
+        nb = np.where(inside, sec, 0.5 * (bl + bh))
+        b = np.where(ok & (np.abs(c) >= 1e-12), nb, b)
+    return b_eval, r
 
 
 def ymd(vehicle, speed_m_s: float, *, slip_range_deg: str | tuple[float, float] = (-6.0, 6.0),
