@@ -1,0 +1,94 @@
+"""Every analysis command on every shipped example exits 0 and writes what it says; bad
+arguments give one line on stderr and exit 2."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from an_cars import EXAMPLES, MINIMAL
+
+from fourdof.cli import main
+
+
+def _run(capsys, argv):
+    rc = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+@pytest.mark.parametrize("car", EXAMPLES, ids=lambda p: p.parent.name)
+def test_every_command_on_every_example(car, tmp_path, capsys):
+    t = tmp_path
+    rc, out, err = _run(capsys, ["sweep", car, "--radius", 60, "--json", t / "s.json", "--csv",
+                                 t / "s.csv", "--plot", t / "s.png"])
+    assert rc == 0, err
+    d = json.loads((t / "s.json").read_text())
+    assert d["points"] and d["limit"]["cause"] and "understeer_deg_per_g" in d["gradients"]
+    assert (t / "s.csv").stat().st_size > 0 and (t / "s.png").read_bytes()[:4] == b"\x89PNG"
+    assert "limit:" in out
+    rc, out, err = _run(capsys, ["compare", car, "--set", "front.bar.bench_rate_N_per_m=30000",
+                                 "--json", t / "c.json", "--csv", t / "c.csv"])
+    assert rc == 0, err
+    assert json.loads((t / "c.json").read_text())["direction"] in (
+        "toward understeer", "toward oversteer", "no measurable change")
+    rc, out, err = _run(capsys, ["sensitivity", car, "--param", "front.bar.bench_rate_N_per_m",
+                                 "--range", "5000:30000", "--steps", 2, "--cap", 1.0,
+                                 "--csv", t / "p.csv", "--plot", t / "p.png"])
+    assert rc == 0, err
+    assert (t / "p.csv").read_text().count("\n") == 3
+    rc, out, err = _run(capsys, ["ymd", car, "--speed", 35, "--n", 7, "--json", t / "y.json",
+                                 "--plot", t / "y.png"])
+    assert rc == 0, err
+    y = json.loads((t / "y.json").read_text())
+    assert len(y["yaw_moment_coefficient"]) == 7
+    rc, out, err = _run(capsys, ["report", car, "-o", t / "r.html", "--ay", 0.8])
+    assert rc == 0, err
+    html = (t / "r.html").read_text()
+    assert html.startswith("<!DOCTYPE html>") and "data:image/png;base64," in html
+
+
+def test_json_to_stdout(capsys):
+    rc, out, _ = _run(capsys, ["sweep", MINIMAL, "--speed", 30, "--cap", 0.5, "--json"])
+    assert rc == 0
+    assert json.loads(out)["test"] == "constant_speed"
+
+
+def test_set_override_reaches_the_analysis(capsys):
+    _, out1, _ = _run(capsys, ["sweep", MINIMAL, "--cap", 0.5, "--json"])
+    _, out2, _ = _run(capsys, ["sweep", MINIMAL, "--cap", 0.5, "--json", "--set",
+                               "front.bar.bench_rate_N_per_m=40000"])
+    s1 = json.loads(out1)["gradients"]["lateral_load_transfer_front_share"]
+    s2 = json.loads(out2)["gradients"]["lateral_load_transfer_front_share"]
+    assert s2 > s1
+
+
+@pytest.mark.parametrize("argv", [
+    ["sweep", MINIMAL, "--step", "0.8"],
+    ["sweep", MINIMAL, "--radius", "50", "--speed", "30"],
+    ["sweep", MINIMAL, "--radius", "nan"],
+    ["sweep", "no_such_file.toml"],
+    ["sweep", MINIMAL, "--set", "front.bar.nonsense_key=3"],
+    ["compare", MINIMAL],
+    ["sensitivity", MINIMAL, "--param", "front.bar.bench_rate", "--range", "0.5x:2x"],
+    ["sensitivity", MINIMAL, "--param", "front.bar.bench_rate_N_per_m", "--range", "1x:3"],
+    ["sensitivity", MINIMAL, "--param", "front.bar.bench_rate_N_per_m", "--range", "1:3",
+     "--steps", "1"],
+    ["sensitivity", MINIMAL, "--param", "rear.bar.bench_rate_N_per_m", "--range", "0.5x:2x"],
+    ["ymd", MINIMAL, "--speed", "30", "--slip-range", "4:-4"],
+    ["ymd", MINIMAL, "--speed", "-3"],
+    ["ymd", MINIMAL],
+    ["report", MINIMAL],
+    ["report", MINIMAL, "-o", "x.html", "--ay", "-1"],
+])
+def test_bad_arguments_one_line_exit_2(argv, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    try:
+        rc = main([str(a) for a in argv])
+    except SystemExit as exc:  # argparse errors
+        rc = exc.code
+    _, err = capsys.readouterr()
+    assert rc == 2, err
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert len(lines) == 1, err
+    assert "Traceback" not in err
