@@ -55,7 +55,7 @@ from ..result import SolveResult
 from ..solver import solve
 from ..units import from_si, to_si, unit_of_key
 from ..vehicle.loader import with_overrides
-from .ladder import Check, _jsonable, default_radius, find_limit
+from .ladder import RELAXATIONS, Check, _jsonable, default_radius, find_limit, safe_solve
 
 #: fraction of the limit at which the balance, roll-centre and setup checks are run
 OPERATING_FRACTION = 0.7
@@ -479,32 +479,63 @@ def check_roll_centre(vehicle, base: SolveResult, ay: float, radius: float) -> C
                  ("; ".join(bad) + " | " + txt) if bad else txt, {"cases": rows, "not_applicable": na})
 
 
-def check_iterations(vehicle, ay: float, radius: float) -> Check:
+def frozen_and_active(vehicle, ay: float, *, radius: float | None = None,
+                      speed: float | None = None) -> tuple[SolveResult, SolveResult, float]:
+    """Fixed-point solves with the motion ratio frozen and active, at the largest relaxation of
+    :data:`~fourdof.analyses.ladder.RELAXATIONS` at which both converge (so the iteration
+    counts compare like with like). Returns (frozen, active, relaxation)."""
+    last = (None, None)
+    for w in RELAXATIONS:
+        kw = {"method": "fixed-point", "relaxation": w, "max_iterations": int(80 / w)}
+        fr, _ = safe_solve(vehicle, ay=ay, radius=radius, speed=speed, freeze_motion_ratio=True, **kw)
+        ac, _ = safe_solve(vehicle, ay=ay, radius=radius, speed=speed, freeze_motion_ratio=False,
+                           **kw)
+        if fr is not None and ac is not None:
+            last = (fr, ac)
+            if fr.converged and ac.converged:
+                return fr, ac, w
+    if last[0] is None:
+        nw = _solve(vehicle, ay, radius=radius, speed=speed)
+        last = (nw, nw)
+    return last[0], last[1], RELAXATIONS[-1]
+
+
+#: fractions of the limit at which the iteration behaviour is compared
+ITERATION_FRACTIONS = (0.25, 0.5)
+
+
+def check_iterations(vehicle, limit_g: float, radius: float) -> Check:
     """Fixed-point iterations, motion ratio frozen vs active; one-pass convergence flagged."""
-    kw = {"method": "fixed-point", "max_iterations": 400}
-    fr = _solve(vehicle, ay, radius=radius, freeze_motion_ratio=True, **kw)
-    ac = _solve(vehicle, ay, radius=radius, freeze_motion_ratio=False, **kw)
-    nf, na = fr.convergence.iterations, ac.convergence.iterations
     rocker = [a for a in ("front", "rear") if _is_rocker(getattr(vehicle, a))]
-    irs = [ac.corners[c]["installation_ratio"] for c in CORNERS]
-    irs0 = [fr.corners[c]["installation_ratio"] for c in CORNERS]
-    nums = {"frozen_iterations": nf, "active_iterations": na, "rocker_axles": rocker,
-            "frozen_converged": fr.converged, "active_converged": ac.converged,
-            "installation_ratio_frozen": irs0, "installation_ratio_active": irs}
-    problems = []
-    if not (fr.converged and ac.converged):
-        problems.append(f"not converged (frozen {fr.converged}, active {ac.converged})")
-    if min(nf, na) <= 1:
-        problems.append("the full model converged in one fixed-point iteration: stale values?")
-    if rocker and not na > nf:
-        problems.append(f"rocker car ({', '.join(rocker)}): active motion ratio needed {na} "
-                        f"iterations, frozen {nf}; expected more")
-    txt = (f"at {ay / G0:.3f} g: fixed-point {nf} iterations frozen, {na} with the motion ratio "
-           f"active; IR FL {irs0[0]:.3f}->{irs[0]:.3f}, RR {irs0[3]:.3f}->{irs[3]:.3f}; "
+    problems, parts, pts = [], [], []
+    for f in ITERATION_FRACTIONS:
+        ay = f * limit_g * G0
+        fr, ac, w = frozen_and_active(vehicle, ay, radius=radius)
+        nf, na = fr.convergence.iterations, ac.convergence.iterations
+        irs = [ac.corners[c]["installation_ratio"] for c in CORNERS]
+        irs0 = [fr.corners[c]["installation_ratio"] for c in CORNERS]
+        pts.append({"ay_g": ay / G0, "frozen_iterations": nf, "active_iterations": na,
+                    "relaxation": w, "frozen_converged": fr.converged,
+                    "active_converged": ac.converged, "installation_ratio_frozen": irs0,
+                    "installation_ratio_active": irs})
+        at = f"{ay / G0:.3f} g"
+        if fr.convergence.method != "fixed-point":
+            problems.append(f"{at}: the fixed-point iterates left a block's range at every relaxation")
+        if not (fr.converged and ac.converged):
+            problems.append(f"{at}: not converged (frozen {fr.converged}, active {ac.converged})")
+        if min(nf, na) <= 1:
+            problems.append(f"{at}: the full model converged in one fixed-point iteration: stale values?")
+        if rocker and not na > nf:
+            problems.append(f"{at}: rocker car, active motion ratio needed {na} iterations, frozen "
+                            f"{nf}; expected more")
+        parts.append(f"{at} (relaxation {w:g}): {nf} frozen, {na} active; IR FR {irs0[1]:.3f}->"
+                     f"{irs[1]:.3f}, RR {irs0[3]:.3f}->{irs[3]:.3f}")
+    txt = ("fixed-point iterations " + "; ".join(parts) + "; "
            + (f"bell-crank on the {' and '.join(rocker)} axle" if rocker else
               "no bell-crank: the count need not rise"))
     return Check("iteration behaviour", "FAIL" if problems else "PASS",
-                 ("; ".join(problems) + " | " + txt) if problems else txt, nums)
+                 ("; ".join(problems) + " | " + txt) if problems else txt,
+                 {"rocker_axles": rocker, "points": pts})
 
 
 def _axle_roll_stiffness_series(axle) -> tuple[float, float]:
@@ -715,7 +746,7 @@ def check_symmetry(vehicle, ay: float, radius: float, left: SolveResult) -> Chec
 
 # -- the audit ----------------------------------------------------------------------------
 def run_audit(vehicle, *, radius_m: float | None = None, steps: int = 9) -> AuditResult:
-    """Run every check on ``vehicle`` at path radius ``radius_m`` [m] (default 100 m)."""
+    """Run every check on ``vehicle`` at path radius ``radius_m`` [m] (default 50 m)."""
     radius = float(abs(radius_m)) if radius_m is not None else default_radius(vehicle)
     limit = find_limit(vehicle, radius)
     ay = OPERATING_FRACTION * limit * G0
@@ -734,7 +765,7 @@ def run_audit(vehicle, *, radius_m: float | None = None, steps: int = 9) -> Audi
     checks.append(check_kinematics_followed(vehicle, sweep))
     checks.append(check_axle_balance(vehicle, base, ay, radius, load_sensitive=ls.status != "N/A"))
     checks.append(check_roll_centre(vehicle, base, ay, radius))
-    checks.append(check_iterations(vehicle, 0.9 * limit * G0, radius))
+    checks.append(check_iterations(vehicle, limit, radius))
     rigid = vehicle.replace(chassis_torsional_stiffness_N_m_per_rad=math.inf)
     base_rigid = _solve(rigid, ay, radius=radius, initial=base)
     checks.append(check_bar_closed_form(vehicle, base_rigid, ay, radius))
@@ -746,5 +777,6 @@ def run_audit(vehicle, *, radius_m: float | None = None, steps: int = 9) -> Audi
                        operating_g=ay / G0, checks=checks, notes=notes)
 
 
-__all__ = ["AuditResult", "asymmetries", "chassis_sweep", "kinematic_recompute", "run_audit",
+__all__ = ["AuditResult", "asymmetries", "chassis_sweep", "frozen_and_active", "kinematic_recompute",
+           "run_audit",
            "scaled_overrides"]

@@ -34,6 +34,7 @@ from typing import Any
 import numpy as np
 
 from ..conventions import AXLES, CORNERS, G0
+from ..errors import ConvergenceError, FourDofError, InputError
 from ..result import SolveResult
 from ..solver import solve
 
@@ -52,8 +53,9 @@ PASS_NAMES = {
 }
 #: default operating points as fractions of the car's limit lateral acceleration
 DEFAULT_FRACTIONS = (0.25, 0.60, 0.90)
-#: fixed-point iteration cap used by the ladder (a diverging point stops here, flagged)
-FIXED_POINT_MAX_ITERATIONS = 400
+#: fixed-point relaxation factors tried in turn when a point does not converge (the lesson:
+#: "reduce update size" rather than freeze the mechanism); the cap is 80 / relaxation iterations
+RELAXATIONS = (1.0, 0.6, 0.35, 0.2)
 
 #: per-output family: (unit, "unchanged" tolerance). Below it a difference is numerical noise.
 FAMILIES: dict[str, tuple[str, float]] = {
@@ -143,6 +145,7 @@ class LadderRun:
     newton_max_scaled_residual: float
     message: str
     outputs: dict[str, float]
+    relaxation: float = 1.0
     tyre_recompute_error_N: float = math.nan
     result: SolveResult | None = field(default=None, repr=False)
 
@@ -151,7 +154,8 @@ class LadderRun:
                 "options": dict(PASSES[self.pass_no], method="fixed-point"),
                 "lateral_acceleration_g": self.lateral_acceleration_g, "radius_m": self.radius_m,
                 "speed_m_s": self.speed_m_s, "converged": self.converged,
-                "iterations": self.iterations, "residuals": dict(self.residuals),
+                "iterations": self.iterations, "relaxation": self.relaxation,
+                "residuals": dict(self.residuals),
                 "max_scaled_residual": self.max_scaled_residual, "message": self.message,
                 "newton": {"converged": self.newton_converged, "iterations": self.newton_iterations,
                            "max_scaled_residual": self.newton_max_scaled_residual},
@@ -296,14 +300,24 @@ class LadderResult:
 
 
 # -- running --------------------------------------------------------------------------------
+def safe_solve(vehicle, **kw) -> tuple[SolveResult | None, str]:
+    """``solve(..., raise_on_failure=False)``; an iterate that leaves a block's valid range
+    (e.g. a kinematic table) raises inside the solver: that is returned as (None, message)."""
+    try:
+        return solve(vehicle, raise_on_failure=False, **kw), ""
+    except InputError:
+        raise
+    except FourDofError as exc:
+        return None, f"{type(exc).__name__}: {exc}"
+
+
 def _feasible(vehicle, ay: float, radius: float, initial=None) -> SolveResult | None:
-    res = solve(vehicle, ay=ay, radius=radius, method="newton", raise_on_failure=False,
-                initial=initial)
-    if res.converged and not res.limit_causes:
+    res, _ = safe_solve(vehicle, ay=ay, radius=radius, method="newton", initial=initial)
+    if res is not None and res.converged and not res.limit_causes:
         return res
     if initial is not None:  # a fresh start can succeed where continuation jumped branch
-        res = solve(vehicle, ay=ay, radius=radius, method="newton", raise_on_failure=False)
-        if res.converged and not res.limit_causes:
+        res, _ = safe_solve(vehicle, ay=ay, radius=radius, method="newton")
+        if res is not None and res.converged and not res.limit_causes:
             return res
     return None
 
@@ -347,9 +361,14 @@ def find_limit(vehicle, radius_m: float, *, start_g: float = 0.5, max_g: float =
     return lo
 
 
+DEFAULT_RADIUS_M = 50.0
+
+
 def default_radius(vehicle) -> float:
-    """A representative corner radius [m] for the car: 100 m (about 60 m FF, 150 m with downforce)."""
-    return 100.0
+    """The ladder's and audit's corner radius [m] when none is given: 50 m for every car (the
+    ISO 4138 sweep's default too), a medium-speed corner where downforce is present but
+    does not dominate."""
+    return DEFAULT_RADIUS_M
 
 
 def _tyre_recompute_error(vehicle, res: SolveResult) -> float:
@@ -366,27 +385,54 @@ def _tyre_recompute_error(vehicle, res: SolveResult) -> float:
     return err
 
 
+def fixed_point(vehicle, ay: float, *, radius: float | None = None, speed: float | None = None,
+                relaxation: float = 1.0, **opts) -> tuple[SolveResult | None, float, str]:
+    """Fixed-point solve at ``ay`` [m/s^2], reducing the relaxation until it converges.
+
+    Tries ``relaxation`` and then each smaller factor of :data:`RELAXATIONS`, each with
+    a cap of 80 / relaxation iterations. Returns the result (flagged, if even the smallest
+    relaxation failed; None if the solver raised), the relaxation it used and the
+    messages of the failed attempts.
+    """
+    tries = [relaxation] + [r for r in RELAXATIONS if r < relaxation]
+    res, msgs = None, []
+    for w in tries:
+        r, err = safe_solve(vehicle, ay=ay, radius=radius, speed=speed, method="fixed-point",
+                            relaxation=w, max_iterations=int(80 / w), **opts)
+        if r is not None and r.converged:
+            return r, w, "; ".join(msgs)
+        why = err or ("; ".join(r.limit_causes) or r.convergence.message if r else "")
+        msgs.append(f"relaxation {w:g}: {why}")
+        res = r if r is not None else res
+    return res, tries[-1], "; ".join(msgs)
+
+
 def _solve_run(vehicle, pass_no: int, ay_g: float, radius: float, tolerance: float,
                relaxation: float) -> LadderRun:
     opts = PASSES[pass_no]
     ay = math.copysign(ay_g, radius) * G0
-    fp = solve(vehicle, ay=ay, radius=radius, method="fixed-point", raise_on_failure=False,
-               tolerance=tolerance, relaxation=relaxation,
-               max_iterations=FIXED_POINT_MAX_ITERATIONS, **opts)
-    nw = solve(vehicle, ay=ay, radius=radius, method="newton", raise_on_failure=False,
-               tolerance=tolerance, **opts)
-    c = fp.convergence
-    msg = c.message
-    if fp.limit_causes:
-        msg = "; ".join(fp.limit_causes)
+    fp, w, tried = fixed_point(vehicle, ay, radius=radius, relaxation=relaxation,
+                               tolerance=tolerance, **opts)
+    nw, err = safe_solve(vehicle, ay=ay, radius=radius, method="newton", tolerance=tolerance,
+                         **opts)
+    if nw is None:
+        raise ConvergenceError(f"pass {pass_no} at {ay_g:.3f} g: Newton failed: {err}")
+    if fp is None:  # the fixed-point iterates left a block's range: report Newton's point, flagged
+        fp = nw
+        msg = tried
+        converged, its, res_d, msr = False, 0, {}, math.inf
+    else:
+        c = fp.convergence
+        converged, its, res_d, msr = fp.converged, c.iterations, dict(c.residuals), c.max_scaled_residual
+        msg = ("; ".join(fp.limit_causes) or c.message) if not converged else ""
     return LadderRun(
         pass_no=pass_no, lateral_acceleration_g=ay_g, radius_m=radius,
-        speed_m_s=fp.operating_point["speed_m_s"], converged=fp.converged,
-        iterations=c.iterations, residuals=dict(c.residuals),
-        max_scaled_residual=c.max_scaled_residual, newton_converged=nw.converged,
+        speed_m_s=fp.operating_point["speed_m_s"], converged=converged,
+        iterations=its, residuals=res_d, max_scaled_residual=msr, newton_converged=nw.converged,
         newton_iterations=nw.convergence.iterations,
         newton_max_scaled_residual=nw.convergence.max_scaled_residual, message=msg,
-        outputs=outputs(fp), tyre_recompute_error_N=_tyre_recompute_error(vehicle, fp), result=fp)
+        outputs=outputs(fp), relaxation=w,
+        tyre_recompute_error_N=_tyre_recompute_error(vehicle, fp), result=fp)
 
 
 def run_ladder(vehicle, ay_points_g: Sequence[float] | None = None, *,
@@ -396,7 +442,7 @@ def run_ladder(vehicle, ay_points_g: Sequence[float] | None = None, *,
 
     ``ay_points_g`` : three lateral accelerations [g] (low, mid, near-limit); by default
     25/60/90 % of :func:`find_limit` at ``radius_m``. ``radius_m`` : path radius [m]
-    (left turn +; default :func:`default_radius`). ``tolerance`` and ``relaxation`` go to
+    (left turn +; default :func:`default_radius`, 50 m). ``tolerance`` and ``relaxation`` go to
     the solver (``relaxation`` to the fixed-point method only).
     """
     radius = float(radius_m) if radius_m is not None else default_radius(vehicle)
@@ -406,8 +452,6 @@ def run_ladder(vehicle, ay_points_g: Sequence[float] | None = None, *,
         ay_points_g = [round(f * limit, 4) for f in DEFAULT_FRACTIONS]
     pts = [abs(float(a)) for a in ay_points_g]
     if len(pts) != 3 or not all(a > 0 for a in pts):
-        from ..errors import InputError
-
         raise InputError(f"the ladder needs three positive lateral accelerations (low, mid, "
                          f"high), got {list(ay_points_g)}", key="--ay-points")
     runs = [_solve_run(vehicle, p, a, radius, tolerance, relaxation) for p in PASSES for a in pts]
@@ -530,12 +574,13 @@ def ownership_checks(res: LadderResult) -> list[Check]:
     one = [f"pass {r.pass_no} at {r.lateral_acceleration_g:.3f} g" for r in res.runs
            if r.pass_no >= 3 and r.iterations <= 1]
     its = {f"pass {p}": [res.run(p, i).iterations for i in range(n)] for p in PASSES}
+    rel = {f"pass {p}": [res.run(p, i).relaxation for i in range(n)] for p in PASSES}
     checks.append(Check(
         "no one-iteration convergence after the roll model is connected",
         "FAIL" if one else "PASS",
         ("converged in one fixed-point iteration (stale values?): " + ", ".join(one)) if one else
         "fixed-point iterations " + "; ".join(f"{k}: {v}" for k, v in its.items()),
-        {"fixed_point_iterations": its,
+        {"fixed_point_iterations": its, "relaxation": rel,
          "newton_iterations": {f"pass {p}": [res.run(p, i).newton_iterations for i in range(n)]
                                for p in PASSES}}))
     return checks
@@ -556,12 +601,13 @@ def format_ladder(res: LadderResult) -> str:
     for p in PASSES:
         L.append(f"  pass {p}: {PASS_NAMES[p]}  [{', '.join(f'{k}={v}' for k, v in PASSES[p].items())}]")
     L.append("")
-    L.append(f"  {'pass':>4s} {'ay [g]':>7s} {'V [m/s]':>8s} {'conv':>5s} {'FP it':>6s} "
+    L.append(f"  {'pass':>4s} {'ay [g]':>7s} {'V [m/s]':>8s} {'conv':>5s} {'FP it':>6s} {'relax':>5s} "
              f"{'Newton it':>9s} {'max res':>9s}  largest residuals [N, N m]")
     for r in res.runs:
         top = sorted(r.residuals.items(), key=lambda kv: -abs(kv[1]))[:2]
         L.append(f"  {r.pass_no:4d} {r.lateral_acceleration_g:7.3f} {r.speed_m_s:8.2f} "
-                 f"{'yes' if r.converged else 'NO':>5s} {r.iterations:6d} {r.newton_iterations:9d} "
+                 f"{'yes' if r.converged else 'NO':>5s} {r.iterations:6d} {r.relaxation:5.2f} "
+                 f"{r.newton_iterations:9d} "
                  f"{r.max_scaled_residual:9.1e}  " + ", ".join(f"{k} {v:.1e}" for k, v in top)
                  + (f"  ({r.message})" if not r.converged else ""))
     for i, a in enumerate(res.ay_points_g):

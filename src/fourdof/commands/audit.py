@@ -23,7 +23,7 @@ def register(sub) -> None:
                     "check fails.")
     _common.add_vehicle(p)
     p.add_argument("--radius", type=float, default=None,
-                   help="path radius of the checks [m] (default 100)")
+                   help="path radius of the checks [m] (default 50)")
     _common.add_outputs(p)
     p.set_defaults(func=run)
 

@@ -41,7 +41,7 @@ def register(sub) -> None:
     p.add_argument("--ay-points", default=None, metavar="LOW,MID,HIGH",
                    help="the three lateral accelerations [g] (default: 25/60/90 %% of the limit)")
     p.add_argument("--radius", type=float, default=None,
-                   help="path radius [m] (default 100; negative: right turn)")
+                   help="path radius [m] (default 50; negative: right turn)")
     p.add_argument("--relaxation", type=float, default=1.0,
                    help="fixed-point relaxation factor in (0, 1]")
     p.add_argument("--tolerance", type=float, default=1e-9,
