@@ -27,7 +27,8 @@ Checks (each a :class:`~fourdof.analyses.ladder.Check`):
   one-iteration convergence of the full model FAILs (stale values);
 * ``bar change against its converted wheel rate`` — the change in front elastic load
   transfer from a +50 % bar against the closed form
-  ``dK_f/(K_f + K_r) · m_s·a·h1/t_f`` (series tyre rate, gravity term; rigid chassis);
+  ``dK_f/(K_f + K_r) · m_s·a·h1/t_f`` (series tyre rate, gravity term; rigid chassis), in
+  the linear range (30 % of the limit), where the closed form is meant to hold;
 * ``chassis stiffness: setup change reaches the other axle`` — delivered fraction of
   the load-transfer-distribution change at the car's K_ch against a rigid chassis,
   compared with the two-half-body closed form, and Deakin et al. (SAE 2000-01-3554)'s
@@ -59,6 +60,8 @@ from .ladder import RELAXATIONS, Check, _jsonable, default_radius, find_limit, s
 
 #: fraction of the limit at which the balance, roll-centre and setup checks are run
 OPERATING_FRACTION = 0.7
+#: fraction of the limit at which the bar closed form is checked (the linear range)
+LINEAR_FRACTION = 0.3
 #: tolerance of the bar-change closed form (relative)
 BAR_CLOSED_FORM_TOLERANCE = 0.20
 #: tolerance of the chassis delivered fraction against the two-half-body closed form
@@ -767,8 +770,9 @@ def run_audit(vehicle, *, radius_m: float | None = None, steps: int = 9) -> Audi
     checks.append(check_roll_centre(vehicle, base, ay, radius))
     checks.append(check_iterations(vehicle, limit, radius))
     rigid = vehicle.replace(chassis_torsional_stiffness_N_m_per_rad=math.inf)
-    base_rigid = _solve(rigid, ay, radius=radius, initial=base)
-    checks.append(check_bar_closed_form(vehicle, base_rigid, ay, radius))
+    ay_lin = LINEAR_FRACTION * limit * G0  # the closed form is a linear-range statement
+    base_rigid = _solve(rigid, ay_lin, radius=radius)
+    checks.append(check_bar_closed_form(vehicle, base_rigid, ay_lin, radius))
     checks.append(check_chassis(vehicle, ay, radius))
     checks.append(check_symmetry(vehicle, ay, radius, base))
     if len(sweep) < steps:
