@@ -240,14 +240,19 @@ def roll_stiffness_at(axle, st) -> dict:
     return {"spring": ks, "bar": kbar, "total": ks + kbar}
 
 
-def _peak_fy(asm, gamma, fz):
-    """Peak |Fy| [N] of each corner's tyre at its load and inclination (numeric scan)."""
-    alphas = np.deg2rad(np.linspace(-25.0, 25.0, 201))
-    A = np.broadcast_to(alphas[:, None], (alphas.size, 4))
-    G = np.broadcast_to(gamma, (alphas.size, 4))
-    F = np.broadcast_to(np.maximum(fz, 0.0), (alphas.size, 4))
-    fy, _ = asm.tire_forces(np.array(A), np.array(G), np.array(F))
-    return np.max(fy, 0), -np.min(fy, 0)
+def axle_capacity(asm, alpha, gamma, fz, sign: float):
+    """Most lateral force [N] each axle can give at these loads and cambers (front, rear).
+
+    The axle's wheels keep their slip-angle differences (Ackermann, toe, bump steer) and
+    a common slip change is scanned: an axle's two tyres cannot both sit at their own peaks.
+    """
+    shifts = np.deg2rad(np.linspace(-25.0, 25.0, 251))[:, None]
+    A = np.asarray(alpha, float)[None, :] + shifts
+    G = np.broadcast_to(gamma, A.shape)
+    F = np.broadcast_to(np.maximum(fz, 0.0), A.shape)
+    fy, _ = asm.tire_forces(A, np.array(G), np.array(F))
+    ax = np.stack([fy[:, 0] + fy[:, 1], fy[:, 2] + fy[:, 3]], -1) * sign
+    return ax.max(0)
 
 
 def diagnose_limit(asm, op, X, result: SolveResult) -> list[str]:
@@ -273,16 +278,31 @@ def diagnose_limit(asm, op, X, result: SolveResult) -> list[str]:
         return causes
     if causes:
         return causes
-    pos, neg = _peak_fy(asm, d["gamma"], Fz)
-    cap = pos if a > 0 else neg
-    m_axle = np.array([(asm.Fz_static[0] + asm.Fz_static[1]) / G0,
-                       (asm.Fz_static[2] + asm.Fz_static[3]) / G0])
-    demand = np.abs(m_axle * a)
-    ratio = demand / np.maximum(np.array([cap[0] + cap[1], cap[2] + cap[3]]), 1e-9)
+    sign = 1.0 if a > 0 else -1.0
+    cap = axle_capacity(asm, d["alpha"], d["gamma"], Fz, sign)
+    # what each axle must carry: the yaw balance about the CG splits m a by the CG position
+    L = asm.L
+    share_front = (asm.x_cg - asm.x[2]) / L
+    demand = np.abs(asm.m * a) * np.array([share_front, 1.0 - share_front])
+    ratio = demand / np.maximum(cap, 1e-9)
     worst = int(np.argmax(ratio))
-    if ratio[worst] > 0.97:
+    if ratio.max() > 0.97:
+        # both axles are near their capacity: the one whose tyres have lost most of their
+        # cornering stiffness (tangent, at the last iterate) is the one that limits
+        h = 1e-5
+        fz_t = np.maximum(Fz, 0.0)
+        fy1, _ = asm.tire_forces(d["alpha"] + h, d["gamma"], fz_t)
+        slope = (fy1 - d["fy"]) / h
+        axle_slope = np.array([slope[0] + slope[1], slope[2] + slope[3]])
+        k0 = np.zeros(4)
+        for tire, idx, _s in asm.tire_groups:
+            k0[idx] = tire.cornering_stiffness(asm.Fz_static[idx], np.zeros(idx.size))
+        axle_k0 = np.array([k0[0] + k0[1], k0[2] + k0[3]])
+        remaining = axle_slope / np.where(axle_k0 == 0, -1.0, axle_k0)
+        worst = int(np.argmin(remaining))
+    if ratio.max() > 0.97:
         causes.append(f"{AXLES[worst]} axle saturated: needs {demand[worst]:.0f} N, its tyres give "
-                      f"at most {demand[worst] / ratio[worst]:.0f} N at these loads")
+                      f"at most {cap[worst]:.0f} N at these loads and slip-angle split")
     return causes
 
 

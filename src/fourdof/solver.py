@@ -704,16 +704,16 @@ class BatchResult:
 
 
 def solve_batch(vehicle, speed_m_s, steer_rad, body_slip_rad=None, *,
-                options: SolveOptions | None = None, initial=None, tolerance: float | None = None,
-                max_iterations: int = 40) -> BatchResult:
+                options: SolveOptions | None = None, initial=None, initial_ay=None,
+                tolerance: float | None = None, max_iterations: int = 40) -> BatchResult:
     """Solve many independent points at once with a vectorised Newton method.
 
     With ``body_slip_rad`` given the yaw balance is released (the Milliken
     moment-method point: steer and slip fixed, lateral acceleration, attitude
     and loads solved, ΣMz reported). With ``body_slip_rad=None`` the slip is
     solved too: the constant-steer point (lateral acceleration found for the
-    given steer and speed). ``initial`` may be a previous BatchResult or an
-    array of states (..., 10) to continue from.
+    given steer and speed). ``initial`` may be a previous BatchResult, or an
+    array of states (..., 10) with ``initial_ay`` [m/s^2], to continue from.
     """
     options = options or SolveOptions()
     tol = tolerance if tolerance is not None else options.tolerance
@@ -742,9 +742,14 @@ def solve_batch(vehicle, speed_m_s, steer_rad, body_slip_rad=None, *,
         X[:, 2:] = st[:, 2:]
         if not released:
             X[:, 1] = st[:, 1]
-        a = (initial.lateral_acceleration_m_s2.ravel() if hasattr(initial, "states")
-             else np.full(N, 1.0))
-        a = np.broadcast_to(a, (N,)).copy()
+        if initial_ay is not None:
+            a = np.asarray(initial_ay, float)
+        elif hasattr(initial, "lateral_acceleration_m_s2"):
+            a = np.asarray(initial.lateral_acceleration_m_s2, float)
+        else:
+            raise InputError("an initial state array needs initial_ay (the lateral acceleration "
+                             "of those states)", key="initial_ay")
+        a = np.broadcast_to(a, shape).reshape(N).copy()
     else:
         X[:, 6:10] = asm.Fz_static
         # bicycle estimate of the lateral acceleration the fixed steer/slip give at static loads

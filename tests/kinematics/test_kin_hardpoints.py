@@ -172,3 +172,21 @@ def test_example_hardpoint_files(name, track, r, ir_lo, ir_hi, rc_lo, rc_hi):
     st = ax.evaluate(0.0, 0.0)
     assert ir_lo <= float(st.left.spring_ir) <= ir_hi
     assert rc_lo <= float(st.roll_centre_height_m) <= rc_hi
+
+
+def test_corner_without_spring_takes_the_car_files_installation_ratio_without_editing_the_shared_corner():
+    from fourdof.kinematics.builders import _hardpoint_corner, _with_spring_ir
+
+    kw = dict(name="front left", travel_range_m=(-0.04, 0.04), step_m=0.002,
+              roll_centre_method="velocity", extrapolate="error", default_bar_ir=1.0)
+    c = _hardpoint_corner(parallel_hp(spring=None), **kw)
+    again = _hardpoint_corner(parallel_hp(spring=None), **kw)
+    assert again is c  # the solved linkage is shared
+    before = c.evaluate(np.array([-0.03, 0.0, 0.03]))
+    c2 = _with_spring_ir(c, 0.7)
+    st = c2.evaluate(np.array([-0.03, 0.0, 0.03]))
+    np.testing.assert_allclose(st.spring_ir, 0.7, rtol=1e-12)
+    np.testing.assert_allclose(st.spring_travel_m, 0.7 * np.array([-0.03, 0.0, 0.03]), atol=1e-12)
+    np.testing.assert_allclose(st.camber_rad, before.camber_rad, rtol=0, atol=1e-15)
+    after = c.evaluate(np.array([-0.03, 0.0, 0.03]))  # the shared corner is unchanged
+    np.testing.assert_array_equal(after.spring_ir, before.spring_ir)

@@ -148,3 +148,16 @@ def test_kinematics_builder_receives_the_axle_context():
     assert rear.static_camber_rad == (None, None) and rear.static_toe_in_rad == (None, None)
     assert front.loaded_radius_m == (0.27, 0.27) and rear.loaded_radius_m == (0.30, 0.30)
     assert v.front.kinematics_type == _RECORD
+
+
+def test_override_in_one_form_replaces_the_other_forms_of_a_bar(tmp_path):
+    from fourdof.vehicle.overrides import apply_overrides
+
+    data = {"front": {"bar": {"diameter_m": 0.03, "active_length_m": 0.6, "arm_length_m": 0.2}}}
+    out = apply_overrides(data, {"front.bar.bench_rate_N_per_m": 12000})
+    assert out["front"]["bar"] == {"bench_rate_N_per_m": 12000}
+    out = apply_overrides(data, {"front.bar.diameter_m": 0.032})
+    assert out["front"]["bar"] == {"diameter_m": 0.032, "active_length_m": 0.6, "arm_length_m": 0.2}
+    out = apply_overrides({"rear": {"spring": {"motion_ratio_wheel_per_spring": 1.4}}},
+                          {"rear.spring.installation_ratio": 0.7})
+    assert out["rear"]["spring"] == {"installation_ratio": 0.7}

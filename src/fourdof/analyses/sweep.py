@@ -199,10 +199,11 @@ def _solve_constant_steer(vehicle, delta0: float, ay: float, initial, one, vmax:
 
 # -- which axle saturates --------------------------------------------------------------------
 def axle_margins(vehicle, res: SolveResult, options=None) -> dict[str, dict[str, float]]:
-    """Per axle at ``res``: lateral force, peak force at these loads/inclinations, utilisation
+    """Per axle at ``res``: lateral force, peak force at these loads/inclinations (the axle's
+    wheels keeping their slip-angle split), utilisation
     (force / peak) and the axle's cornering stiffness dFy/dalpha [N/rad] (vehicle frame, sign
     such that a positive value means the axle still gains force with slip)."""
-    from ..result import _peak_fy
+    from ..result import axle_capacity
     from ..solver import SolveOptions, get_assembly
 
     asm = get_assembly(vehicle, options or SolveOptions())
@@ -212,14 +213,13 @@ def axle_margins(vehicle, res: SolveResult, options=None) -> dict[str, dict[str,
     fy0, _ = asm.tire_forces(d["alpha"], d["gamma"], fz)
     fy1, _ = asm.tire_forces(d["alpha"] - h, d["gamma"], fz)
     slope = (fy1 - fy0) / h * np.cos(d["steer"])
-    pos, neg = _peak_fy(asm, d["gamma"], fz)
     sgn = 1.0 if res.lateral_acceleration_m_s2 >= 0 else -1.0
-    cap = pos if sgn > 0 else neg
+    cap = axle_capacity(asm, d["alpha"], d["gamma"], fz, sgn)
     out = {}
     for i, name in enumerate(("front", "rear")):
         sl = slice(2 * i, 2 * i + 2)
         f = float(np.sum(d["fy"][sl])) * sgn
-        peak = float(np.sum(cap[sl]))
+        peak = float(cap[i])
         out[name] = {"lateral_force_N": f, "peak_force_N": peak,
                      "utilisation": f / peak if peak > 0 else float("nan"),
                      "cornering_stiffness_N_per_rad": float(np.sum(slope[sl])) * sgn}

@@ -16,6 +16,8 @@ name. See ``docs/kinematics.md`` for every key.
 
 from __future__ import annotations
 
+import numpy as np
+
 from ..config import Section
 from ..errors import InputError
 from ..registry import KINEMATICS_TYPES
@@ -209,7 +211,6 @@ def build_double_wishbone(section: Section, *, context: AxleContext) -> AxleKine
     import numpy as np
 
     from ..errors import KinematicsError
-    from .hardpoints import HardpointCorner
 
     section.string("type", None)
     method = section.string("roll_centre_method", "velocity",
@@ -265,9 +266,9 @@ def build_double_wishbone(section: Section, *, context: AxleContext) -> AxleKine
     for i, hp in enumerate((hp_l, hp_r)):
         name = _axle_name(context, i)
         try:
-            c = HardpointCorner(hp, name=name, travel_range_m=rng, step_m=step,
-                                roll_centre_method=method, extrapolate=extrap,
-                                default_bar_ir=_or(context.bar_installation_ratio, 1.0))
+            c = _hardpoint_corner(hp, name=name, travel_range_m=rng, step_m=step,
+                                  roll_centre_method=method, extrapolate=extrap,
+                                  default_bar_ir=_or(context.bar_installation_ratio, 1.0))
         except KinematicsError as exc:
             raise KinematicsError(f"{where}: {exc}") from None
         if not has_sp[i]:
@@ -286,18 +287,51 @@ def build_double_wishbone(section: Section, *, context: AxleContext) -> AxleKine
                            context.static_toe_in_rad)
 
 
-def _with_spring_ir(c, ir: float):
-    """A hardpoint corner without a spring in its geometry: constant IR from the car file."""
-    from .table import _IDX
+_CORNER_CACHE: dict[bytes, object] = {}
 
+
+def _hardpoint_corner(hp, **kw):
+    """A solved hardpoint corner, reused when the same geometry and options come again.
+
+    The linkage solve is the one expensive step of loading a car (tens of ms per corner);
+    setup sweeps rebuild the same car many times with only rates changed. Corners are
+    immutable after construction, so sharing them is safe.
+    """
+    import pickle
+
+    from .hardpoints import HardpointCorner
+
+    key = pickle.dumps((hp, sorted(kw.items())))
+    c = _CORNER_CACHE.get(key)
+    if c is None:
+        if len(_CORNER_CACHE) >= 64:
+            _CORNER_CACHE.pop(next(iter(_CORNER_CACHE)))
+        c = _CORNER_CACHE[key] = HardpointCorner(hp, **kw)
+    return c
+
+
+def _with_spring_ir(c, ir: float):
+    """A hardpoint corner without a spring in its geometry: constant IR from the car file.
+
+    Returns a new corner (solved corners are shared through the cache, never edited).
+    """
+    import copy
+
+    from scipy.interpolate import PPoly
+
+    from .table import _IDX, _FastPoly
+
+    c = copy.copy(c)
     idx_t, idx_ir = _IDX["spring_travel"], _IDX["spring_ir"]
-    coef = c._pp.c
+    pp = c._pp.pp
+    coef = np.array(pp.c, float)  # (order, segments, channels), highest degree first
     coef[:, :, idx_t] = 0.0
     coef[:, :, idx_ir] = 0.0
-    x0 = c._pp.x[:-1]
+    x0 = pp.x[:-1]
     coef[-1, :, idx_t] = ir * x0
     coef[-2, :, idx_t] = ir
     coef[-1, :, idx_ir] = ir
+    c._pp = _FastPoly(PPoly(coef, pp.x, extrapolate=True))
     c._dpp = c._pp.derivative()
     c.static_spring_ir = ir
     return c

@@ -10,6 +10,11 @@ value given for both sides splits it first, so
 table gives ``[front.spring.left]`` (changed) and ``[front.spring.right]``
 (as before), and ``front.static_camber_deg.right=-2.5`` on
 ``static_camber_deg = -2`` gives ``{left = -2, right = -2.5}``.
+
+Alternative forms: setting a key of one form of a quantity removes the other forms of
+it from the same table (a bar's bench rate replaces its diameter/length description; a
+spring's installation ratio replaces its inverse motion ratio), so a setup sweep works
+whichever form the file used.
 """
 
 from __future__ import annotations
@@ -95,5 +100,32 @@ def apply_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any] | None
                     f"override '{dotted}': '{'.'.join(parts[: i + 1])}' is a value "
                     f"({child!r}), not a table", file=source, key=dotted)
             node = child
+        _drop_alternatives(node, parts, parts[-1])
         node[parts[-1]] = copy.deepcopy(value)
     return out
+
+
+# Keys that say the same thing in another form: an override in one form replaces the others
+# in its table, so ``front.bar.bench_rate_N_per_m=12000`` works on a bar given by its diameter.
+_ALTERNATIVES: dict[str, tuple[tuple[str, ...], ...]] = {
+    "bar": (("bench_rate_N_per_m",),
+            ("torsional_rate_N_m_per_deg", "arm_length_m"),
+            ("diameter_m", "inner_diameter_m", "active_length_m", "arm_length_m",
+             "shear_modulus_GPa")),
+    "spring": (("installation_ratio",), ("motion_ratio_wheel_per_spring",)),
+}
+
+
+def _drop_alternatives(node: dict[str, Any], parts: list[str], key: str) -> None:
+    table = next((p for p in reversed(parts[:-1]) if p not in _SIDES), None)
+    forms = _ALTERNATIVES.get(table or "")
+    if not forms:
+        return
+    mine = [f for f in forms if key in f]
+    if not mine:
+        return
+    keep = set().union(*mine)
+    for form in forms:
+        for k in form:
+            if k not in keep:
+                node.pop(k, None)
