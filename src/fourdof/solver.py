@@ -226,6 +226,12 @@ class Assembly:
         self._scalar_ok = {id(t): bool(getattr(t, "fast_scalar", False)) for t, _, _ in
                            self.tire_groups}
         self.pressure = [a.pressure_Pa[j] for a in self.axles for j in range(2)]
+        heave = []
+        for i, ax in enumerate(self.axles):
+            k_susp = springs.static_rates(ax)["heave_rate_N_per_m"]
+            k_tyre = sum(k for k in ax.tire_vertical_rate_N_per_m)
+            heave.append(springs.series(k_susp, k_tyre) if k_susp > 0 else 1.0)
+        self._static_heave_rate = np.array(heave)
         self._static_roll = (
             np.maximum(np.array([springs.static_rates(ax)["roll_stiffness_N_m_per_rad"]
                                  for ax in self.axles]), 1.0),
@@ -431,6 +437,10 @@ class Assembly:
         X[0], X[1] = delta, beta
         X[6:10] = Fz0
         if self.options.loads == "full":
+            # the downforce compresses each axle's suspension and tyres in series
+            for i, D in enumerate((df, dr_)):
+                if D:
+                    X[2 + i] = -D / self._static_heave_rate[i]
             K, rc = self._static_roll
             h_ra = (self.m_half[0] * rc[0] + self.m_half[1] * rc[1]) / self.ms
             h1 = self.h_s - h_ra
@@ -591,15 +601,15 @@ def _fixed_point(asm: Assembly, op, X0, rec: ConvergenceRecord):
             if big > 0.05:
                 d *= 0.05 / big
             X[:2] += d
-        # 2. loads block: wheel loads from the current forces and attitude
-        Rl = asm.evaluate(X, op)
-        nfev += 1
-        X[6:10] -= w * Rl[6:10]
-        # 3. roll/heave block: chord step with the static stiffness
+        # 2. roll/heave block: body attitude from the forces, chord step with the static stiffness
         if body_on:
             Rb = asm.scaled(X, op)
             nfev += 1
             X[body] -= w * (Kb_inv @ Rb[body])
+        # 3. loads block: wheel loads from the current forces and attitude
+        Rl = asm.evaluate(X, op)
+        nfev += 1
+        X[6:10] -= w * Rl[6:10]
         rec.iterations = it + 1
     rec.function_evaluations = nfev
     return X, None

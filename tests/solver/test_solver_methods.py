@@ -114,3 +114,13 @@ def test_lateral_roll_centre_offset_gives_net_jacking():
     jack = lambda r: r.corners["FL"]["jacking_force_N"] + r.corners["FR"]["jacking_force_N"]  # noqa: E731
     assert abs(jack(shifted) - jack(centred)) > 1.0
     assert shifted.body["heave_front_m"] != pytest.approx(centred.body["heave_front_m"], abs=1e-7)
+
+
+def test_fixed_point_with_large_downforce_stays_on_the_holdable_branch():
+    # downforce several times the weight's share: the loop must let the body heave before
+    # the loads follow, or the tyres see unloaded corners and the steer runs away
+    car = make_car(**{**BASE, "clA": 4.0, "front_share": 0.42})
+    a = solve(car, ay=20.0, speed=60.0)
+    b = solve(car, ay=20.0, speed=60.0, method="fixed-point")
+    np.testing.assert_allclose(a.state, b.state, rtol=1e-6, atol=1e-7)
+    assert a.balance["sum_normal_load_N"] > 2.0 * car.weight_N
