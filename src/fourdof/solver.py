@@ -227,7 +227,7 @@ class Assembly:
                            self.tire_groups}
         self.pressure = [a.pressure_Pa[j] for a in self.axles for j in range(2)]
         heave = []
-        for i, ax in enumerate(self.axles):
+        for ax in self.axles:
             k_susp = springs.static_rates(ax)["heave_rate_N_per_m"]
             k_tyre = sum(k for k in ax.tire_vertical_rate_N_per_m)
             heave.append(springs.series(k_susp, k_tyre) if k_susp > 0 else 1.0)
