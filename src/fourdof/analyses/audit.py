@@ -692,8 +692,9 @@ def check_chassis(vehicle, ay: float, radius: float) -> Check:
            f"rigid, +{100 * car['d_lt_front_share']:.2f} pt at the car's K_ch "
            f"{sw['k_car_N_m_per_deg']:.0f} N·m/deg (K_ch/K_tot = "
            f"{sw['k_car_N_m_per_deg'] / sw['k_total_N_m_per_deg']:.2f}): delivered {100 * f:.1f} % "
-           f"(two-half-body {100 * car['delivered_fraction_closed_form']:.1f} %, Deakin-type "
-           f"{100 * car['deakin_delivered_fraction']:.1f} %) -> {verdict} by Deakin et al. "
+           f"(two-half-body {100 * car['delivered_fraction_closed_form']:.1f} %, "
+           f"chassis.delivered_fraction {100 * car['deakin_delivered_fraction']:.1f} % with 50/50 "
+           f"moments) -> {verdict} by Deakin et al. "
            f"SAE 2000-01-3554's 80 % criterion; sweep K_ch [N·m/deg]: {sweep_txt}")
     return Check("chassis stiffness: setup change reaches the other axle",
                  "FAIL" if bad else "PASS", ("; ".join(bad) + " | " + txt) if bad else txt, sw)
