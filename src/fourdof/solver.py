@@ -457,7 +457,49 @@ class Assembly:
                 lt = (m_f if i == 0 else m_r) * a * v.mass.cg_height_m / ax.track_m
                 X[6 + 2 * i] -= lt
                 X[7 + 2 * i] += lt
+        self._refine_balance_estimate(X, op)
         return X
+
+    def _refine_balance_estimate(self, X, op: OperatingPoint) -> None:
+        """Steer and slip of the start from the real tyres at the estimated loads.
+
+        Each axle's common slip angle is found (Newton on the tyre curve alone, a
+        few cheap tyre calls) so that it carries its yaw-balance share of m a; body
+        slip and steer follow from the bicycle kinematics. Left as the linear
+        estimate where an axle cannot carry its share (beyond the limit).
+        """
+        a = op.lateral_acceleration_m_s2
+        share_f = (self.x_cg - self.x[2]) / self.L
+        demand = self.m * a * np.array([share_f, share_f, 1 - share_f, 1 - share_f])
+        st = self.static_kin
+        offs = np.array([float(st[0].left.steer_rad), float(st[0].right.steer_rad),
+                         float(st[1].left.steer_rad), float(st[1].right.steer_rad)])
+        camber = np.array([float(st[0].left.camber_rad), float(st[0].right.camber_rad),
+                           float(st[1].left.camber_rad), float(st[1].right.camber_rad)])
+        phi = np.array([X[4], X[4], X[5], X[5]]) if self.options.loads == "full" else 0.0
+        gamma = -SIDE_SIGN * (camber - SIDE_SIGN * phi)
+        fz = np.maximum(X[6:10], 0.0)
+        alpha_ax = np.array([X[1] - X[0], X[1] - X[0], X[1] - self.L / op.radius_m,
+                             X[1] - self.L / op.radius_m])
+        h = 1e-6
+        for _ in range(8):
+            A = np.stack([alpha_ax - offs, alpha_ax + h - offs])
+            fy, _m = self.tire_forces(A, np.stack([gamma, gamma]), np.stack([fz, fz]))
+            f0 = np.repeat(fy[0, 0::2] + fy[0, 1::2], 2)
+            k = np.repeat((fy[1, 0::2] + fy[1, 1::2]) - (fy[0, 0::2] + fy[0, 1::2]), 2) / h
+            if np.any(k * np.sign(a) >= 0) or not np.all(np.isfinite(k)):
+                return  # past a peak: keep the linear estimate
+            step = np.clip((demand - f0) / k, -0.02, 0.02)
+            alpha_ax = alpha_ax + step
+            if np.max(np.abs(step)) < 1e-5:  # a start, not the answer
+                break
+        else:
+            return
+        if np.max(np.abs(alpha_ax)) > 0.3:
+            return
+        beta = alpha_ax[2] + self.L / op.radius_m
+        X[1] = beta
+        X[0] = beta - alpha_ax[0]
 
 
 def get_assembly(vehicle, options: SolveOptions) -> Assembly:
@@ -484,22 +526,52 @@ def _fd_jacobian(asm: Assembly, X, op, R0):
     return (Rb - R0[None, :]).T / h[None, :]
 
 
+def _batch_with_jacobian(asm: Assembly, X, op):
+    """Residuals at X and their forward-difference Jacobian, from one batched evaluation.
+
+    Returns (scaled R, J, physical R, details at X).
+    """
+    h = _FD_STEP.copy()
+    h[6:] = 1e-7 * asm.W
+    Xb = np.empty((N_STATES + 1, N_STATES))
+    Xb[0] = X
+    Xb[1:] = X[None, :] + np.diag(h)
+    Rb, det = asm.evaluate(Xb, op, full=True)
+    Rs = Rb / asm.scale
+    J = (Rs[1:] - Rs[0][None, :]).T / h[None, :]
+    return Rs[0], J, Rb[0], det
+
+
+def _row0(obj, n: int):
+    """The first batch row of every array inside ``obj`` (dicts, tuples, lists, dataclasses)."""
+    import dataclasses
+
+    if isinstance(obj, np.ndarray):
+        return obj[0] if obj.ndim and obj.shape[0] == n else obj
+    if isinstance(obj, dict):
+        return {k: _row0(v, n) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return type(obj)(_row0(v, n) for v in obj)
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return dataclasses.replace(obj, **{f.name: _row0(getattr(obj, f.name), n)
+                                           for f in dataclasses.fields(obj) if f.init})
+    return obj
+
+
 def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
     """Newton's method with a backtracking line search.
 
-    The Jacobian is a batched forward difference; between fresh Jacobians it is
-    carried by Broyden's rank-one update, and refreshed whenever a step does not
-    reduce the residual well (so the cheap update never hides a poor model).
-    Returns (X, details of the evaluation at X).
+    Every trial point is evaluated together with the forward-difference
+    perturbations of its Jacobian in one batched residual call, so an accepted
+    step already carries the exact Jacobian for the next one.
+    Returns (X, (physical residuals, details) at X).
     """
     o = asm.options
     max_it = o.max_iterations or 60
     X = X0.copy()
-    Rp, det = asm.evaluate(X, op, full=True)
-    R = Rp / asm.scale
+    R, J, Rp, det = _batch_with_jacobian(asm, X, op)
     nfev = 1
-    J = None
-    n_jac = 0
+    n_jac = 1
     for it in range(max_it + 1):
         norm = float(np.max(np.abs(R)))
         rec.history.append({"iteration": it, "max_scaled_residual": norm})
@@ -514,10 +586,6 @@ def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
             rec.iterations = it
             rec.message = f"no convergence in {max_it} Newton iterations"
             break
-        if J is None:
-            J = _fd_jacobian(asm, X, op, R)
-            nfev += 1
-            n_jac += 1
         try:
             dx = np.linalg.solve(J, -R)
         except np.linalg.LinAlgError:
@@ -529,23 +597,18 @@ def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
         t = 1.0
         while True:
             Xn = X + t * dx
-            Rpn, detn = asm.evaluate(Xn, op, full=True)
-            Rn = Rpn / asm.scale
+            Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
             nfev += 1
+            n_jac += 1
             nn = float(np.max(np.abs(Rn)))
             if np.isfinite(nn) and (nn < (1 - 1e-4 * t) * norm or t < 1.0 / 64):
                 break
             t *= 0.5
-        if t == 1.0 and nn < 0.1 * norm:
-            step = Xn - X
-            J = J + np.outer(Rn - R - J @ step, step) / float(step @ step)  # Broyden update
-        else:
-            J = None  # refresh the Jacobian at the new point
-        X, R, Rp, det = Xn, Rn, Rpn, detn
+        X, R, J, Rp, det = Xn, Rn, Jn, Rpn, detn
         rec.iterations = it + 1
     rec.function_evaluations = nfev
     rec.jacobian_evaluations = n_jac
-    return X, (Rp, det)
+    return X, (Rp, _row0(det, N_STATES + 1))
 
 
 def _fixed_point(asm: Assembly, op, X0, rec: ConvergenceRecord):
