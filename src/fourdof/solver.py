@@ -226,6 +226,18 @@ class Assembly:
         self._scalar_ok = {id(t): bool(getattr(t, "fast_scalar", False)) for t, _, _ in
                            self.tire_groups}
         self.pressure = [a.pressure_Pa[j] for a in self.axles for j in range(2)]
+        # each corner's own inflation pressure (None: the tyre's nominal), per tyre group
+        self._group_pressure = {}
+        for t, idx, _sg in self.tire_groups:
+            ps = [self.pressure[i] for i in idx]
+            if all(p is None for p in ps):
+                self._group_pressure[id(t)] = None
+            elif any(p is None for p in ps):
+                raise InputError("give the tyre pressure at every corner that shares a tyre "
+                                 "model, or at none", file=vehicle.source_file,
+                                 key="tire_pressure_kPa")
+            else:
+                self._group_pressure[id(t)] = np.array(ps, float)
         heave = []
         for ax in self.axles:
             k_susp = springs.static_rates(ax)["heave_rate_N_per_m"]
@@ -248,7 +260,7 @@ class Assembly:
         for tire, idx, sign in self.tire_groups:
             a = alpha[..., idx] * sign
             g = gamma[..., idx] * sign
-            p = self.pressure[idx[0]]
+            p = self._group_pressure[id(tire)]
             if self.options.aligning_moment:
                 f = tire.forces(a, g, fz[..., idx], pressure=p)
                 fy[..., idx] = f.fy * sign
@@ -258,8 +270,10 @@ class Assembly:
                 # cheaper than its array path (same equations, same results)
                 fl = tire.lateral_force
                 fzi = fz[..., idx]
-                vals = [float(fl(aa, gg, ff, pressure=p)) for aa, gg, ff in
-                        zip(a.ravel().tolist(), g.ravel().tolist(), fzi.ravel().tolist())]
+                pp = (None if p is None else np.broadcast_to(p, a.shape).ravel().tolist())
+                vals = [float(fl(aa, gg, ff, pressure=None if pp is None else pp[k]))
+                        for k, (aa, gg, ff) in
+                        enumerate(zip(a.ravel().tolist(), g.ravel().tolist(), fzi.ravel().tolist()))]
                 fy[..., idx] = np.array(vals).reshape(a.shape) * sign
             else:
                 fy[..., idx] = tire.lateral_force(a, g, fz[..., idx], pressure=p) * sign

@@ -166,3 +166,28 @@ def test_tyre_vertical_compliance_in_series_with_the_suspension():
     # the compliant car rolls more than the rigid-tyre one
     rigid = solve(make_car(**kw), ay=ay, radius=300.0)
     assert res.body["roll_front_deg"] > rigid.body["roll_front_deg"]
+
+
+def test_ackermann_mirror_and_inside_wheel_steers_more():
+    from dataclasses import replace
+
+    from fourdof.vehicle.model import Steering
+
+    car = replace(make_car(**BASE), steering=Steering(ackermann=0.8))
+    left = solve(car, ay=6.0, radius=30.0)
+    right = solve(car, ay=-6.0, radius=-30.0)
+    assert left.corners["FL"]["steer_deg"] > left.corners["FR"]["steer_deg"]  # inside: FL
+    assert abs(right.corners["FR"]["steer_deg"]) > abs(right.corners["FL"]["steer_deg"])
+    assert left.corners["FL"]["steer_deg"] == pytest.approx(-right.corners["FR"]["steer_deg"],
+                                                            rel=1e-9)
+    assert left.corners["FL"]["normal_load_N"] == pytest.approx(
+        right.corners["FR"]["normal_load_N"], rel=1e-9)
+
+
+def test_deakin_delivered_fraction_two_half_body():
+    from fourdof.chassis import delivered_fraction
+
+    # Deakin et al. SAE 2000-01-3554 as checked in CLASS_DATA.md section 5 (50/50 moment split)
+    for ratio, want in ((0.5, 0.667), (1, 0.80), (2, 0.889), (3, 0.923), (5, 0.952), (10, 0.976)):
+        assert delivered_fraction(1.0, ratio, 0.5) == pytest.approx(want, abs=1e-3)
+    assert delivered_fraction(1.0, math.inf, 0.3) == 1.0

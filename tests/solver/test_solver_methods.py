@@ -124,3 +124,27 @@ def test_fixed_point_with_large_downforce_stays_on_the_holdable_branch():
     b = solve(car, ay=20.0, speed=60.0, method="fixed-point")
     np.testing.assert_allclose(a.state, b.state, rtol=1e-6, atol=1e-7)
     assert a.balance["sum_normal_load_N"] > 2.0 * car.weight_N
+
+
+def test_each_corner_sees_its_own_tyre_pressure():
+    from dataclasses import replace
+
+    class PressureTire(SensitiveFixtureTire):
+        fast_scalar = True
+
+        def lateral_force(self, slip_angle, inclination, normal_load, *, longitudinal_slip=0.0,
+                          pressure=None):
+            f = super().lateral_force(slip_angle, inclination, normal_load)
+            return f * (1.0 if pressure is None else np.asarray(pressure, float) / 2e5)
+
+    t = PressureTire()
+    car = make_car(**{**BASE, "tire_f": t})
+    front = replace(car.front, pressure_Pa=(2e5, 3e5))
+    res = solve(replace(car, front=front), ay=8.0, radius=70.0)
+    for c, p in (("FL", 2e5), ("FR", 3e5)):
+        cc = res.corners[c]
+        a, g = math.radians(cc["slip_angle_deg"]), math.radians(cc["inclination_deg"])
+        own = t.lateral_force(a, g, cc["normal_load_N"], pressure=p)
+        if c == "FR":  # mirrored on the right
+            own = -t.lateral_force(-a, -g, cc["normal_load_N"], pressure=p)
+        assert cc["lateral_force_N"] == pytest.approx(float(own), rel=1e-9)

@@ -551,15 +551,20 @@ def _axle_roll_stiffness_series(axle) -> tuple[float, float]:
     return ks, springs.series(ks, k_tyre)
 
 
-def _two_half_body(vehicle, kf: float, kr: float, kch: float, ay: float) -> tuple[float, float]:
-    """Elastic roll moments (K_f φ_f, K_r φ_r) [N m] of the two-half-body model at ay [m/s^2]."""
+def _two_half_body_moments(vehicle, ay: float) -> np.ndarray:
+    """Roll moments [N m] of the front and rear sprung halves about their roll centres at ay."""
     v = vehicle
     q = v.static_sprung_loads_N
     m_h = np.array([q[0] + q[1], q[2] + q[3]]) / G0
     hs = v.sprung_cg[2]
     rc = [float(a.kinematics.evaluate(0.0, 0.0).roll_centre_height_m) for a in v.axles]
-    M = np.array([m_h[i] * ay * (hs - rc[i]) for i in range(2)])
-    G = np.array([m_h[i] * G0 * (hs - rc[i]) for i in range(2)])  # gravity term per rad
+    return np.array([m_h[i] * ay * (hs - rc[i]) for i in range(2)])
+
+
+def _two_half_body(vehicle, kf: float, kr: float, kch: float, ay: float) -> tuple[float, float]:
+    """Elastic roll moments (K_f φ_f, K_r φ_r) [N m] of the two-half-body model at ay [m/s^2]."""
+    M = _two_half_body_moments(vehicle, ay)
+    G = M / ay * G0 if ay else _two_half_body_moments(vehicle, G0)  # gravity term per rad
     if math.isinf(kch):
         phi = M.sum() / (kf + kr - G.sum())
         return kf * phi, kr * phi
@@ -633,6 +638,8 @@ def chassis_sweep(vehicle, ay: float, radius: float, factor: float = 1.5,
     _, krs = _axle_roll_stiffness_series(vehicle.rear)
     _, kfs1 = _axle_roll_stiffness_series(stiff.front)
     k_tot = kfs + krs
+    m_roll = _two_half_body_moments(vehicle, 1.0)
+    moment_share = float(m_roll[0] / m_roll.sum())
     k_car = vehicle.chassis_torsional_stiffness_N_m_per_rad
     if k_values_N_m_per_deg is None:
         ks = [math.radians(k_tot) * f for f in (0.5, 1.0, 2.0, 5.0)]
@@ -652,7 +659,7 @@ def chassis_sweep(vehicle, ay: float, radius: float, factor: float = 1.5,
                      "d_elastic_front_share_closed_form": cf1[0] / sum(cf1) - cf0[0] / sum(cf0),
                      "d_steer_deg": b.body["steer_deg"] - a.body["steer_deg"],
                      "deakin_delivered_fraction": delivered_fraction(
-                         k_tot, k, kfs / k_tot) if math.isfinite(k) else 1.0})
+                         k_tot, k, kfs / k_tot, moment_share) if math.isfinite(k) else 1.0})
     rig = rows[-1]
     for r in rows:
         r["delivered_fraction"] = r["d_lt_front_share"] / rig["d_lt_front_share"]

@@ -21,10 +21,12 @@ def wheel_steer_front(delta, track_m: float, wheelbase_m: float, ackermann: floa
 
     ``ackermann`` = 0 is parallel steer; 1 gives the inside wheel
     ``delta**2 * track / (2 * wheelbase)`` more and the outside that much less,
-    the small-angle form of full Ackermann geometry.
+    the small-angle form of full Ackermann geometry. The left wheel is the inside
+    one in a left turn (delta > 0) and the outside one in a right turn, so the
+    correction ``A delta^2 t / 2L`` is added to the left wheel's angle in both.
     """
     d = np.asarray(delta, float)
-    extra = ackermann * d * np.abs(d) * track_m / (2.0 * wheelbase_m)
+    extra = ackermann * d * d * track_m / (2.0 * wheelbase_m)
     return d + extra, d - extra
 
 

@@ -23,23 +23,24 @@ def torsion_moments(phi_front, phi_rear, stiffness_N_m_per_rad: float):
 
 
 def delivered_fraction(k_total_N_m_per_rad: float, k_chassis_N_m_per_rad: float,
-                       front_share: float = 0.5) -> float:
+                       front_share: float = 0.5, moment_front_share: float = 0.5) -> float:
     """Fraction of a roll-stiffness-split change that reaches the load-transfer split.
 
-    Two-half-body model (springs K_f, K_r joined by K_ch): the effective front
-    share is d LLTD / d(K_f share) for a small change at this split. Used for
-    the chassis-stiffness audit (Deakin et al., SAE 2000-01-3554: a chassis is
-    stiff enough when at least 80 % of the change arrives).
+    Two-half-body model: front and rear suspension roll springs K_f = s K, K_r = (1 - s) K
+    joined by the chassis K_ch, the roll moment split ``moment_front_share`` : rest between
+    the halves. Returns d(elastic LLTD)/d(s) at the split ``front_share`` (1 for a rigid
+    chassis). Deakin et al., SAE 2000-01-3554: a chassis is stiff enough when at least 80 %
+    of the change arrives; at a 50/50 moment split this gives 67, 80, 89, 92, 95 and 98 % at
+    K_ch / K = 0.5, 1, 2, 3, 5 and 10.
     """
     if math.isinf(k_chassis_N_m_per_rad):
         return 1.0
     eps = 1e-6
+    mf, mr = moment_front_share, 1.0 - moment_front_share
 
     def lltd(share: float) -> float:
         kf, kr = share * k_total_N_m_per_rad, (1 - share) * k_total_N_m_per_rad
         kc = k_chassis_N_m_per_rad
-        # unit roll moment split by mass 50/50 on the halves
-        mf, mr = 0.5, 0.5
         # solve [[kf+kc, -kc], [-kc, kr+kc]] phi = [mf, mr]
         a = np.array([[kf + kc, -kc], [-kc, kr + kc]])
         phi = np.linalg.solve(a, np.array([mf, mr]))
