@@ -259,6 +259,9 @@ def diagnose_limit(asm, op, X, result: SolveResult) -> list[str]:
     """Why a point cannot be held: a lifted wheel or a saturated axle (empty if it can)."""
     d = result.details
     causes = []
+    travel = getattr(result.convergence, "travel_limit", None)
+    if travel and not result.converged:
+        causes.append(f"travel limit reached: {travel}")
     Fz = d["Fz"]
     for i, name in enumerate(CORNERS):
         if Fz[i] <= 0.0:

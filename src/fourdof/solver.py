@@ -34,7 +34,7 @@ import numpy as np
 
 from . import balance, chassis, roll, springs
 from .conventions import CORNERS, G0, SIDE_SIGN
-from .errors import ConvergenceError, InputError, LimitExceededError
+from .errors import ConvergenceError, InputError, KinematicsError, LimitExceededError
 from .tire.base import MirroredTire
 
 N_STATES = 10
@@ -143,6 +143,7 @@ class ConvergenceRecord:
     function_evaluations: int = 0
     jacobian_evaluations: int = 0
     wall_time_s: float = 0.0
+    travel_limit: str | None = None
 
     def to_dict(self) -> dict:
         return {"method": self.method, "tolerance": self.tolerance, "iterations": self.iterations,
@@ -583,9 +584,17 @@ def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
     o = asm.options
     max_it = o.max_iterations or 60
     X = X0.copy()
-    R, J, Rp, det = _batch_with_jacobian(asm, X, op)
+    try:
+        R, J, Rp, det = _batch_with_jacobian(asm, X, op)
+    except KinematicsError as exc:
+        # the start put a wheel outside its kinematic tables: start from static attitude
+        rec.message = f"start moved to static attitude ({exc})"
+        X[2:6] = 0.0
+        X[6:10] = asm.Fz_static
+        R, J, Rp, det = _batch_with_jacobian(asm, X, op)
     nfev = 1
     n_jac = 1
+    travel_error = None
     for it in range(max_it + 1):
         norm = float(np.max(np.abs(R)))
         rec.history.append({"iteration": it, "max_scaled_residual": norm})
@@ -611,13 +620,24 @@ def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
         t = 1.0
         while True:
             Xn = X + t * dx
-            Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
+            try:
+                Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
+                nn = float(np.max(np.abs(Rn)))
+            except KinematicsError as exc:  # a trial point outside the kinematic tables
+                travel_error, nn = str(exc), math.inf
             nfev += 1
             n_jac += 1
-            nn = float(np.max(np.abs(Rn)))
             if np.isfinite(nn) and (nn < (1 - 1e-4 * t) * norm or t < 1.0 / 64):
                 break
+            if t < 1.0 / 64:
+                break
             t *= 0.5
+        if not np.isfinite(nn):
+            rec.iterations = it + 1
+            rec.message = (f"wheel travel limit: {travel_error}" if travel_error
+                           else "residual became non-finite")
+            rec.travel_limit = travel_error
+            break
         X, R, J, Rp, det = Xn, Rn, Jn, Rpn, detn
         rec.iterations = it + 1
     rec.function_evaluations = nfev
@@ -626,7 +646,7 @@ def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
 
 
 def _fixed_point(asm: Assembly, op, X0, rec: ConvergenceRecord):
-    """The lesson's loop: balance block -> loads -> body attitude (chord step), relaxed."""
+    """The lesson's loop: balance block -> body attitude (chord step) -> loads, relaxed."""
     o = asm.options
     max_it = o.max_iterations or 2000
     w = o.relaxation
@@ -641,53 +661,67 @@ def _fixed_point(asm: Assembly, op, X0, rec: ConvergenceRecord):
         R0 = asm.scaled(Xs, op)
         J = _fd_jacobian(asm, Xs, op, R0)
         nfev += 2
-        Kb = J[body, body]
-        Kb_inv = np.linalg.inv(Kb)
+        Kb_inv = np.linalg.inv(J[body, body])
+    try:
+        asm.scaled(X, op)
+    except KinematicsError as exc:
+        rec.message = f"start moved to static attitude ({exc})"
+        X[2:6] = 0.0
+        X[6:10] = asm.Fz_static
+    X_ok = X.copy()
     for it in range(max_it + 1):
-        R = asm.scaled(X, op)
-        nfev += 1
-        norm = float(np.max(np.abs(R)))
-        rec.history.append({"iteration": it, "max_scaled_residual": norm})
-        if not np.isfinite(norm):
-            rec.message = "residual became non-finite"
-            break
-        if norm < o.tolerance:
-            rec.converged = True
-            rec.iterations = it
-            break
-        if it == max_it:
-            rec.iterations = it
-            rec.message = f"no convergence in {max_it} fixed-point iterations"
-            break
-        # 1. balance block: steer and body slip at frozen loads and attitude (inner Newton)
-        for _ in range(20):
-            Rb = asm.scaled(X, op)
+        try:
+            R = asm.scaled(X, op)
+            X_ok = X.copy()
             nfev += 1
-            if np.max(np.abs(Rb[:2])) < 0.1 * o.tolerance:
+            norm = float(np.max(np.abs(R)))
+            rec.history.append({"iteration": it, "max_scaled_residual": norm})
+            if not np.isfinite(norm):
+                rec.message = "residual became non-finite"
                 break
-            h = 1e-7
-            Xb = X[None, :] + np.diag(np.r_[h, h, np.zeros(8)])[:2]
-            Rp = asm.scaled(Xb, op)
-            nfev += 1
-            J2 = (Rp[:, :2] - Rb[None, :2]).T / h
-            try:
-                d = np.linalg.solve(J2, -Rb[:2])
-            except np.linalg.LinAlgError:
+            if norm < o.tolerance:
+                rec.converged = True
+                rec.iterations = it
                 break
-            big = np.max(np.abs(d))
-            if big > 0.05:
-                d *= 0.05 / big
-            X[:2] += d
-        # 2. roll/heave block: body attitude from the forces, chord step with the static stiffness
-        if body_on:
-            Rb = asm.scaled(X, op)
+            if it == max_it:
+                rec.iterations = it
+                rec.message = f"no convergence in {max_it} fixed-point iterations"
+                break
+            # 1. balance block: steer and body slip at frozen loads and attitude (inner Newton)
+            for _ in range(20):
+                Rb = asm.scaled(X, op)
+                nfev += 1
+                if np.max(np.abs(Rb[:2])) < 0.1 * o.tolerance:
+                    break
+                h = 1e-7
+                Xb = X[None, :] + np.diag(np.r_[h, h, np.zeros(8)])[:2]
+                Rp = asm.scaled(Xb, op)
+                nfev += 1
+                J2 = (Rp[:, :2] - Rb[None, :2]).T / h
+                try:
+                    d = np.linalg.solve(J2, -Rb[:2])
+                except np.linalg.LinAlgError:
+                    break
+                big = np.max(np.abs(d))
+                if big > 0.05:
+                    d *= 0.05 / big
+                X[:2] += d
+            # 2. roll/heave block: body attitude from the forces, chord step with the static stiffness
+            if body_on:
+                Rb = asm.scaled(X, op)
+                nfev += 1
+                X[body] -= w * (Kb_inv @ Rb[body])
+            # 3. loads block: wheel loads from the current forces and attitude
+            Rl = asm.evaluate(X, op)
             nfev += 1
-            X[body] -= w * (Kb_inv @ Rb[body])
-        # 3. loads block: wheel loads from the current forces and attitude
-        Rl = asm.evaluate(X, op)
-        nfev += 1
-        X[6:10] -= w * Rl[6:10]
-        rec.iterations = it + 1
+            X[6:10] -= w * Rl[6:10]
+            rec.iterations = it + 1
+        except KinematicsError as exc:  # an iterate outside the kinematic tables
+            X = X_ok
+            rec.iterations = it + 1
+            rec.message = f"wheel travel limit: {exc}"
+            rec.travel_limit = str(exc)
+            break
     rec.function_evaluations = nfev
     return X, None
 
@@ -727,6 +761,11 @@ def solve(vehicle, ay: float | None = None, speed: float | None = None,
     else:
         X0 = np.array(initial, float)
     rec = ConvergenceRecord(method=options.method, tolerance=options.tolerance)
+    if initial is not None:
+        try:
+            asm.evaluate(X0, op)
+        except KinematicsError:
+            X0 = asm.initial_state(op)
     if options.method == "newton":
         X, det = _newton(asm, op, X0, rec)
     else:
