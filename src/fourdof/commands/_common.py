@@ -78,3 +78,25 @@ def emit_plot(target: str | None, fig) -> None:
 
 def g_to_si(ay_g: float | None) -> float | None:
     return None if ay_g is None else ay_g * G0
+
+
+def emit_result(args: argparse.Namespace, res) -> int:
+    """Write an analysis result as the arguments ask (--json, --csv, --plot), then its table."""
+    if args.json:
+        emit_json(args.json, res.to_dict())
+    emit_csv(getattr(args, "csv", None), res.to_pandas())
+    if getattr(args, "plot", None):
+        import matplotlib.pyplot as plt
+
+        fig = res.plot()
+        try:
+            emit_plot(args.plot, fig)
+        finally:
+            plt.close(fig)
+    if args.json != "-":
+        print(res.table())
+        for what, target in (("JSON", args.json), ("CSV", getattr(args, "csv", None)),
+                             ("plot", getattr(args, "plot", None))):
+            if target and target != "-":
+                print(f"wrote {what} {target}")
+    return 0

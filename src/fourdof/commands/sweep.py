@@ -30,20 +30,4 @@ def run(args: argparse.Namespace) -> int:
     options = solve_options(args)
     vehicle = _common.load(args)
     res = sweep(vehicle, spec, options=options, progress=True, **kw)
-    if args.json:
-        _common.emit_json(args.json, res.to_dict())
-    _common.emit_csv(args.csv, res.to_pandas())
-    if args.plot:
-        import matplotlib.pyplot as plt
-
-        fig = res.plot()
-        try:
-            _common.emit_plot(args.plot, fig)
-        finally:
-            plt.close(fig)
-    if args.json != "-":
-        print(res.table())
-        for what, target in (("JSON", args.json), ("CSV", args.csv), ("plot", args.plot)):
-            if target and target != "-":
-                print(f"wrote {what} {target}")
-    return 0
+    return _common.emit_result(args, res)

@@ -43,20 +43,4 @@ def run(args: argparse.Namespace) -> int:
     res = ymd(vehicle, args.speed, slip_range_deg=args.slip_range,
               steer_range_deg=args.steer_range, n=args.n, n_steer=args.n_steer, options=options,
               progress=True)
-    if args.json:
-        _common.emit_json(args.json, res.to_dict())
-    _common.emit_csv(args.csv, res.to_pandas())
-    if args.plot:
-        import matplotlib.pyplot as plt
-
-        fig = res.plot()
-        try:
-            _common.emit_plot(args.plot, fig)
-        finally:
-            plt.close(fig)
-    if args.json != "-":
-        print(res.table())
-        for what, target in (("JSON", args.json), ("CSV", args.csv), ("plot", args.plot)):
-            if target and target != "-":
-                print(f"wrote {what} {target}")
-    return 0
+    return _common.emit_result(args, res)
