@@ -72,7 +72,7 @@ def test_solve_text_on_every_example(capsys, car):
     (["--ay", "1.0", "--radius", "50", "--set", "front.sprnig.rate_N_per_m=5"], "did you mean"),
 ])
 def test_bad_input_is_one_line_and_non_zero(capsys, argv, words):
-    code, out, err = _run(capsys, "solve", MINIMAL, *argv)
+    code, _out, err = _run(capsys, "solve", MINIMAL, *argv)
     assert code != 0
     assert words in err
     assert len(err.strip().splitlines()) == 1
