@@ -312,7 +312,8 @@ def kinematic_recompute(vehicle, res: SolveResult) -> dict[str, dict[str, float]
             i = 2 * ax + j
             k = axle.tire_vertical_rate_N_per_m[j]
             comp = 0.0 if math.isinf(k) else 1.0 / k
-            travel.append(comp * (res.corners[CORNERS[i]]["normal_load_N"] - fz0[i])
+            # a loaded tyre compresses: its wheel drops by (Fz - Fz_static) / k_tyre
+            travel.append(-comp * (res.corners[CORNERS[i]]["normal_load_N"] - fz0[i])
                           - (z + y0[j] * math.sin(phi)))
         st = axle.kinematics.evaluate(travel[0], travel[1])
         for j, cs in enumerate((st.left, st.right)):
