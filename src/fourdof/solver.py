@@ -646,18 +646,21 @@ def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
 
 
 def _fixed_point(asm: Assembly, op, X0, rec: ConvergenceRecord):
-    """The lesson's loop: balance block -> body attitude (chord step) -> loads, relaxed."""
+    """The lesson's loop: balance block -> roll/load-transfer block (chord step), relaxed."""
     o = asm.options
     max_it = o.max_iterations or 2000
     w = o.relaxation
     X = X0.copy()
-    body = slice(2, 6)
+    body = slice(2, 10)  # the roll/load-transfer block's states: attitude and wheel loads
     body_on = o.loads == "full"
     nfev = 0
-    # chord matrix of the body equations w.r.t. body states, at the static attitude
+    # chord matrix of the roll/load-transfer equations w.r.t. attitude and loads, at the static
+    # attitude with the static installation ratios: a linkage whose ratio moves away from its
+    # static value makes the real stiffness drift from this matrix, and costs iterations
     if body_on:
         Xs = X.copy()
         Xs[2:6] = 0.0
+        Xs[6:10] = asm.Fz_static
         R0 = asm.scaled(Xs, op)
         J = _fd_jacobian(asm, Xs, op, R0)
         nfev += 2
@@ -706,15 +709,14 @@ def _fixed_point(asm: Assembly, op, X0, rec: ConvergenceRecord):
                 if big > 0.05:
                     d *= 0.05 / big
                 X[:2] += d
-            # 2. roll/heave block: body attitude from the forces, chord step with the static stiffness
-            if body_on:
-                Rb = asm.scaled(X, op)
-                nfev += 1
-                X[body] -= w * (Kb_inv @ Rb[body])
-            # 3. loads block: wheel loads from the current forces and attitude
-            Rl = asm.evaluate(X, op)
+            # 2. roll / load-transfer block: attitude and wheel loads from the forces, one chord
+            #    step with the static stiffness (tyre compliance and jacking included)
+            Rb = asm.scaled(X, op)
             nfev += 1
-            X[6:10] -= w * Rl[6:10]
+            if body_on:
+                X[body] -= w * (Kb_inv @ Rb[body])
+            else:
+                X[6:10] -= w * Rb[6:10] * asm.scale[6:10]
             rec.iterations = it + 1
         except KinematicsError as exc:  # an iterate outside the kinematic tables
             X = X_ok
