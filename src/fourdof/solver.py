@@ -502,7 +502,7 @@ class Assembly:
             fy, _m = self.tire_forces(A, np.stack([gamma, gamma]), np.stack([fz, fz]))
             f0 = np.repeat(fy[0, 0::2] + fy[0, 1::2], 2)
             k = np.repeat((fy[1, 0::2] + fy[1, 1::2]) - (fy[0, 0::2] + fy[0, 1::2]), 2) / h
-            if np.any(k * np.sign(a) >= 0) or not np.all(np.isfinite(k)):
+            if np.any(k >= 0) or not np.all(np.isfinite(k)):
                 return  # past a peak: keep the linear estimate
             step = np.clip((demand - f0) / k, -0.02, 0.02)
             alpha_ax = alpha_ax + step
@@ -557,6 +557,19 @@ def _batch_with_jacobian(asm: Assembly, X, op):
     return Rs[0], J, Rb[0], det
 
 
+_NEAR_CONVERGED = 1e-6
+"""Scaled residual below which the next Newton point is first evaluated on its own."""
+
+
+class _BatchRow:
+    """Details of a single (not batched) evaluation, marked so they are not sliced again."""
+
+    __slots__ = ("row",)
+
+    def __init__(self, row) -> None:
+        self.row = row
+
+
 def _row0(obj, n: int):
     """The first batch row of every array inside ``obj`` (dicts, tuples, lists, dataclasses)."""
     import dataclasses
@@ -594,6 +607,12 @@ def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
         R, J, Rp, det = _batch_with_jacobian(asm, X, op)
     nfev = 1
     n_jac = 1
+    if float(np.max(np.abs(R))) < o.tolerance:  # already converged (a continuation start)
+        rec.history.append({"iteration": 0, "max_scaled_residual": float(np.max(np.abs(R)))})
+        rec.converged = True
+        rec.function_evaluations = nfev
+        rec.jacobian_evaluations = n_jac
+        return X, (Rp, _row0(det, N_STATES + 1))
     travel_error = None
     for it in range(max_it + 1):
         norm = float(np.max(np.abs(R)))
@@ -618,15 +637,30 @@ def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
         if big > 0.05:
             dx *= 0.05 / big
         t = 1.0
+        # close to the answer a Newton step lands inside the tolerance: try the point alone
+        # before paying for its Jacobian
+        final_guess = norm < _NEAR_CONVERGED
         while True:
             Xn = X + t * dx
             try:
-                Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
+                if final_guess:
+                    Rpn, detn = asm.evaluate(Xn, op, full=True)
+                    Rn = Rpn / asm.scale
+                    nn = float(np.max(np.abs(Rn)))
+                    if nn < o.tolerance:
+                        Jn = J  # converged: the Jacobian is not needed again
+                        detn = _BatchRow(detn)
+                    else:
+                        Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
+                        n_jac += 1
+                        nfev += 1
+                else:
+                    Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
+                    n_jac += 1
                 nn = float(np.max(np.abs(Rn)))
             except KinematicsError as exc:  # a trial point outside the kinematic tables
                 travel_error, nn = str(exc), math.inf
             nfev += 1
-            n_jac += 1
             if np.isfinite(nn) and (nn < (1 - 1e-4 * t) * norm or t < 1.0 / 64):
                 break
             if t < 1.0 / 64:
@@ -642,7 +676,7 @@ def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
         rec.iterations = it + 1
     rec.function_evaluations = nfev
     rec.jacobian_evaluations = n_jac
-    return X, (Rp, _row0(det, N_STATES + 1))
+    return X, (Rp, det.row if isinstance(det, _BatchRow) else _row0(det, N_STATES + 1))
 
 
 def _fixed_point(asm: Assembly, op, X0, rec: ConvergenceRecord):
