@@ -13,6 +13,7 @@ from pathlib import Path
 
 from fourdof.conventions import G0
 from fourdof.solver import solve
+from fourdof.kinematics.builders import _CORNER_CACHE
 from fourdof.vehicle.loader import load_vehicle
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
@@ -38,10 +39,11 @@ def main() -> dict:
         path = EXAMPLES / car / "vehicle.toml"
         if not path.exists():
             continue
-        v = load_vehicle(path)
+        _CORNER_CACHE.clear()  # time the first load: hardpoint linkages solved and tabulated
         t0 = time.perf_counter()
-        v2 = load_vehicle(path)
+        v = load_vehicle(path)
         load_s = time.perf_counter() - t0
+        v2 = load_vehicle(path)
         ay = 1.0 if car not in ("cart_indy",) else 2.5
         radius = 60.0 if car not in ("cart_indy", "winston_cup") else 150.0
         newton = _time_point(v, ay, radius, "newton", 200)
@@ -49,7 +51,7 @@ def main() -> dict:
         out[car] = {"load_vehicle_s": load_s, "newton": newton, "fixed_point": fixed}
         print(f"solve  {car:15s} {ay:.1f} g R {radius:.0f} m: Newton median {newton['median_ms']:.2f} ms "
               f"({newton['iterations']} it), fixed-point median {fixed['median_ms']:.2f} ms "
-              f"({fixed['iterations']} it); load_vehicle {load_s * 1e3:.0f} ms")
+              f"({fixed['iterations']} it); first load_vehicle {load_s * 1e3:.0f} ms")
     return out
 
 
