@@ -12,8 +12,8 @@ import time
 from pathlib import Path
 
 from fourdof.conventions import G0
-from fourdof.solver import solve
 from fourdof.kinematics.builders import _CORNER_CACHE
+from fourdof.solver import solve
 from fourdof.vehicle.loader import load_vehicle
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
