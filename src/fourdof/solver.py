@@ -586,6 +586,24 @@ def _row0(obj, n: int):
     return obj
 
 
+def _record(rec: ConvergenceRecord, it: int, norm: float, tol: float, max_it: int,
+            method: str) -> bool:
+    """Log iteration ``it``'s largest scaled residual; True when the iteration must stop."""
+    rec.history.append({"iteration": it, "max_scaled_residual": norm})
+    if not np.isfinite(norm):
+        rec.message = "residual became non-finite"
+        return True
+    if norm < tol:
+        rec.converged = True
+        rec.iterations = it
+        return True
+    if it == max_it:
+        rec.iterations = it
+        rec.message = f"no convergence in {max_it} {method} iterations"
+        return True
+    return False
+
+
 def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
     """Newton's method with a backtracking line search.
 
@@ -616,17 +634,7 @@ def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
     travel_error = None
     for it in range(max_it + 1):
         norm = float(np.max(np.abs(R)))
-        rec.history.append({"iteration": it, "max_scaled_residual": norm})
-        if not np.isfinite(norm):
-            rec.message = "residual became non-finite"
-            break
-        if norm < o.tolerance:
-            rec.converged = True
-            rec.iterations = it
-            break
-        if it == max_it:
-            rec.iterations = it
-            rec.message = f"no convergence in {max_it} Newton iterations"
+        if _record(rec, it, norm, o.tolerance, max_it, "Newton"):
             break
         try:
             dx = np.linalg.solve(J, -R)
@@ -712,17 +720,7 @@ def _fixed_point(asm: Assembly, op, X0, rec: ConvergenceRecord):
             X_ok = X.copy()
             nfev += 1
             norm = float(np.max(np.abs(R)))
-            rec.history.append({"iteration": it, "max_scaled_residual": norm})
-            if not np.isfinite(norm):
-                rec.message = "residual became non-finite"
-                break
-            if norm < o.tolerance:
-                rec.converged = True
-                rec.iterations = it
-                break
-            if it == max_it:
-                rec.iterations = it
-                rec.message = f"no convergence in {max_it} fixed-point iterations"
+            if _record(rec, it, norm, o.tolerance, max_it, "fixed-point"):
                 break
             # 1. balance block: steer and body slip at frozen loads and attitude (inner Newton)
             for _ in range(20):
