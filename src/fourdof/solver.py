@@ -224,6 +224,13 @@ class Assembly:
             np.array(roll.unsprung_transfer(2 * self.m_u[2 * i], self.h_u[i], self.track[i], 1.0))
             for i in range(2)])
         self._aero_cache: dict[float, tuple] = {}
+        # (tyre model, mirror sign, pressure) per corner, for scalar calls
+        self._corner_tyres = []
+        for i in range(4):
+            for t, idx, sg in self.tire_groups:
+                if i in idx:
+                    k = int(np.nonzero(idx == i)[0][0])
+                    self._corner_tyres.append((t, float(sg[k]), self.axles[i // 2].pressure_Pa[i % 2]))
         self._scalar_ok = {id(t): bool(getattr(t, "fast_scalar", False)) for t, _, _ in
                            self.tire_groups}
         self.pressure = [a.pressure_Pa[j] for a in self.axles for j in range(2)]
@@ -245,6 +252,11 @@ class Assembly:
             k_tyre = sum(k for k in ax.tire_vertical_rate_N_per_m)
             heave.append(springs.series(k_susp, k_tyre) if k_susp > 0 else 1.0)
         self._static_heave_rate = np.array(heave)
+        # roll stiffness of each axle's tyres [N m/rad] (inf: rigid)
+        self._tyre_roll_stiffness = np.array([
+            math.inf if any(math.isinf(k) for k in ax.tire_vertical_rate_N_per_m)
+            else 0.5 * float(np.mean(ax.tire_vertical_rate_N_per_m)) * ax.track_m**2
+            for ax in self.axles])
         self._static_roll = (
             np.maximum(np.array([springs.static_rates(ax)["roll_stiffness_N_m_per_rad"]
                                  for ax in self.axles]), 1.0),
@@ -459,12 +471,19 @@ class Assembly:
             K, rc = self._static_roll
             h_ra = (self.m_half[0] * rc[0] + self.m_half[1] * rc[1]) / self.ms
             h1 = self.h_s - h_ra
-            denom = K.sum() - self.ms * G0 * h1
-            phi = self.ms * a * h1 / denom if denom > 0 else 0.0
+            # tyres in series: each axle's unsprung mass rolls theta_i on its tyres,
+            # K_t theta = K_s (phi - theta) + M_u + geometric moment; the body rolls phi
+            Kt = self._tyre_roll_stiffness
+            Mu = 2 * self.m_u[0::2] * a * np.asarray(self.h_u)
+            Mg = self.m_half * a * rc
+            c = np.where(np.isinf(Kt), 0.0, K / np.where(np.isinf(Kt), 1.0, Kt + K))
+            d = np.where(np.isinf(Kt), 0.0, (Mu + Mg) / np.where(np.isinf(Kt), 1.0, Kt + K))
+            denom = float(np.sum(K * (1 - c))) - self.ms * G0 * h1
+            phi = (self.ms * a * h1 + float(np.sum(K * d))) / denom if denom > 0 else 0.0
+            theta = c * phi + d
             X[4] = X[5] = phi
             for i, ax in enumerate(self.axles):
-                lt = (self.m_half[i] * a * rc[i] + K[i] * phi
-                      + 2 * self.m_u[2 * i] * a * self.h_u[i]) / ax.track_m
+                lt = (Mg[i] + K[i] * (phi - theta[i]) + Mu[i]) / ax.track_m
                 X[6 + 2 * i] -= lt
                 X[7 + 2 * i] += lt
         elif self.options.loads == "rigid_split":
@@ -479,40 +498,48 @@ class Assembly:
         """Steer and slip of the start from the real tyres at the estimated loads.
 
         Each axle's common slip angle is found (Newton on the tyre curve alone, a
-        few cheap tyre calls) so that it carries its yaw-balance share of m a; body
+        few scalar tyre calls) so that it carries its yaw-balance share of m a; body
         slip and steer follow from the bicycle kinematics. Left as the linear
         estimate where an axle cannot carry its share (beyond the limit).
         """
-        a = op.lateral_acceleration_m_s2
-        share_f = (self.x_cg - self.x[2]) / self.L
-        demand = self.m * a * np.array([share_f, share_f, 1 - share_f, 1 - share_f])
+        a = float(op.lateral_acceleration_m_s2)
+        share_f = float((self.x_cg - self.x[2]) / self.L)  # plain floats: the tyres' scalar path
         st = self.static_kin
-        offs = np.array([float(st[0].left.steer_rad), float(st[0].right.steer_rad),
-                         float(st[1].left.steer_rad), float(st[1].right.steer_rad)])
-        camber = np.array([float(st[0].left.camber_rad), float(st[0].right.camber_rad),
-                           float(st[1].left.camber_rad), float(st[1].right.camber_rad)])
-        phi = np.array([X[4], X[4], X[5], X[5]]) if self.options.loads == "full" else 0.0
-        gamma = -SIDE_SIGN * (camber - SIDE_SIGN * phi)
-        fz = np.maximum(X[6:10], 0.0)
-        alpha_ax = np.array([X[1] - X[0], X[1] - X[0], X[1] - self.L / op.radius_m,
-                             X[1] - self.L / op.radius_m])
+        phi = (float(X[4]), float(X[5])) if self.options.loads == "full" else (0.0, 0.0)
+        corners = self._corner_tyres
+        alpha_ax = [float(X[1] - X[0]), float(X[1] - self.L / op.radius_m)]
+        m = float(self.m)
         h = 1e-6
-        for _ in range(8):
-            A = np.stack([alpha_ax - offs, alpha_ax + h - offs])
-            fy, _m = self.tire_forces(A, np.stack([gamma, gamma]), np.stack([fz, fz]))
-            f0 = np.repeat(fy[0, 0::2] + fy[0, 1::2], 2)
-            k = np.repeat((fy[1, 0::2] + fy[1, 1::2]) - (fy[0, 0::2] + fy[0, 1::2]), 2) / h
-            if np.any(k >= 0) or not np.all(np.isfinite(k)):
-                return  # past a peak: keep the linear estimate
-            step = np.clip((demand - f0) / k, -0.02, 0.02)
-            alpha_ax = alpha_ax + step
-            if np.max(np.abs(step)) < 1e-5:  # a start, not the answer
-                break
-        else:
-            return
-        if np.max(np.abs(alpha_ax)) > 0.3:
-            return
-        beta = alpha_ax[2] + self.L / op.radius_m
+        for ax in range(2):
+            demand = m * a * (share_f if ax == 0 else 1.0 - share_f)
+            wheels = []
+            for j, cs in enumerate((st[ax].left, st[ax].right)):
+                i = 2 * ax + j
+                side = float(SIDE_SIGN[i])
+                gamma = -side * (float(cs.camber_rad) - side * phi[ax])
+                tire, sign, p = corners[i]
+                wheels.append((tire.lateral_force, sign, float(cs.steer_rad), sign * gamma,
+                               max(float(X[6 + i]), 0.0), p))
+            al = alpha_ax[ax]
+            for _ in range(8):
+                f0 = f1 = 0.0
+                for fl, sign, off, g, fz, p in wheels:
+                    a0 = sign * (al - off)
+                    f0 += sign * float(fl(a0, g, fz, pressure=p))
+                    f1 += sign * float(fl(a0 + sign * h, g, fz, pressure=p))
+                k = (f1 - f0) / h
+                if not (k < 0.0 and math.isfinite(k)):
+                    return  # past a peak: keep the linear estimate
+                step = min(max((demand - f0) / k, -0.02), 0.02)
+                al += step
+                if abs(step) < 1e-5:  # a start, not the answer
+                    break
+            else:
+                return
+            if abs(al) > 0.3:
+                return
+            alpha_ax[ax] = al
+        beta = alpha_ax[1] + self.L / op.radius_m
         X[1] = beta
         X[0] = beta - alpha_ax[0]
 
@@ -557,8 +584,9 @@ def _batch_with_jacobian(asm: Assembly, X, op):
     return Rs[0], J, Rb[0], det
 
 
-_NEAR_CONVERGED = 1e-6
-"""Scaled residual below which the next Newton point is first evaluated on its own."""
+_NEAR_CONVERGED = 1e-4
+"""Scaled residual below which the next Newton point is evaluated on its own (its Jacobian
+then carried by Broyden's update while the residual keeps falling tenfold a step)."""
 
 
 class _BatchRow:
@@ -609,7 +637,10 @@ def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
 
     Every trial point is evaluated together with the forward-difference
     perturbations of its Jacobian in one batched residual call, so an accepted
-    step already carries the exact Jacobian for the next one.
+    step already carries the exact Jacobian for the next one. Close to the
+    answer (scaled residual < 1e-4) the point is evaluated alone and the
+    Jacobian updated by Broyden's rank-one formula, refreshed by a batch as
+    soon as a step fails to cut the residual tenfold.
     Returns (X, (physical residuals, details) at X).
     """
     o = asm.options
@@ -655,9 +686,13 @@ def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
                     Rpn, detn = asm.evaluate(Xn, op, full=True)
                     Rn = Rpn / asm.scale
                     nn = float(np.max(np.abs(Rn)))
+                    detn = _BatchRow(detn)
                     if nn < o.tolerance:
                         Jn = J  # converged: the Jacobian is not needed again
-                        detn = _BatchRow(detn)
+                    elif nn < 0.1 * norm:
+                        # still converging fast: carry the Jacobian by Broyden's update
+                        step = Xn - X
+                        Jn = J + np.outer(Rn - R - J @ step, step) / float(step @ step)
                     else:
                         Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
                         n_jac += 1
