@@ -584,6 +584,9 @@ def _batch_with_jacobian(asm: Assembly, X, op):
     return Rs[0], J, Rb[0], det
 
 
+_MAX_STALLS = 3
+"""Newton stops after this many steps in a row that cut the residual by less than 0.1 %."""
+
 _NEAR_CONVERGED = 1e-4
 """Scaled residual below which the next Newton point is evaluated on its own (its Jacobian
 then carried by Broyden's update while the residual keeps falling tenfold a step)."""
@@ -663,6 +666,7 @@ def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
         rec.jacobian_evaluations = n_jac
         return X, (Rp, _row0(det, N_STATES + 1))
     travel_error = None
+    stalls = 0
     for it in range(max_it + 1):
         norm = float(np.max(np.abs(R)))
         if _record(rec, it, norm, o.tolerance, max_it, "Newton"):
@@ -697,6 +701,11 @@ def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
                         Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
                         n_jac += 1
                         nfev += 1
+                elif t < 1.0:
+                    # a backtracking trial: its Jacobian is only wanted if it is accepted
+                    Rpn, detn = asm.evaluate(Xn, op, full=True)
+                    Rn = Rpn / asm.scale
+                    Jn = None
                 else:
                     Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
                     n_jac += 1
@@ -715,6 +724,19 @@ def _newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
                            else "residual became non-finite")
             rec.travel_limit = travel_error
             break
+        if nn > 0.999 * norm:  # no real descent
+            stalls += 1
+            if stalls >= _MAX_STALLS:
+                rec.iterations = it + 1
+                rec.message = (f"Newton stalled: {stalls} steps in a row cut the residual by "
+                               f"less than 0.1 % (largest scaled residual {norm:.1e})")
+                break
+        else:
+            stalls = 0
+        if Jn is None:  # accepted after backtracking: the exact Jacobian at the new point
+            Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
+            n_jac += 1
+            nfev += 1
         X, R, J, Rp, det = Xn, Rn, Jn, Rpn, detn
         rec.iterations = it + 1
     rec.function_evaluations = nfev
