@@ -63,8 +63,31 @@ def spring_preloads(axle, static_sprung_loads_N) -> np.ndarray:
     return np.linalg.solve(J.T, np.asarray(static_sprung_loads_N, float))
 
 
+def _pair(left, right) -> np.ndarray:
+    """(..., 2) array of a left and a right value (cheaper than np.stack on small arrays)."""
+    left = np.asarray(left, float)
+    out = np.empty(np.broadcast(left, right).shape + (2,))
+    out[..., 0] = left
+    out[..., 1] = right
+    return out
+
+
+_STOP_CACHE: dict[int, tuple] = {}
+
+
 def _stop_constants(axle):
     """(rates, gaps, force at static) of the axle's bump stops, or None without stops."""
+    hit = _STOP_CACHE.get(id(axle))
+    if hit is not None and hit[0] is axle:
+        return hit[1]
+    consts = _stop_constants_uncached(axle)
+    if len(_STOP_CACHE) > 256:
+        _STOP_CACHE.clear()
+    _STOP_CACHE[id(axle)] = (axle, consts)
+    return consts
+
+
+def _stop_constants_uncached(axle):
     if not any(st is not None and st.rate_N_per_m > 0 for st in axle.bump_stops):
         return None
     k = np.array([st.rate_N_per_m if st is not None else 0.0 for st in axle.bump_stops])
@@ -86,7 +109,7 @@ def elastic_forces(axle, state: AxleState, travel, preload_N, static_generalised
     """
     travel = np.asarray(travel, float)
     k = np.array([axle.springs[0].rate_N_per_m, axle.springs[1].rate_N_per_m])
-    x = np.stack([state.left.spring_travel_m, state.right.spring_travel_m], -1)
+    x = _pair(state.left.spring_travel_m, state.right.spring_travel_m)
     fs = preload_N + k * x  # spring forces (..., 2)
     J = state.spring_jacobian  # (..., 2, 2)
     q_spring = fs[..., 0, None] * J[..., 0, :] + fs[..., 1, None] * J[..., 1, :]
@@ -94,7 +117,7 @@ def elastic_forces(axle, state: AxleState, travel, preload_N, static_generalised
               else static_generalised_N)
     spring = q_spring - static
     if axle.bar is not None and axle.bar.bench_rate_N_per_m > 0.0:
-        xb = np.stack([state.left.bar_travel_m, state.right.bar_travel_m], -1)
+        xb = _pair(state.left.bar_travel_m, state.right.bar_travel_m)
         d = xb[..., 0] - xb[..., 1]
         fb = axle.bar.bench_rate_N_per_m * d
         Jb = state.bar_jacobian
