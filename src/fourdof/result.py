@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import springs
 from .conventions import AXLES, CORNERS, G0
 
 RESIDUAL_FAMILIES = ("lateral_force_N", "yaw_moment_N_m", "vertical_force_N", "pitch_moment_N_m",
@@ -58,14 +59,18 @@ class SolveResult:
         rec.max_scaled_residual = float(np.max(np.abs(R / asm.scale)))
         v = asm.vehicle
         corners = {}
-        kin = d["kin"]
+        chs = d["channels"]  # the kinematics block's packed state at the solution
+        elastic = ([springs.elastic_parts(asm.axles[i], chs[i], d["travel"][2 * i:2 * i + 2],
+                                          asm.preload[i], asm.Q0_gen[i]) for i in range(2)]
+                   if asm.options.loads == "full" else [None, None])
+        d = dict(d, elastic=elastic)
         for i, name in enumerate(CORNERS):
             ax = i // 2
-            side = kin[ax].left if i % 2 == 0 else kin[ax].right
+            cv = chs[ax].values[i % 2]
             axle = asm.axles[ax]
-            ir = float(side.spring_ir)
+            ir = float(cv[5])
             k = axle.springs[i % 2].rate_N_per_m
-            el = d["elastic"][ax]
+            el = elastic[ax]
             corners[name] = {
                 "normal_load_N": float(d["Fz"][i]),
                 "load_change_N": float(d["Fz"][i] - asm.Fz_static[i]),
@@ -78,7 +83,7 @@ class SolveResult:
                 "steer_deg": float(d["steer"][i] * RAD2DEG),
                 "wheel_travel_m": float(d["travel"][i]),
                 "installation_ratio": ir,
-                "bar_installation_ratio": float(side.bar_ir),
+                "bar_installation_ratio": float(cv[7]),
                 "wheel_rate_N_per_m": k * ir * ir,
                 "jacking_force_N": float(d["jack"][i]),
                 "elastic_force_N": float(d["dq"][i]),
@@ -91,20 +96,20 @@ class SolveResult:
         axles = {}
         for ax, name in enumerate(AXLES):
             sl = slice(2 * ax, 2 * ax + 2)
-            st = kin[ax]
+            ch = chs[ax]
             Fz = d["Fz"][sl]
             lt_total = 0.5 * ((Fz[1] - asm.Fz_static[2 * ax + 1]) - (Fz[0] - asm.Fz_static[2 * ax]))
             geo = 0.5 * (d["jack"][sl][1] - d["jack"][sl][0])
             ela = 0.5 * (d["dq"][sl][1] - d["dq"][sl][0])
             uns = 0.5 * (d["unsprung"][sl][1] - d["unsprung"][sl][0])
-            ks = roll_stiffness_at(asm.axles[ax], st)
+            ks = roll_stiffness_at(asm.axles[ax], ch)
             axles[name] = {
                 "lateral_force_N": float(np.sum(d["fy_v"][sl])),
                 "roll_stiffness_N_m_per_deg": ks["total"] / RAD2DEG,
                 "spring_roll_stiffness_N_m_per_deg": ks["spring"] / RAD2DEG,
                 "bar_roll_stiffness_N_m_per_deg": ks["bar"] / RAD2DEG,
-                "roll_centre_height_m": float(st.roll_centre_height_m),
-                "roll_centre_lateral_m": float(st.roll_centre_lateral_m),
+                "roll_centre_height_m": float(ch.roll_centre_height_m),
+                "roll_centre_lateral_m": float(ch.roll_centre_lateral_m),
                 "load_transfer_N": {"total": float(lt_total), "geometric": float(geo),
                                     "elastic": float(ela), "unsprung": float(uns)},
                 "downforce_N": float(d["downforce"][ax]),
@@ -228,13 +233,19 @@ def flatten(res: SolveResult) -> dict:
     return row
 
 
-def roll_stiffness_at(axle, st) -> dict:
-    """Suspension roll stiffness [N m/rad] (spring, bar, total) at the current installation ratios."""
-    J = np.asarray(st.spring_jacobian, float).reshape(2, 2)
-    Jb = np.asarray(st.bar_jacobian, float).reshape(2, 2)
+def roll_stiffness_at(axle, ch) -> dict:
+    """Suspension roll stiffness [N m/rad] (spring, bar, total) at the current installation ratios.
+
+    ``ch`` is the axle's packed kinematic state (``AxleChannels``) at one point.
+    """
+    v = np.asarray(ch.values, float).reshape(2, -1)
+    J = np.diag(v[:, 5]) if ch.spring_jacobian is None else np.asarray(ch.spring_jacobian,
+                                                                        float).reshape(2, 2)
+    Jb = np.diag(v[:, 7]) if ch.bar_jacobian is None else np.asarray(ch.bar_jacobian,
+                                                                      float).reshape(2, 2)
     k = np.diag([axle.springs[0].rate_N_per_m, axle.springs[1].rate_N_per_m])
     kb = axle.bar.bench_rate_N_per_m if axle.bar is not None else 0.0
-    y = np.array([float(st.left.cp_y_m), float(st.right.cp_y_m)])
+    y = v[:, 2]
     ks = float(y @ (J.T @ k @ J) @ y)
     kbar = float(y @ (Jb.T @ (kb * np.array([[1.0, -1.0], [-1.0, 1.0]])) @ Jb) @ y)
     return {"spring": ks, "bar": kbar, "total": ks + kbar}

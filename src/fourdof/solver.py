@@ -320,16 +320,12 @@ class Assembly:
         else:
             travel_k = travel
         shp = delta.shape
-        sts = [self.kin[i].evaluate(travel_k[..., 2 * i], travel_k[..., 2 * i + 1])
+        chs = [self.kin[i].evaluate_channels(travel_k[..., 2 * i], travel_k[..., 2 * i + 1])
                for i in range(2)]
-        camber_body = np.empty(shp + (4,))
-        kin_steer = np.empty(shp + (4,))
-        y_cp = np.empty(shp + (4,))
-        for i in range(2):
-            for j, cs in enumerate((sts[i].left, sts[i].right)):
-                camber_body[..., 2 * i + j] = cs.camber_rad
-                kin_steer[..., 2 * i + j] = cs.steer_rad
-                y_cp[..., 2 * i + j] = cs.cp_y_m
+        kv = np.concatenate([chs[0].values, chs[1].values], -2)  # (..., 4 corners, 8 channels)
+        camber_body = kv[..., 0]
+        kin_steer = kv[..., 1]
+        y_cp = kv[..., 2]
         # steer of each wheel
         v = self.vehicle
         dl, dr = balance.wheel_steer_front(delta, v.front.track_m, self.L, v.steering.ackermann)
@@ -360,21 +356,20 @@ class Assembly:
         dq = np.empty_like(Fz)
         jack = np.empty_like(Fz)
         unspr = self._unsprung_coef * ay_v[..., None]
-        parts = []
         for i in range(2):
-            st = sts[i]
+            ch = chs[i]
             sl = slice(2 * i, 2 * i + 2)
             if body_on:
-                ef = springs.elastic_forces(self.axles[i], st, travel[..., sl], self.preload[i],
-                                            self.Q0_gen[i])
-                dq[..., sl] = ef.total
-                parts.append(ef)
-                G = st.jacking_matrix
-                f0, f1 = f_link[..., 2 * i], f_link[..., 2 * i + 1]
-                jack[..., 2 * i] = G[..., 0, 0] * f0 + G[..., 0, 1] * f1
-                jack[..., 2 * i + 1] = G[..., 1, 0] * f0 + G[..., 1, 1] * f1
+                dq[..., sl] = springs.elastic_total(self.axles[i], ch, travel[..., sl],
+                                                    self.preload[i], self.Q0_gen[i])
+                G = ch.jacking_matrix
+                if G is None:  # independent corners: each on its own force line
+                    jack[..., sl] = ch.values[..., 3] * f_link[..., sl]
+                else:
+                    f0, f1 = f_link[..., 2 * i], f_link[..., 2 * i + 1]
+                    jack[..., 2 * i] = G[..., 0, 0] * f0 + G[..., 0, 1] * f1
+                    jack[..., 2 * i + 1] = G[..., 1, 0] * f0 + G[..., 1, 1] * f1
             else:
-                parts.append(None)
                 dq[..., sl] = 0.0
                 jack[..., sl] = 0.0
         if body_on:
@@ -382,7 +377,7 @@ class Assembly:
             R[..., 2] = (susp).sum(-1) - (df + dr_)
             R[..., 3] = (self.x * susp).sum(-1) + self.L * dr_
             t_f, t_r = chassis.torsion_moments(phi[..., 0], phi[..., 1], self.k_ch)
-            rc_h = [sts[0].roll_centre_height_m, sts[1].roll_centre_height_m]
+            rc_h = [chs[0].roll_centre_height_m, chs[1].roll_centre_height_m]
             rr = []
             for i, tors in enumerate((t_f, t_r)):
                 sl = slice(2 * i, 2 * i + 2)
@@ -424,7 +419,7 @@ class Assembly:
             return R
         return R, dict(alpha=alpha, gamma=gamma, camber=camber, steer=steer, fy=fy, fy_v=fy_v,
                        fx_v=fx_v, mz=mz, travel=travel, dq=dq, jack=jack, unsprung=unspr,
-                       kin=sts, elastic=parts, y_cp=y_cp, Fz=Fz, f_link=f_link, downforce=(df, dr_),
+                       y_cp=y_cp, Fz=Fz, f_link=f_link, downforce=(df, dr_), channels=chs,
                        ay_vehicle=ay_v)
 
     def _downforce(self, V):

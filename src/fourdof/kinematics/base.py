@@ -77,6 +77,43 @@ class AxleState:
     """True where the two force lines are parallel (roll centre taken on the centreline)."""
 
 
+RAW_CHANNELS = ("camber_rad", "steer_rad", "cp_y_m", "force_line_tan", "spring_travel_m",
+                "spring_ir", "bar_travel_m", "bar_ir")
+"""The corner quantities the solver needs, in the order of ``CornerKinematics.raw``."""
+
+
+@dataclass(frozen=True)
+class AxleChannels:
+    """An axle's kinematic state packed for the solver's hot loop.
+
+    values : (..., 2, 8) left/right corner quantities in ``RAW_CHANNELS`` order
+    spring_jacobian, bar_jacobian : (..., 2, 2), or None where they are diagonal
+        (each corner's own installation ratio, the ``spring_ir``/``bar_ir`` channels)
+    jacking_matrix : (..., 2, 2), or None where it is diagonal (``force_line_tan``)
+    roll_centre_height_m, roll_centre_lateral_m : (...) [m]
+    """
+
+    values: FloatArray
+    spring_jacobian: FloatArray | None
+    bar_jacobian: FloatArray | None
+    jacking_matrix: FloatArray | None
+    roll_centre_height_m: FloatArray
+    roll_centre_lateral_m: FloatArray
+
+
+def channels_from_state(st: AxleState) -> AxleChannels:
+    """Pack an ``AxleState`` (the general form, e.g. a solid axle's coupled matrices)."""
+    shape = np.broadcast(st.left.camber_rad, st.right.camber_rad, st.left.spring_ir).shape
+    v = np.empty(shape + (2, len(RAW_CHANNELS)))
+    for j, cs in enumerate((st.left, st.right)):
+        for k, name in enumerate(RAW_CHANNELS):
+            v[..., j, k] = getattr(cs, name)
+    return AxleChannels(values=v, spring_jacobian=st.spring_jacobian,
+                        bar_jacobian=st.bar_jacobian, jacking_matrix=st.jacking_matrix,
+                        roll_centre_height_m=np.asarray(st.roll_centre_height_m, float),
+                        roll_centre_lateral_m=np.asarray(st.roll_centre_lateral_m, float))
+
+
 @dataclass(frozen=True)
 class AxleContext:
     """What a kinematics builder needs to know about the axle it serves."""
@@ -113,6 +150,15 @@ class CornerKinematics(ABC):
         """The same corner with its installation ratios held at their static values."""
         return self
 
+    def raw(self, travel_m: ArrayLike) -> FloatArray:
+        """The ``RAW_CHANNELS`` at wheel travel [m], shape (..., 8) (a packed ``evaluate``)."""
+        st = self.evaluate(travel_m)
+        s = np.asarray(travel_m, float)
+        out = np.empty(s.shape + (len(RAW_CHANNELS),))
+        for k, name in enumerate(RAW_CHANNELS):
+            out[..., k] = getattr(st, name)
+        return out
+
     def describe(self) -> dict:
         return {"type": type(self).__name__}
 
@@ -126,6 +172,10 @@ class AxleKinematics(ABC):
     def evaluate(self, travel_left: ArrayLike, travel_right: ArrayLike,
                  rack_m: ArrayLike = 0.0) -> AxleState:
         """Axle state at the two wheel travels [m]."""
+
+    def evaluate_channels(self, travel_left: ArrayLike, travel_right: ArrayLike) -> AxleChannels:
+        """The axle state packed for the solver (same values as ``evaluate``)."""
+        return channels_from_state(self.evaluate(travel_left, travel_right))
 
     @abstractmethod
     def frozen_motion_ratio(self) -> AxleKinematics:
@@ -224,6 +274,18 @@ class IndependentAxle(AxleKinematics):
         return AxleState(left=sl, right=sr, spring_jacobian=sj, bar_jacobian=bj,
                          jacking_matrix=G, roll_centre_height_m=h, roll_centre_lateral_m=y,
                          roll_centre_parallel=par)
+
+    def evaluate_channels(self, travel_left, travel_right) -> AxleChannels:
+        """Both corners' raw channels stacked; the matrices are diagonal (independent corners)."""
+        v = np.stack(np.broadcast_arrays(self.left.raw(travel_left),
+                                         self.right.raw(travel_right)), -2)
+        if self._camber_shift != (0.0, 0.0) or self._steer_shift != (0.0, 0.0):
+            v[..., :, 0] += self._camber_shift
+            v[..., :, 1] += self._steer_shift
+        h, y, _par = roll_centre_from_lines(v[..., 0, 2], v[..., 0, 3], v[..., 1, 2],
+                                            v[..., 1, 3])
+        return AxleChannels(values=v, spring_jacobian=None, bar_jacobian=None,
+                            jacking_matrix=None, roll_centre_height_m=h, roll_centre_lateral_m=y)
 
     def frozen_motion_ratio(self) -> IndependentAxle:
         return IndependentAxle(self.left.frozen_motion_ratio(), self.right.frozen_motion_ratio(),

@@ -69,6 +69,22 @@ class LinearCorner(CornerKinematics):
             ic_z_m=self.h * one,
         )
 
+    def raw(self, travel_m) -> np.ndarray:
+        """The solver's channels (``RAW_CHANNELS``), shape (..., 8)."""
+        if type(self).evaluate is not LinearCorner.evaluate:  # a subclass with its own curves
+            return super().raw(travel_m)
+        s = np.asarray(travel_m, dtype=float)
+        out = np.empty(s.shape + (8,))
+        out[..., 0] = self.camber0 + self.camber_gain * s
+        out[..., 1] = -self.side * (self.toe0 + self.bump_steer * s)
+        out[..., 2] = self.y_cp
+        out[..., 3] = self.tan
+        out[..., 4] = self.spring_ir0 * s
+        out[..., 5] = self.spring_ir0
+        out[..., 6] = self.bar_ir0 * s
+        out[..., 7] = self.bar_ir0
+        return out
+
     def describe(self) -> dict:
         return {"type": "linear", "roll_centre_height_m": self.h,
                 "roll_centre_lateral_m": self.y_rc, "camber_gain_rad_per_m": self.camber_gain,

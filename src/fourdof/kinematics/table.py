@@ -238,6 +238,20 @@ class TableCorner(CornerKinematics):
             bar_travel_m=bar_tr, bar_ir=bar_ir,
             ic_y_m=v[..., 8] if self.has_ic else None, ic_z_m=v[..., 9] if self.has_ic else None)
 
+    def raw(self, travel_m: ArrayLike) -> np.ndarray:
+        """The solver's channels (``RAW_CHANNELS``: the table's first eight), shape (..., 8)."""
+        if type(self).evaluate is not TableCorner.evaluate:  # a subclass with its own curves
+            return super().raw(travel_m)
+        s = np.asarray(travel_m, dtype=float)
+        v = self._values(s)[..., :8]
+        if self._frozen:
+            v = v.copy()
+            v[..., 4] = self.static_spring_ir * s
+            v[..., 5] = self.static_spring_ir
+            v[..., 6] = self.static_bar_ir * s
+            v[..., 7] = self.static_bar_ir
+        return v
+
     def frozen_motion_ratio(self) -> TableCorner:
         """This corner with spring and bar IRs held at their static values (travel = IR0 * s)."""
         import copy

@@ -53,6 +53,75 @@ class ElasticForces:
         return self.spring + self.bar + self.bump_stop
 
 
+def elastic_parts(axle, ch, travel, preload_N, static_generalised_N) -> ElasticForces:
+    """Spring, bar and bump-stop wheel force changes [N] (..., 2) from packed kinematics."""
+    v = ch.values
+    k = _spring_rates(axle)
+    fs = preload_N + k * v[..., 4]
+    J = ch.spring_jacobian
+    if J is None:
+        q = fs * v[..., 5]
+    else:
+        q = fs[..., 0, None] * J[..., 0, :] + fs[..., 1, None] * J[..., 1, :]
+    spring = q - static_generalised_N
+    bar = np.zeros_like(spring)
+    if axle.bar is not None and axle.bar.bench_rate_N_per_m > 0.0:
+        fb = axle.bar.bench_rate_N_per_m * (v[..., 0, 6] - v[..., 1, 6])
+        Jb = ch.bar_jacobian
+        bar = (fb[..., None] * v[..., 7] * _LR if Jb is None
+               else fb[..., None] * (Jb[..., 0, :] - Jb[..., 1, :]))
+    bs = np.zeros_like(spring)
+    stops = _stop_constants(axle)
+    if stops is not None:
+        k_bs, gap, f0 = stops
+        bs = k_bs * _softplus(np.asarray(travel, float) - gap, BUMP_STOP_SMOOTHING_M) - f0
+    return ElasticForces(spring=spring, bar=bar, bump_stop=bs)
+
+
+def elastic_total(axle, ch, travel, preload_N, static_generalised_N) -> np.ndarray:
+    """Total elastic wheel force change [N] (..., 2) from packed kinematics (``AxleChannels``).
+
+    The same forces as ``elastic_parts(...).total`` (and ``elastic_forces``), with fewer
+    array operations: this is the solver's hot loop.
+    """
+    v = ch.values
+    k = _spring_rates(axle)
+    fs = preload_N + k * v[..., 4]
+    J = ch.spring_jacobian
+    if J is None:
+        q = fs * v[..., 5]
+    else:
+        q = fs[..., 0, None] * J[..., 0, :] + fs[..., 1, None] * J[..., 1, :]
+    q = q - static_generalised_N
+    if axle.bar is not None and axle.bar.bench_rate_N_per_m > 0.0:
+        fb = axle.bar.bench_rate_N_per_m * (v[..., 0, 6] - v[..., 1, 6])
+        Jb = ch.bar_jacobian
+        if Jb is None:
+            q = q + fb[..., None] * v[..., 7] * _LR
+        else:
+            q = q + fb[..., None] * (Jb[..., 0, :] - Jb[..., 1, :])
+    stops = _stop_constants(axle)
+    if stops is not None:
+        k_bs, gap, f0 = stops
+        q = q + k_bs * _softplus(np.asarray(travel, float) - gap, BUMP_STOP_SMOOTHING_M) - f0
+    return q
+
+
+_LR = np.array([1.0, -1.0])
+_RATE_CACHE: dict[int, tuple] = {}
+
+
+def _spring_rates(axle) -> np.ndarray:
+    hit = _RATE_CACHE.get(id(axle))
+    if hit is not None and hit[0] is axle:
+        return hit[1]
+    k = np.array([axle.springs[0].rate_N_per_m, axle.springs[1].rate_N_per_m])
+    if len(_RATE_CACHE) > 256:
+        _RATE_CACHE.clear()
+    _RATE_CACHE[id(axle)] = (axle, k)
+    return k
+
+
 def spring_preloads(axle, static_sprung_loads_N) -> np.ndarray:
     """Spring forces at static [N] (left, right) that carry the static sprung corner loads.
 
