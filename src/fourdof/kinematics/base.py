@@ -230,6 +230,7 @@ class IndependentAxle(AxleKinematics):
         self.static_camber_rad = static_camber_rad
         self.static_toe_in_rad = static_toe_in_rad
         self.roll_centre_method = left.roll_centre_method
+        self._pairable = hasattr(left, "_pp") and hasattr(right, "_pp")
         s0l, s0r = left.evaluate(0.0), right.evaluate(0.0)
         self._camber_shift = (
             0.0 if static_camber_rad[0] is None else static_camber_rad[0] - float(s0l.camber_rad),
@@ -277,8 +278,14 @@ class IndependentAxle(AxleKinematics):
 
     def evaluate_channels(self, travel_left, travel_right) -> AxleChannels:
         """Both corners' raw channels stacked; the matrices are diagonal (independent corners)."""
-        v = np.stack(np.broadcast_arrays(self.left.raw(travel_left),
-                                         self.right.raw(travel_right)), -2)
+        v = None
+        if self._pairable:
+            from .table import pair_raw
+
+            v = pair_raw(self.left, self.right, travel_left, travel_right)
+        if v is None:
+            v = np.stack(np.broadcast_arrays(self.left.raw(travel_left),
+                                             self.right.raw(travel_right)), -2)
         if self._camber_shift != (0.0, 0.0) or self._steer_shift != (0.0, 0.0):
             v[..., :, 0] += self._camber_shift
             v[..., :, 1] += self._steer_shift

@@ -431,3 +431,55 @@ def write_table_csv(path: str | Path, curves: CornerCurves, *, side: float) -> P
     for row in np.column_stack(data):
         lines.append(",".join(f"{v:.10g}" for v in row))
     return write_atomic(path, "\n".join(lines) + "\n")
+
+
+_PAIR_CACHE: dict[tuple[int, int], tuple] = {}
+
+
+def pair_raw(left: TableCorner, right: TableCorner, travel_left, travel_right):
+    """Both corners' solver channels (..., 2, 8) from one polynomial evaluation, or None.
+
+    Used by ``IndependentAxle.evaluate_channels`` when the two corners are tables on the same
+    travel grid (every hardpoint axle): one search and one gather for the pair instead of two.
+    Returns None (the caller evaluates the corners one by one) when they are not, or when a
+    travel is outside the table (so range errors and extrapolation stay in one place).
+    """
+    key = (id(left), id(right))
+    hit = _PAIR_CACHE.get(key)
+    if hit is None or hit[0] is not left or hit[1] is not right:
+        ok = (type(left).evaluate is TableCorner.evaluate
+              and type(right).evaluate is TableCorner.evaluate
+              and left._pp.x.shape == right._pp.x.shape and np.array_equal(left._pp.x, right._pp.x)
+              and left._pp.order == right._pp.order)
+        c = np.stack([left._pp.c[..., :8], right._pp.c[..., :8]]) if ok else None
+        hit = (left, right, c)
+        if len(_PAIR_CACHE) > 256:
+            _PAIR_CACHE.clear()
+        _PAIR_CACHE[key] = hit
+    c = hit[2]
+    if c is None:
+        return None
+    s = np.stack(np.broadcast_arrays(np.asarray(travel_left, float),
+                                     np.asarray(travel_right, float)), -1)
+    lo, hi = left.travel_range_m
+    lo_r, hi_r = right.travel_range_m
+    tol = 1e-9
+    if s.size and (s.min() < max(lo, lo_r) - tol or s.max() > min(hi, hi_r) + tol):
+        return None
+    pp = left._pp
+    i = np.searchsorted(pp.x_inner, s, side="right")
+    t = (s - pp.x[i])[..., None]
+    cc = c[_PAIR_INDEX, i]  # (..., 2, order, 8)
+    v = cc[..., 0, :]
+    for k in range(1, pp.order):
+        v = v * t + cc[..., k, :]
+    for j, corner in enumerate((left, right)):
+        if corner._frozen:
+            v[..., j, 4] = corner.static_spring_ir * s[..., j]
+            v[..., j, 5] = corner.static_spring_ir
+            v[..., j, 6] = corner.static_bar_ir * s[..., j]
+            v[..., j, 7] = corner.static_bar_ir
+    return v
+
+
+_PAIR_INDEX = np.array([0, 1])
