@@ -102,7 +102,7 @@ class SolveResult:
             geo = 0.5 * (d["jack"][sl][1] - d["jack"][sl][0])
             ela = 0.5 * (d["dq"][sl][1] - d["dq"][sl][0])
             uns = 0.5 * (d["unsprung"][sl][1] - d["unsprung"][sl][0])
-            ks = roll_stiffness_at(asm.axles[ax], ch)
+            ks = springs.roll_stiffness(asm.axles[ax], ch)
             axles[name] = {
                 "lateral_force_N": float(np.sum(d["fy_v"][sl])),
                 "roll_stiffness_N_m_per_deg": ks["total"] / RAD2DEG,
@@ -231,24 +231,6 @@ def flatten(res: SolveResult) -> dict:
             else:
                 row[f"{a}_{k}"] = v
     return row
-
-
-def roll_stiffness_at(axle, ch) -> dict:
-    """Suspension roll stiffness [N m/rad] (spring, bar, total) at the current installation ratios.
-
-    ``ch`` is the axle's packed kinematic state (``AxleChannels``) at one point.
-    """
-    v = np.asarray(ch.values, float).reshape(2, -1)
-    J = np.diag(v[:, 5]) if ch.spring_jacobian is None else np.asarray(ch.spring_jacobian,
-                                                                        float).reshape(2, 2)
-    Jb = np.diag(v[:, 7]) if ch.bar_jacobian is None else np.asarray(ch.bar_jacobian,
-                                                                      float).reshape(2, 2)
-    k = np.diag([axle.springs[0].rate_N_per_m, axle.springs[1].rate_N_per_m])
-    kb = axle.bar.bench_rate_N_per_m if axle.bar is not None else 0.0
-    y = v[:, 2]
-    ks = float(y @ (J.T @ k @ J) @ y)
-    kbar = float(y @ (Jb.T @ (kb * np.array([[1.0, -1.0], [-1.0, 1.0]])) @ Jb) @ y)
-    return {"spring": ks, "bar": kbar, "total": ks + kbar}
 
 
 def axle_capacity(asm, alpha, gamma, fz, sign: float):

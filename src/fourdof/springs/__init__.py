@@ -53,57 +53,47 @@ class ElasticForces:
         return self.spring + self.bar + self.bump_stop
 
 
-def elastic_parts(axle, ch, travel, preload_N, static_generalised_N) -> ElasticForces:
-    """Spring, bar and bump-stop wheel force changes [N] (..., 2) from packed kinematics."""
+def _elastic_terms(axle, ch, travel, preload_N, static_generalised_N):
+    """(spring, bar or None, bump stop or None) wheel force changes [N] (..., 2).
+
+    ``ch`` is the axle's packed kinematic state (``AxleChannels``): spring and bar
+    travels and installation ratios, with 2x2 Jacobians where the sides are coupled.
+    """
     v = ch.values
-    k = _spring_rates(axle)
-    fs = preload_N + k * v[..., 4]
+    fs = preload_N + _spring_rates(axle) * v[..., 4]
     J = ch.spring_jacobian
-    if J is None:
-        q = fs * v[..., 5]
-    else:
-        q = fs[..., 0, None] * J[..., 0, :] + fs[..., 1, None] * J[..., 1, :]
+    q = (fs * v[..., 5] if J is None
+         else fs[..., 0, None] * J[..., 0, :] + fs[..., 1, None] * J[..., 1, :])
     spring = q - static_generalised_N
-    bar = np.zeros_like(spring)
+    bar = None
     if axle.bar is not None and axle.bar.bench_rate_N_per_m > 0.0:
         fb = axle.bar.bench_rate_N_per_m * (v[..., 0, 6] - v[..., 1, 6])
         Jb = ch.bar_jacobian
         bar = (fb[..., None] * v[..., 7] * _LR if Jb is None
                else fb[..., None] * (Jb[..., 0, :] - Jb[..., 1, :]))
-    bs = np.zeros_like(spring)
+    bump = None
     stops = _stop_constants(axle)
     if stops is not None:
         k_bs, gap, f0 = stops
-        bs = k_bs * _softplus(np.asarray(travel, float) - gap, BUMP_STOP_SMOOTHING_M) - f0
-    return ElasticForces(spring=spring, bar=bar, bump_stop=bs)
+        bump = k_bs * _softplus(np.asarray(travel, float) - gap, BUMP_STOP_SMOOTHING_M) - f0
+    return spring, bar, bump
+
+
+def elastic_parts(axle, ch, travel, preload_N, static_generalised_N) -> ElasticForces:
+    """Spring, bar and bump-stop wheel force changes [N] (..., 2) from packed kinematics."""
+    spring, bar, bump = _elastic_terms(axle, ch, travel, preload_N, static_generalised_N)
+    zero = np.zeros_like(spring)
+    return ElasticForces(spring=spring, bar=zero if bar is None else bar,
+                         bump_stop=zero if bump is None else bump)
 
 
 def elastic_total(axle, ch, travel, preload_N, static_generalised_N) -> np.ndarray:
-    """Total elastic wheel force change [N] (..., 2) from packed kinematics (``AxleChannels``).
-
-    The same forces as ``elastic_parts(...).total`` (and ``elastic_forces``), with fewer
-    array operations: this is the solver's hot loop.
-    """
-    v = ch.values
-    k = _spring_rates(axle)
-    fs = preload_N + k * v[..., 4]
-    J = ch.spring_jacobian
-    if J is None:
-        q = fs * v[..., 5]
-    else:
-        q = fs[..., 0, None] * J[..., 0, :] + fs[..., 1, None] * J[..., 1, :]
-    q = q - static_generalised_N
-    if axle.bar is not None and axle.bar.bench_rate_N_per_m > 0.0:
-        fb = axle.bar.bench_rate_N_per_m * (v[..., 0, 6] - v[..., 1, 6])
-        Jb = ch.bar_jacobian
-        if Jb is None:
-            q = q + fb[..., None] * v[..., 7] * _LR
-        else:
-            q = q + fb[..., None] * (Jb[..., 0, :] - Jb[..., 1, :])
-    stops = _stop_constants(axle)
-    if stops is not None:
-        k_bs, gap, f0 = stops
-        q = q + k_bs * _softplus(np.asarray(travel, float) - gap, BUMP_STOP_SMOOTHING_M) - f0
+    """Total elastic wheel force change [N] (..., 2): the solver's hot loop (no zero parts)."""
+    q, bar, bump = _elastic_terms(axle, ch, travel, preload_N, static_generalised_N)
+    if bar is not None:
+        q = q + bar
+    if bump is not None:
+        q = q + bump
     return q
 
 
@@ -130,15 +120,6 @@ def spring_preloads(axle, static_sprung_loads_N) -> np.ndarray:
     st = axle.kinematics.evaluate(0.0, 0.0)
     J = np.asarray(st.spring_jacobian, float).reshape(2, 2)
     return np.linalg.solve(J.T, np.asarray(static_sprung_loads_N, float))
-
-
-def _pair(left, right) -> np.ndarray:
-    """(..., 2) array of a left and a right value (cheaper than np.stack on small arrays)."""
-    left = np.asarray(left, float)
-    out = np.empty(np.broadcast(left, right).shape + (2,))
-    out[..., 0] = left
-    out[..., 1] = right
-    return out
 
 
 _STOP_CACHE: dict[int, tuple] = {}
@@ -176,30 +157,31 @@ def elastic_forces(axle, state: AxleState, travel, preload_N, static_generalised
     ``static_generalised_N`` (from ``axle_static_generalised``) may be passed to skip
     re-evaluating the static kinematics in a hot loop.
     """
-    travel = np.asarray(travel, float)
-    k = np.array([axle.springs[0].rate_N_per_m, axle.springs[1].rate_N_per_m])
-    x = _pair(state.left.spring_travel_m, state.right.spring_travel_m)
-    fs = preload_N + k * x  # spring forces (..., 2)
-    J = state.spring_jacobian  # (..., 2, 2)
-    q_spring = fs[..., 0, None] * J[..., 0, :] + fs[..., 1, None] * J[..., 1, :]
+    from ..kinematics.base import channels_from_state
+
     static = (axle_static_generalised(axle, preload_N) if static_generalised_N is None
               else static_generalised_N)
-    spring = q_spring - static
-    if axle.bar is not None and axle.bar.bench_rate_N_per_m > 0.0:
-        xb = _pair(state.left.bar_travel_m, state.right.bar_travel_m)
-        d = xb[..., 0] - xb[..., 1]
-        fb = axle.bar.bench_rate_N_per_m * d
-        Jb = state.bar_jacobian
-        bar = fb[..., None] * (Jb[..., 0, :] - Jb[..., 1, :])
-    else:
-        bar = np.zeros_like(spring)
-    stops = _stop_constants(axle)
-    if stops is None:
-        bs = np.zeros_like(spring)
-    else:
-        k_bs, gap, f0 = stops
-        bs = k_bs * _softplus(travel - gap, BUMP_STOP_SMOOTHING_M) - f0
-    return ElasticForces(spring=spring, bar=bar, bump_stop=bs)
+    return elastic_parts(axle, channels_from_state(state), travel, preload_N, static)
+
+
+def roll_stiffness(axle, ch) -> dict:
+    """Suspension roll stiffness [N m/rad] (spring, bar, total) at one kinematic state.
+
+    ``ch`` is the axle's packed state (``AxleChannels``) at one point: the installation
+    Jacobians (diagonal when independent) and the contact-patch lever arms y.
+    K = y^T J^T k J y for the springs and y^T Jb^T k_b [[1, -1], [-1, 1]] Jb y for the bar.
+    """
+    v = np.asarray(ch.values, float).reshape(2, -1)
+    J = (np.diag(v[:, 5]) if ch.spring_jacobian is None
+         else np.asarray(ch.spring_jacobian, float).reshape(2, 2))
+    Jb = (np.diag(v[:, 7]) if ch.bar_jacobian is None
+          else np.asarray(ch.bar_jacobian, float).reshape(2, 2))
+    k = np.diag(_spring_rates(axle))
+    kb = axle.bar.bench_rate_N_per_m if axle.bar is not None else 0.0
+    y = v[:, 2]
+    ks = float(y @ (J.T @ k @ J) @ y)
+    kbar = float(y @ (Jb.T @ (kb * np.array([[1.0, -1.0], [-1.0, 1.0]])) @ Jb) @ y)
+    return {"spring": ks, "bar": kbar, "total": ks + kbar}
 
 
 def axle_static_generalised(axle, preload_N) -> np.ndarray:
@@ -217,16 +199,15 @@ def static_rates(axle) -> dict:
     ``bar_roll_stiffness_N_m_per_rad``, ``roll_stiffness_N_m_per_rad``,
     ``heave_rate_N_per_m`` (both wheels together).
     """
+    from ..kinematics.base import channels_from_state
+
     st = axle.kinematics.evaluate(0.0, 0.0)
     J = np.asarray(st.spring_jacobian, float).reshape(2, 2)
-    Jb = np.asarray(st.bar_jacobian, float).reshape(2, 2)
     k = np.diag([axle.springs[0].rate_N_per_m, axle.springs[1].rate_N_per_m])
     Ks = J.T @ k @ J
     kb = axle.bar.bench_rate_N_per_m if axle.bar is not None else 0.0
-    Kb = Jb.T @ (kb * np.array([[1.0, -1.0], [-1.0, 1.0]])) @ Jb
-    y = np.array([float(st.left.cp_y_m), float(st.right.cp_y_m)])
-    spring_roll = float(y @ Ks @ y)
-    bar_roll = float(y @ Kb @ y)
+    roll = roll_stiffness(axle, channels_from_state(st))
+    spring_roll, bar_roll = roll["spring"], roll["bar"]
     ones = np.ones(2)
     ir = np.array([float(st.left.spring_ir), float(st.right.spring_ir)])
     irb = np.array([float(st.left.bar_ir), float(st.right.bar_ir)])
