@@ -64,34 +64,40 @@ class SolveResult:
                                           asm.preload[i], asm.Q0_gen[i]) for i in range(2)]
                    if asm.options.loads == "full" else [None, None])
         d = dict(d, elastic=elastic)
+        # plain Python lists once (cheaper than a float() per element)
+        L = {k: np.asarray(d[k], float).tolist() for k in
+             ("Fz", "fy", "fy_v", "mz", "travel", "jack", "dq", "y_cp")}
+        deg = {k: (np.asarray(d[k], float) * RAD2DEG).tolist() for k in
+               ("alpha", "camber", "gamma", "steer")}
+        fz_static = asm.Fz_static.tolist()
         for i, name in enumerate(CORNERS):
-            ax = i // 2
-            cv = chs[ax].values[i % 2]
+            ax, j = divmod(i, 2)
+            cv = chs[ax].values[j].tolist()
             axle = asm.axles[ax]
-            ir = float(cv[5])
-            k = axle.springs[i % 2].rate_N_per_m
+            ir = cv[5]
+            k = axle.springs[j].rate_N_per_m
             el = elastic[ax]
             corners[name] = {
-                "normal_load_N": float(d["Fz"][i]),
-                "load_change_N": float(d["Fz"][i] - asm.Fz_static[i]),
-                "lateral_force_N": float(d["fy"][i]),
-                "lateral_force_vehicle_N": float(d["fy_v"][i]),
-                "aligning_moment_N_m": float(d["mz"][i]),
-                "slip_angle_deg": float(d["alpha"][i] * RAD2DEG),
-                "camber_deg": float(d["camber"][i] * RAD2DEG),
-                "inclination_deg": float(d["gamma"][i] * RAD2DEG),
-                "steer_deg": float(d["steer"][i] * RAD2DEG),
-                "wheel_travel_m": float(d["travel"][i]),
+                "normal_load_N": L["Fz"][i],
+                "load_change_N": L["Fz"][i] - fz_static[i],
+                "lateral_force_N": L["fy"][i],
+                "lateral_force_vehicle_N": L["fy_v"][i],
+                "aligning_moment_N_m": L["mz"][i],
+                "slip_angle_deg": deg["alpha"][i],
+                "camber_deg": deg["camber"][i],
+                "inclination_deg": deg["gamma"][i],
+                "steer_deg": deg["steer"][i],
+                "wheel_travel_m": L["travel"][i],
                 "installation_ratio": ir,
-                "bar_installation_ratio": float(cv[7]),
+                "bar_installation_ratio": cv[7],
                 "wheel_rate_N_per_m": k * ir * ir,
-                "jacking_force_N": float(d["jack"][i]),
-                "elastic_force_N": float(d["dq"][i]),
-                "spring_force_change_N": float(el.spring[i % 2]) if el is not None else 0.0,
-                "bar_force_N": float(el.bar[i % 2]) if el is not None else 0.0,
-                "bump_stop_force_N": float(el.bump_stop[i % 2]) if el is not None else 0.0,
-                "contact_patch_y_m": float(d["y_cp"][i]),
-                "tire_model": axle.tires[i % 2].name,
+                "jacking_force_N": L["jack"][i],
+                "elastic_force_N": L["dq"][i],
+                "spring_force_change_N": float(el.spring[j]) if el is not None else 0.0,
+                "bar_force_N": float(el.bar[j]) if el is not None else 0.0,
+                "bump_stop_force_N": float(el.bump_stop[j]) if el is not None else 0.0,
+                "contact_patch_y_m": L["y_cp"][i],
+                "tire_model": axle.tires[j].name,
             }
         axles = {}
         for ax, name in enumerate(AXLES):

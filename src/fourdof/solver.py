@@ -224,6 +224,10 @@ class Assembly:
             np.array(roll.unsprung_transfer(2 * self.m_u[2 * i], self.h_u[i], self.track[i], 1.0))
             for i in range(2)])
         self._aero_cache: dict[float, tuple] = {}
+        C0 = np.zeros(4)
+        for t, idx, _sg in self.tire_groups:
+            C0[idx] = np.abs(t.cornering_stiffness(self.Fz_static[idx], np.zeros(idx.size)))
+        self._static_cornering_stiffness = C0
         # (tyre model, mirror sign, pressure) per corner, for scalar calls
         self._corner_tyres = []
         for i in range(4):
@@ -443,11 +447,9 @@ class Assembly:
         Fzs = self.Fz_static
         df, dr_ = v.aero.downforce_N(op.speed_m_s)
         Fz0 = Fzs + np.array([df / 2, df / 2, dr_ / 2, dr_ / 2])
-        zero4 = np.zeros(4)
-        C = np.zeros(4)
-        for tire, idx, _sign in self.tire_groups:
-            C[idx] = np.abs(tire.cornering_stiffness(Fz0[idx], zero4[idx]))
-        C = np.maximum(C, 1e-3 * self.W)
+        # cornering stiffness at static load, scaled with the load: only a seed for the
+        # tyre-aware refinement below
+        C = np.maximum(self._static_cornering_stiffness * Fz0 / Fzs, 1e-3 * self.W)
         m_f = (Fzs[0] + Fzs[1]) / G0
         m_r = self.m - m_f
         Cf, Cr = C[0] + C[1], C[2] + C[3]
