@@ -103,11 +103,10 @@ class AxleChannels:
 
 def channels_from_state(st: AxleState) -> AxleChannels:
     """Pack an ``AxleState`` (the general form, e.g. a solid axle's coupled matrices)."""
-    shape = np.broadcast(st.left.camber_rad, st.right.camber_rad, st.left.spring_ir).shape
-    v = np.empty(shape + (2, len(RAW_CHANNELS)))
-    for j, cs in enumerate((st.left, st.right)):
-        for k, name in enumerate(RAW_CHANNELS):
-            v[..., j, k] = getattr(cs, name)
+    cols = [getattr(cs, name) for cs in (st.left, st.right) for name in RAW_CHANNELS]
+    n = len(RAW_CHANNELS)
+    flat = np.stack(np.broadcast_arrays(*cols), -1)  # (..., 2 * n)
+    v = flat.reshape(flat.shape[:-1] + (2, n))
     return AxleChannels(values=v, spring_jacobian=st.spring_jacobian,
                         bar_jacobian=st.bar_jacobian, jacking_matrix=st.jacking_matrix,
                         roll_centre_height_m=np.asarray(st.roll_centre_height_m, float),
