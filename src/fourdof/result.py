@@ -24,8 +24,8 @@ RAD2DEG = 180.0 / math.pi
 
 MODEL_SCOPE = (
     "steady state only: no dampers, no transient turn-in, no time response, no driver model",
-    "no braking or traction events: the drive force that holds speed is reported, not solved "
-    "with combined slip",
+    "no braking or traction events: the drive force that holds speed is reported (and carried "
+    "by the driven tyres with combined slip only when drive = 'combined')",
     "no pitch from longitudinal load transfer, no bushing compliance, no compliance steer",
     "constant aero coefficients: no ride-height or attitude sensitivity",
 )
@@ -66,7 +66,9 @@ class SolveResult:
         d = dict(d, elastic=elastic)
         # plain Python lists once (cheaper than a float() per element)
         L = {k: np.asarray(d[k], float).tolist() for k in
-             ("Fz", "fy", "fy_v", "mz", "travel", "jack", "dq", "y_cp")}
+             ("Fz", "fy", "fy_v", "mz", "travel", "jack", "dq", "y_cp", "fx")}
+        kappa = ([0.0] * 4 if d.get("kappa") is None
+                 else np.asarray(d["kappa"], float).tolist())
         deg = {k: (np.asarray(d[k], float) * RAD2DEG).tolist() for k in
                ("alpha", "camber", "gamma", "steer")}
         fz_static = asm.Fz_static.tolist()
@@ -82,6 +84,8 @@ class SolveResult:
                 "load_change_N": L["Fz"][i] - fz_static[i],
                 "lateral_force_N": L["fy"][i],
                 "lateral_force_vehicle_N": L["fy_v"][i],
+                "longitudinal_force_N": L["fx"][i],
+                "longitudinal_slip": kappa[i],
                 "aligning_moment_N_m": L["mz"][i],
                 "slip_angle_deg": deg["alpha"][i],
                 "camber_deg": deg["camber"][i],
@@ -141,7 +145,11 @@ class SolveResult:
         a = op.lateral_acceleration_m_s2
         drag = float(v.aero.drag_N(op.speed_m_s))
         fx_v = float(np.sum(d["fx_v"]))
-        drive = -asm.m * a * math.sin(beta) - fx_v + drag
+        # the drive force that holds speed: the x balance with the free-rolling forces; with
+        # drive = "combined" the driven tyres carry it and the x residual shows how well
+        fx_lat = float(-np.sum(np.asarray(d["fy"]) * np.sin(d["steer"])))
+        drive = -asm.m * a * math.sin(beta) - fx_lat + drag
+        x_residual = fx_v - (-asm.m * a * math.sin(beta) + drag)
         balance = {
             "sum_lateral_force_N": float(np.sum(d["fy_v"])),
             "required_lateral_force_N": asm.m * a * math.cos(beta),
@@ -150,6 +158,7 @@ class SolveResult:
             "weight_plus_downforce_N": asm.W + float(sum(d["downforce"])),
             "drag_N": drag,
             "drive_force_N": drive,
+            "longitudinal_force_residual_N": x_residual if asm.options.drive == "combined" else None,
             "lateral_load_transfer_front_share": share,
             "lateral_acceleration_vehicle_m_s2": float(d["ay_vehicle"]),
         }
@@ -175,6 +184,7 @@ class SolveResult:
             converged=bool(rec.converged), convergence=rec, state=np.array(X, float),
             body=body, corners=corners, axles=axles, balance=balance, limits=limits, notes=notes,
             options={"method": asm.options.method, "loads": asm.options.loads,
+                     "drive": asm.options.drive,
                      "kinematics": asm.options.kinematics,
                      "freeze_motion_ratio": asm.options.freeze_motion_ratio,
                      "relaxation": asm.options.relaxation},
@@ -270,7 +280,7 @@ def diagnose_limit(asm, op, X, result: SolveResult) -> list[str]:
         # a solution on the far side of an axle's peak is not a holdable steady state
         h = 1e-5
         fy0 = d["fy"]
-        fy1, _ = asm.tire_forces(d["alpha"] + h, d["gamma"], np.maximum(Fz, 0.0))
+        fy1 = asm.lateral_forces(d["alpha"] + h, d["gamma"], np.maximum(Fz, 0.0), d.get("kappa"))
         slope = (fy1 - fy0) / h * np.cos(d["steer"])
         for ax, name in enumerate(AXLES):
             s = float(np.sum(slope[2 * ax:2 * ax + 2]))
@@ -293,7 +303,7 @@ def diagnose_limit(asm, op, X, result: SolveResult) -> list[str]:
         # cornering stiffness (tangent, at the last iterate) is the one that limits
         h = 1e-5
         fz_t = np.maximum(Fz, 0.0)
-        fy1, _ = asm.tire_forces(d["alpha"] + h, d["gamma"], fz_t)
+        fy1 = asm.lateral_forces(d["alpha"] + h, d["gamma"], fz_t, d.get("kappa"))
         slope = (fy1 - d["fy"]) / h
         axle_slope = np.array([slope[0] + slope[1], slope[2] + slope[3]])
         k0 = np.zeros(4)

@@ -35,7 +35,7 @@ import numpy as np
 from . import balance, chassis, roll, springs
 from .conventions import CORNERS, G0, SIDE_SIGN
 from .errors import ConvergenceError, InputError, KinematicsError, LimitExceededError
-from .tire.base import MirroredTire
+from .tire.base import MirroredTire, TireModel
 
 N_STATES = 10
 _SCALAR_LOOP_MAX = 8
@@ -56,6 +56,10 @@ class SolveOptions:
     kinematics : "full" or "static" (camber, steer and force lines frozen at static)
     freeze_motion_ratio : hold every installation ratio at its static value
     aligning_moment : include tyre aligning moments in the yaw balance
+    drive : "reported" (default: the drive force that holds speed is reported, the
+            tyres run free-rolling) or "combined" (the driven wheels carry it, split
+            equally as by an open differential, and their lateral force is the
+            tyre model's combined-slip value at the longitudinal slip that gives it)
     raise_on_failure : raise ConvergenceError (default) or return a result flagged not converged
     """
 
@@ -67,6 +71,7 @@ class SolveOptions:
     kinematics: str = "full"
     freeze_motion_ratio: bool = False
     aligning_moment: bool = False
+    drive: str = "reported"
     raise_on_failure: bool = True
 
     def __post_init__(self) -> None:
@@ -77,6 +82,9 @@ class SolveOptions:
             raise InputError(f"relaxation {self.relaxation} is outside (0, 1]", key="relaxation")
         if self.loads not in ("full", "rigid_split", "static"):
             raise InputError(f"loads '{self.loads}' is not known", key="loads")
+        if self.drive not in ("reported", "combined"):
+            raise InputError(f"drive '{self.drive}' is not known, expected 'reported' or "
+                             "'combined'", key="drive")
         if self.kinematics not in ("full", "static"):
             raise InputError(f"kinematics '{self.kinematics}' is not known", key="kinematics")
         if not self.tolerance > 0:
@@ -228,6 +236,20 @@ class Assembly:
         for t, idx, _sg in self.tire_groups:
             C0[idx] = np.abs(t.cornering_stiffness(self.Fz_static[idx], np.zeros(idx.size)))
         self._static_cornering_stiffness = C0
+        # combined slip at the driven wheels, where the option asks and the tyres have Fx
+        self._drive_corners = None
+        if self.options.drive == "combined":
+            driven = [i for i in range(4) if self.axles[i // 2].driven]
+            if not driven:
+                raise InputError("drive = 'combined' needs a driven axle ([rear] driven = true)",
+                                 file=vehicle.source_file, key="driven")
+            if all(type(self.axles[i // 2].tires[i % 2]).longitudinal_force
+                   is not TireModel.longitudinal_force for i in driven):
+                self._drive_corners = np.array(driven)
+            else:
+                raise InputError("drive = 'combined' needs a tyre model with a longitudinal force "
+                                 "(a Magic Formula .tir) at every driven wheel",
+                                 file=vehicle.source_file, key="tire")
         # (tyre model, mirror sign, pressure) per corner, for scalar calls
         self._corner_tyres = []
         for i in range(4):
@@ -348,7 +370,11 @@ class Assembly:
         V = op.speed_m_s
         fz_t = np.maximum(Fz, 0.0)
         fy, mz = self.tire_forces(alpha, gamma, fz_t)
-        fx_v, fy_v = balance.to_vehicle_frame(0.0, fy, steer)
+        if self._drive_corners is not None:
+            fx, fy, kappa = self._combined_drive(alpha, gamma, fz_t, steer, fy, beta, a, V)
+        else:
+            fx, kappa = 0.0, None
+        fx_v, fy_v = balance.to_vehicle_frame(fx, fy, steer)
         r_y, r_mz = balance.balance_residuals(fx_v, fy_v, mz, self.x, y_cp, self.m, a, beta,
                                               self.x_cg, self.y_cg)
         # link forces and jacking
@@ -424,7 +450,63 @@ class Assembly:
         return R, dict(alpha=alpha, gamma=gamma, camber=camber, steer=steer, fy=fy, fy_v=fy_v,
                        fx_v=fx_v, mz=mz, travel=travel, dq=dq, jack=jack, unsprung=unspr,
                        y_cp=y_cp, Fz=Fz, f_link=f_link, downforce=(df, dr_), channels=chs,
+                       fx=np.broadcast_to(fx, fy.shape), kappa=kappa,
                        ay_vehicle=ay_v)
+
+    def _combined_drive(self, alpha, gamma, fz, steer, fy, beta, a, V):
+        """Driven wheels' (Fx, combined Fy) and longitudinal slip for the drive that holds speed.
+
+        The drive force comes from the longitudinal balance with the free-rolling forces
+        (ΣFx = -m a sin β + drag, the lateral forces' x components included) and is split
+        equally between the driven wheels (open differential); each wheel's slip ratio is
+        found by a few Newton steps on the tyre's own Fx(κ) at its slip angle and load.
+        """
+        idx = self._drive_corners
+        n = idx.size
+        drag = self.vehicle.aero.drag_N(V)
+        fx_lat = -(fy * np.sin(steer)).sum(-1)
+        f_req = -self.m * a * np.sin(beta) + drag - fx_lat
+        target = (f_req / n)[..., None] / np.cos(steer[..., idx])
+        a_i, g_i, fz_i = alpha[..., idx], gamma[..., idx], fz[..., idx]
+        kappa = np.zeros_like(target)
+        h = 1e-5
+        for _ in range(4):
+            f0 = self._corner_forces(idx, a_i, g_i, fz_i, kappa).fx
+            f1 = self._corner_forces(idx, a_i, g_i, fz_i, kappa + h).fx
+            slope = np.where(np.abs(f1 - f0) > 1e-9, (f1 - f0) / h, 1.0)
+            kappa = np.clip(kappa + (target - f0) / slope, -0.3, 0.3)
+        forces = self._corner_forces(idx, a_i, g_i, fz_i, kappa)
+        fx = np.zeros_like(fy)
+        fy = fy.copy()
+        fx[..., idx] = forces.fx
+        fy[..., idx] = forces.fy
+        k_all = np.zeros_like(fy)
+        k_all[..., idx] = kappa
+        return fx, fy, k_all
+
+    def lateral_forces(self, alpha, gamma, fz, kappa=None):
+        """Fy (..., 4) of the four tyres; with ``kappa`` the driven wheels' combined-slip Fy."""
+        fy, _mz = self.tire_forces(alpha, gamma, fz)
+        if kappa is not None and self._drive_corners is not None:
+            idx = self._drive_corners
+            fy = fy.copy()
+            fy[..., idx] = self._corner_forces(idx, alpha[..., idx], gamma[..., idx],
+                                               fz[..., idx], kappa[..., idx]).fy
+        return fy
+
+    def _corner_forces(self, idx, a, g, fz, kappa):
+        """Fx, Fy of the corners ``idx`` (vehicle-side ISO-W inputs; mirrored where mounted so)."""
+        fx = np.empty_like(a)
+        fy = np.empty_like(a)
+        for j, i in enumerate(idx.tolist()):
+            tire, sign, p = self._corner_tyres[i]
+            f = tire.forces(a[..., j] * sign, g[..., j] * sign, fz[..., j],
+                            longitudinal_slip=kappa[..., j], pressure=p)
+            fx[..., j] = f.fx
+            fy[..., j] = f.fy * sign
+        from .tire.base import TireForces
+
+        return TireForces(fx=fx, fy=fy, mz=np.zeros_like(fx))
 
     def _downforce(self, V):
         if np.ndim(V):

@@ -148,3 +148,35 @@ def test_each_corner_sees_its_own_tyre_pressure():
         if c == "FR":  # mirrored on the right
             own = -t.lateral_force(-a, -g, cc["normal_load_N"], pressure=p)
         assert cc["lateral_force_N"] == pytest.approx(float(own), rel=1e-9)
+
+
+def test_combined_slip_drive_at_the_driven_axle():
+    from pathlib import Path
+
+    from fourdof.vehicle.loader import load_vehicle
+
+    car = Path(__file__).resolve().parents[2] / "examples" / "formula_ford_a" / "vehicle.toml"
+    v = load_vehicle(car)
+    free = solve(v, ay=11.0, radius=60.0)
+    comb = solve(v, ay=11.0, radius=60.0, drive="combined")
+    assert comb.converged
+    drive = comb.balance["drive_force_N"]
+    assert drive > 0
+    # the driven (rear) wheels carry the drive force, split equally; the front rolls free
+    assert comb.corners["RL"]["longitudinal_force_N"] == pytest.approx(drive / 2, rel=0.02)
+    assert comb.corners["RR"]["longitudinal_force_N"] == pytest.approx(drive / 2, rel=0.02)
+    assert comb.corners["FL"]["longitudinal_force_N"] == 0.0
+    assert comb.corners["RL"]["longitudinal_slip"] > 0 and comb.corners["RR"]["longitudinal_slip"] > 0
+    # the x balance holds to a small fraction of the drive force
+    assert abs(comb.balance["longitudinal_force_residual_N"]) < 0.01 * drive
+    # drive uses some of the rear tyres' grip: less steer on the same radius (toward oversteer)
+    assert comb.body["steer_deg"] < free.body["steer_deg"]
+    # the invariants still hold
+    b = comb.balance
+    assert b["sum_lateral_force_N"] == pytest.approx(b["required_lateral_force_N"], abs=1e-6 * v.weight_N)
+    assert abs(b["sum_yaw_moment_N_m"]) < 1e-6 * v.weight_N
+    # a car whose driven tyres have no longitudinal force cannot take the option
+    from fourdof.errors import InputError
+
+    with pytest.raises(InputError):
+        solve(make_car(**BASE), ay=5.0, radius=60.0, drive="combined")

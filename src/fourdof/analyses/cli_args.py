@@ -52,4 +52,6 @@ def solve_options(args: argparse.Namespace):
     return SolveOptions(method=args.method, relaxation=args.relaxation, tolerance=args.tolerance,
                         max_iterations=args.max_iterations or (
                             SWEEP_MAX_ITERATIONS if args.method == "newton" else None),
-                        freeze_motion_ratio=args.freeze_motion_ratio)
+                        freeze_motion_ratio=args.freeze_motion_ratio,
+                        aligning_moment=getattr(args, "aligning_moment", False),
+                        drive=getattr(args, "drive", "reported"))

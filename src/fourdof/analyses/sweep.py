@@ -210,8 +210,8 @@ def axle_margins(vehicle, res: SolveResult, options=None) -> dict[str, dict[str,
     d = res.details
     fz = np.maximum(d["Fz"], 0.0)
     h = 1e-5
-    fy0, _ = asm.tire_forces(d["alpha"], d["gamma"], fz)
-    fy1, _ = asm.tire_forces(d["alpha"] - h, d["gamma"], fz)
+    fy0 = asm.lateral_forces(d["alpha"], d["gamma"], fz, d.get("kappa"))
+    fy1 = asm.lateral_forces(d["alpha"] - h, d["gamma"], fz, d.get("kappa"))
     slope = (fy1 - fy0) / h * np.cos(d["steer"])
     sgn = 1.0 if res.lateral_acceleration_m_s2 >= 0 else -1.0
     cap = axle_capacity(asm, d["alpha"], d["gamma"], fz, sgn)

@@ -38,13 +38,16 @@ def add_solver(p: argparse.ArgumentParser) -> None:
                    help="hold every installation ratio at its static value")
     p.add_argument("--aligning-moment", action="store_true",
                    help="include the tyres' aligning moments in the yaw balance")
+    p.add_argument("--drive", choices=("reported", "combined"), default="reported",
+                   help="'combined': the driven tyres carry the drive force that holds speed, "
+                        "with combined slip (default: the drive force is only reported)")
 
 
 def solver_kwargs(args: argparse.Namespace) -> dict:
     return {"method": args.method, "relaxation": args.relaxation, "tolerance": args.tolerance,
             "max_iterations": args.max_iterations,
             "freeze_motion_ratio": args.freeze_motion_ratio,
-            "aligning_moment": args.aligning_moment}
+            "aligning_moment": args.aligning_moment, "drive": args.drive}
 
 
 def load(args: argparse.Namespace, path: str | None = None):
