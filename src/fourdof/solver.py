@@ -17,11 +17,13 @@ Residuals (same order, scaled by weight W and W*L inside the solver, reported in
     roll front, roll rear: half-body roll moments (rigid chassis: their sum, and φ_r - φ_f)
     wheel loads    Fz_i - (Fz_static_i + dQ_i + J_i + U_i)
 
-Each residual evaluation is vectorised over a batch of states, so the
-Newton Jacobian is one batched call (forward differences of all ten states
-at once). The fixed-point method is the lesson's block-by-block loop: balance
-(steer, slip) at frozen loads -> loads -> body attitude by a chord step with
-the static stiffness, relaxed by ``relaxation``.
+Each residual evaluation is vectorised over a batch of states, so a Newton
+trial point and the forward-difference perturbations of its Jacobian are one
+batched call. The fixed-point method is the lesson's block-by-block loop:
+the balance block (steer, slip) at frozen loads and attitude, then the
+roll/load-transfer block (attitude and wheel loads) by one chord step with the
+static stiffness, relaxed by ``relaxation``; a linkage whose installation
+ratio moves away from static makes that stiffness drift and costs iterations.
 """
 
 from __future__ import annotations
