@@ -55,3 +55,16 @@ def solve_options(args: argparse.Namespace):
                         freeze_motion_ratio=args.freeze_motion_ratio,
                         aligning_moment=getattr(args, "aligning_moment", False),
                         drive=getattr(args, "drive", "reported"))
+
+
+def add_sweep_args(p: argparse.ArgumentParser) -> None:
+    """The sweep test and the solver options, for every command that runs a sweep."""
+    from ..commands import _common
+
+    add_test(p)
+    _common.add_solver(p)
+
+
+def sweep_setup(args: argparse.Namespace):
+    """(SweepSpec, sweep keyword arguments, SolveOptions) from the parsed arguments."""
+    return spec_from_args(args), sweep_kwargs(args), solve_options(args)

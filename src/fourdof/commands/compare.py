@@ -25,10 +25,9 @@ def register(sub) -> None:
     p.add_argument("--ay", type=float, default=None, metavar="G",
                    help="reference lateral acceleration [g] (default 1.0, or 80 %% of the lower "
                         "limit when that is lower)")
-    from ..analyses.cli_args import add_test
+    from ..analyses.cli_args import add_sweep_args
 
-    add_test(p)
-    _common.add_solver(p)
+    add_sweep_args(p)
     _common.add_outputs(p)
     p.set_defaults(func=run)
 
@@ -36,14 +35,12 @@ def register(sub) -> None:
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from ..analyses.cli_args import solve_options, spec_from_args, sweep_kwargs
+    from ..analyses.cli_args import sweep_setup
     from ..analyses.compare import compare
     from ..errors import InputError
     from ..vehicle.loader import load_vehicle, parse_set_options
 
-    spec = spec_from_args(args)
-    kw = sweep_kwargs(args)
-    options = solve_options(args)
+    spec, kw, options = sweep_setup(args)
     both = parse_set_options(args.overrides_both)
     changes = parse_set_options(args.overrides)
     if args.changed is None and not changes:

@@ -58,12 +58,5 @@ def run(args: argparse.Namespace) -> int:
     vehicle = _common.load(args)
     res = run_ladder(vehicle, _points(args.ay_points), radius_m=args.radius,
                      tolerance=args.tolerance, relaxation=args.relaxation)
-    if args.json:
-        _common.emit_json(args.json, res.to_dict())
-    if args.json != "-":
-        print(res.table())
-    if args.csv:
-        _common.emit_csv(args.csv, res.to_pandas())
-    if args.plot:
-        _common.emit_plot(args.plot, res.plot())
+    _common.emit_result(args, res)
     return 0 if res.passed else 4

@@ -17,20 +17,17 @@ def register(sub) -> None:
     p.add_argument("--ay", type=float, default=None, metavar="G",
                    help="lateral acceleration of the force-path point [g] (default 1.0, or 80 %% "
                         "of the limit when that is lower)")
-    from ..analyses.cli_args import add_test
+    from ..analyses.cli_args import add_sweep_args
 
-    add_test(p)
-    _common.add_solver(p)
+    add_sweep_args(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..analyses.cli_args import solve_options, spec_from_args, sweep_kwargs
+    from ..analyses.cli_args import sweep_setup
     from ..report import build_report
 
-    spec = spec_from_args(args)
-    kw = sweep_kwargs(args)
-    options = solve_options(args)
+    spec, kw, options = sweep_setup(args)
     vehicle = _common.load(args)
     rep = build_report(vehicle, ay_g=args.ay, spec=spec, options=options, progress=True, **kw)
     rep.write(args.output)

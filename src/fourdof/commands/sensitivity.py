@@ -23,21 +23,18 @@ def register(sub) -> None:
     p.add_argument("--param2", default=None, metavar="KEY", help="second key for a 2-D map")
     p.add_argument("--range2", default=None, metavar="A:B", help="range of the second key")
     p.add_argument("--steps2", type=int, default=None, help="values of the second key (default --steps)")
-    from ..analyses.cli_args import add_test
+    from ..analyses.cli_args import add_sweep_args
 
-    add_test(p)
-    _common.add_solver(p)
+    add_sweep_args(p)
     _common.add_outputs(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..analyses.cli_args import solve_options, spec_from_args, sweep_kwargs
+    from ..analyses.cli_args import sweep_setup
     from ..analyses.sensitivity import sensitivity
 
-    spec = spec_from_args(args)
-    kw = sweep_kwargs(args)
-    options = solve_options(args)
+    spec, kw, options = sweep_setup(args)
     vehicle = _common.load(args)
     res = sensitivity(vehicle, args.param, args.range_, args.steps, param2=args.param2,
                       range2=args.range2, steps2=args.steps2, spec=spec, options=options,

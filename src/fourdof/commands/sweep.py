@@ -13,21 +13,18 @@ def register(sub) -> None:
                                    "a constant radius, at a constant speed or at a constant steer "
                                    "angle; bracket the limit; report gradients.")
     _common.add_vehicle(p)
-    from ..analyses.cli_args import add_test
+    from ..analyses.cli_args import add_sweep_args
 
-    add_test(p)
-    _common.add_solver(p)
+    add_sweep_args(p)
     _common.add_outputs(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..analyses.cli_args import solve_options, spec_from_args, sweep_kwargs
+    from ..analyses.cli_args import sweep_setup
     from ..analyses.sweep import sweep
 
-    spec = spec_from_args(args)
-    kw = sweep_kwargs(args)
-    options = solve_options(args)
+    spec, kw, options = sweep_setup(args)
     vehicle = _common.load(args)
     res = sweep(vehicle, spec, options=options, progress=True, **kw)
     return _common.emit_result(args, res)
