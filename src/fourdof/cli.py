@@ -16,7 +16,7 @@ from .errors import FourDofError
 
 #: command modules, in the order ``fourdof --help`` lists them
 COMMANDS = ("blocks", "tire", "check", "kinematics", "solve", "sweep", "compare", "sensitivity", "ymd",
-            "report", "ladder", "audit")
+            "report", "ladder", "audit", "explore", "optimise", "serve")
 
 
 class _Parser(argparse.ArgumentParser):
