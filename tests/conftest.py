@@ -7,4 +7,3 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE / "solver"))
 
 REPO = HERE.parent
-SHARED = REPO.parent / "shared"

@@ -3,7 +3,7 @@
 Each output name is a key of ``SolveResult.to_dict()`` (``corners.*`` per corner,
 ``axles.*`` per axle, ``body.*``). The convergence ladder uses this table to
 check that each pass changes only what its new block owns, and
-``fourdof blocks`` prints it. DESIGN.md section 1 is the source.
+``fourdof blocks`` prints it. docs/design.md section 1 is the source.
 """
 
 from __future__ import annotations

@@ -187,7 +187,7 @@ def test_ackermann_mirror_and_inside_wheel_steers_more():
 def test_deakin_delivered_fraction_two_half_body():
     from fourdof.chassis import delivered_fraction
 
-    # Deakin et al. SAE 2000-01-3554 as checked in CLASS_DATA.md section 5 (50/50 moment split)
+    # Deakin et al. SAE 2000-01-3554 as checked in docs/class_data.md section 5 (50/50 moment split)
     for ratio, want in ((0.5, 0.667), (1, 0.80), (2, 0.889), (3, 0.923), (5, 0.952), (10, 0.976)):
         assert delivered_fraction(1.0, ratio, 0.5) == pytest.approx(want, abs=1e-3)
     assert delivered_fraction(1.0, math.inf, 0.3) == 1.0

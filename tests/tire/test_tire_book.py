@@ -7,7 +7,7 @@ alpha, gamma* = gamma (MF-Tyre's default), the small-number guard epsilon = 1e-6
 import math
 
 import pytest
-from tire_paths import EXAMPLE_TIRES, shared
+from tire_paths import EXAMPLE_TIRES, data
 
 from fourdof.tire import MagicFormula
 
@@ -48,10 +48,10 @@ def book_fy0(P, alpha, gamma, fz, p=None):
 
 
 @pytest.mark.parametrize("path", [
-    "MagicFormula61_Parameters.tir", "reference_tire_tvd3.tir", "FSAE_Defaults.tir",
+    "MagicFormula61_Parameters.tir", "tvd3_appendix3.tir", "MagicFormula62_Parameters.tir",
     EXAMPLE_TIRES / "gt_slick.tir", EXAMPLE_TIRES / "ff_front_treaded.tir"])
 def test_mf61_pure_lateral_force_equals_the_printed_equations(path):
-    p = path if not isinstance(path, str) else shared(path)
+    p = path if not isinstance(path, str) else data(path)
     tire = MagicFormula.from_tir(p)
     P = {k.upper(): v for k, v in tire.params.items()}
     fnom = float(P["FNOMIN"])

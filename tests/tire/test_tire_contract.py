@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from tire_paths import EXAMPLE_NAMES, EXAMPLE_TIRES, SHARED_NAMES, shared
+from tire_paths import DATA_NAMES, EXAMPLE_NAMES, EXAMPLE_TIRES, data
 
 from fourdof.tire import LinearTire, LoadSensitiveTire, MagicFormula, MirroredTire, TireModel
 
@@ -21,8 +21,8 @@ def _load_sensitive():
     return LoadSensitiveTire(4000.0, 1500.0 / D, 1.6, camber_stiffness_N_per_rad=50.0 / D)
 
 
-def _mf_shared(name):
-    return lambda: MagicFormula.from_tir(shared(name))
+def _mf_data(name):
+    return lambda: MagicFormula.from_tir(data(name))
 
 
 def _mf_example(name):
@@ -35,11 +35,11 @@ def _mirror(make):
 
 # (id, factory, symmetric coefficient set?, saturates?)
 MODELS = [("linear", _linear, True, False), ("load_sensitive", _load_sensitive, True, True)]
-MODELS += [(f"mf:{n}", _mf_shared(n), False, True) for n in SHARED_NAMES]
+MODELS += [(f"mf:{n}", _mf_data(n), False, True) for n in DATA_NAMES]
 MODELS += [(f"mf:{n}", _mf_example(n), True, True) for n in EXAMPLE_NAMES]
 MODELS += [(f"mirrored:{i}", _mirror(f), s, sat) for i, f, s, sat in list(MODELS)
            if i in ("linear", "load_sensitive", "mf:MagicFormula61_Parameters.tir",
-                    "mf:reference_tire_tvd3.tir", "mf:gt_slick.tir")]
+                    "mf:tvd3_appendix3.tir", "mf:gt_slick.tir")]
 
 
 @pytest.fixture(params=MODELS, ids=[m[0] for m in MODELS])

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from tire_paths import EXAMPLE_NAMES, EXAMPLE_TIRES, shared
+from tire_paths import EXAMPLE_NAMES, EXAMPLE_TIRES, data
 
 from fourdof.tire import MagicFormula, read_tir
 from fourdof.tire.tir import MF_DEFAULTS
@@ -78,14 +78,14 @@ def mfeval_fy(P, mf52, Fz, kappa, alpha, gamma, press=None, clip=False):
 
 
 REF_FILES = ["MagicFormula61_Parameters.tir", "MagicFormula62_Parameters.tir",
-             "MagicFormula52_Parameters.tir", "reference_tire_tvd3.tir", "FSAE_Defaults.tir",
+             "MagicFormula52_Parameters.tir", "tvd3_appendix3.tir",
              "Generic_Pac02Tire.tir"]
 
 
 @pytest.mark.parametrize("name", REF_FILES)
 @pytest.mark.parametrize("clip", [False, True])
 def test_fy_agrees_with_mfeval_equations(name, clip):
-    tf = read_tir(shared(name))
+    tf = read_tir(data(name))
     tire = MagicFormula.from_tir(tf, limits="clip" if clip else "none")
     P = {k: v for k, v in tf.params.items() if isinstance(v, float)}
     fz0 = tire.nominal_load_N
@@ -101,7 +101,7 @@ def test_fy_agrees_with_mfeval_equations(name, clip):
 
 
 def test_fy_with_pressure_agrees_with_mfeval_equations():
-    tf = read_tir(shared("MagicFormula61_Parameters.tir"))
+    tf = read_tir(data("MagicFormula61_Parameters.tir"))
     tire = MagicFormula.from_tir(tf)
     P = {k: v for k, v in tf.params.items() if isinstance(v, float)}
     for press in (1.8e5, 2.6e5, 3.2e5):
@@ -115,7 +115,7 @@ def test_hand_calc_fy_at_zero_slip_mf61():
     """alpha = gamma = 0, Fz = FNOMIN, p = NOMPRES: dfz = dpi = 0, so SHy = PHY1*LHY,
     SVy = FNOMIN*PVY1*LVY*LMUY and Fy = Dy sin(Cy atan(By SHy - Ey(By SHy - atan(By SHy)))) + SVy
     with Dy = PDY1*LMUY*FNOMIN, Kya = PKY1*FNOMIN*sin(PKY4 atan(1/PKY2))*LKY."""
-    tf = read_tir(shared("MagicFormula61_Parameters.tir"))
+    tf = read_tir(data("MagicFormula61_Parameters.tir"))
     p = tf.params
     tire = MagicFormula.from_tir(tf)
     fz = p["FNOMIN"]
@@ -150,7 +150,7 @@ def test_hand_calc_kya_and_peak_examples(name):
 
 
 def test_mf52_uses_literal_kya_formula():
-    tf = read_tir(shared("MagicFormula52_Parameters.tir"))
+    tf = read_tir(data("MagicFormula52_Parameters.tir"))
     p = {**MF_DEFAULTS, **{k: v for k, v in tf.params.items() if isinstance(v, float)}}
     tire = MagicFormula.from_tir(tf)
     fz = 0.8 * p["FNOMIN"]
@@ -165,7 +165,7 @@ def test_mf52_uses_literal_kya_formula():
 
 
 def test_scalar_path_identical_to_array_path():
-    tire = MagicFormula.from_tir(shared("MagicFormula61_Parameters.tir"))
+    tire = MagicFormula.from_tir(data("MagicFormula61_Parameters.tir"))
     rng = np.random.default_rng(1)
     for _ in range(5000):
         a, g, fz = rng.uniform(-0.3, 0.3), rng.uniform(-0.1, 0.1), rng.uniform(0, 13000)
@@ -176,7 +176,7 @@ def test_scalar_path_identical_to_array_path():
 
 
 def test_range_reporting_and_clipping():
-    f = shared("MagicFormula61_Parameters.tir")
+    f = data("MagicFormula61_Parameters.tir")
     free = MagicFormula.from_tir(f)
     clip = MagicFormula.from_tir(f, limits="clip")
     lim = free.range_limits
@@ -196,7 +196,7 @@ def test_range_reporting_and_clipping():
 
 
 def test_alpha_star_option():
-    f = shared("reference_tire_tvd3.tir")
+    f = data("tvd3_appendix3.tir")
     t0 = MagicFormula.from_tir(f)
     t1 = MagicFormula.from_tir(f, alpha_star=True)
     a, g = 0.2, 0.05
@@ -229,7 +229,7 @@ _TIRES = {}
 
 def _tire(name):
     if name not in _TIRES:
-        path = EXAMPLE_TIRES / name if name in EXAMPLE_NAMES else shared(name)
+        path = EXAMPLE_TIRES / name if name in EXAMPLE_NAMES else data(name)
         _TIRES[name] = MagicFormula.from_tir(path)
     return _TIRES[name]
 

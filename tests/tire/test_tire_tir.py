@@ -1,4 +1,4 @@
-"""The .tir reader: the shared files parse; units, defaults, duplicates; bad files fail clearly."""
+"""The .tir reader: the reference files parse; units, defaults, duplicates; bad files fail clearly."""
 
 from __future__ import annotations
 
@@ -6,22 +6,22 @@ import math
 import re
 
 import pytest
-from tire_paths import EXAMPLE_TIRES, SHARED_NAMES, shared
+from tire_paths import DATA_NAMES, EXAMPLE_TIRES, data
 
 from fourdof.errors import InputError
 from fourdof.tire import MagicFormula, read_tir
 from fourdof.tire.tir import MF_DEFAULTS, parse_tir_text
 
 EXPECTED_VERSION = {"MagicFormula61_Parameters.tir": "6.1", "MagicFormula62_Parameters.tir": "6.2",
-                    "MagicFormula52_Parameters.tir": "5.2", "reference_tire_tvd3.tir": "6.1",
-                    "FSAE_Defaults.tir": "6.1", "Generic_Pac02Tire.tir": "5.2"}
+                    "MagicFormula52_Parameters.tir": "5.2", "tvd3_appendix3.tir": "6.1",
+                    "Generic_Pac02Tire.tir": "5.2"}
 
 GOOD = EXAMPLE_TIRES / "gt_slick.tir"
 
 
-@pytest.mark.parametrize("name", SHARED_NAMES)
-def test_shared_files_parse(name):
-    tf = read_tir(shared(name))
+@pytest.mark.parametrize("name", DATA_NAMES)
+def test_reference_files_parse(name):
+    tf = read_tir(data(name))
     assert tf.mf_version == EXPECTED_VERSION[name]
     assert tf.params["FNOMIN"] > 0
     tire = MagicFormula.from_tir(tf)
@@ -29,15 +29,15 @@ def test_shared_files_parse(name):
 
 
 def test_mass_kept_per_section_parameter_exposed():
-    tf = read_tir(shared("MagicFormula61_Parameters.tir"))
+    tf = read_tir(data("MagicFormula61_Parameters.tir"))
     assert tf.sections["UNITS"]["MASS"] == "kg"
     assert tf.sections["INERTIA"]["MASS"] == pytest.approx(17.451)
     assert tf.params["MASS"] == pytest.approx(17.451)
     assert tf.lines[("INERTIA", "MASS")] == 39
 
 
-def test_attributes_of_shared_file():
-    t = MagicFormula.from_tir(shared("MagicFormula61_Parameters.tir"))
+def test_attributes_of_reference_file():
+    t = MagicFormula.from_tir(data("MagicFormula61_Parameters.tir"))
     assert t.nominal_load_N == pytest.approx(6752.0, rel=1e-3)
     assert t.unloaded_radius_m == pytest.approx(0.3943, rel=1e-3)
     assert t.inflation_pressure_Pa == pytest.approx(260000.0, rel=1e-6)
