@@ -4,30 +4,76 @@ Every builder (tyre, kinematics, springs, ...) reads its own table through a
 ``Section``: it asks for each key it knows, then calls ``finish()``, which
 rejects any key it did not ask for with a "did you mean". Numbers are
 converted to SI by the unit in the key's name (see ``fourdof.units``).
+
+A section may carry a :class:`BoundsTable` (the vehicle loader gives one to
+its root section, and every table read from it inherits it): then every
+finite number, after the reader's own checks, must also lie in the table's
+range for its key, or for its kind of quantity where the key has no entry.
+That is the one place a file's numbers get their physical range.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from .errors import InputError, did_you_mean
-from .units import to_si, unit_of_key
+from .units import Dim, parse_unit, to_si, unit_of_key
 
 _MISSING = object()
+
+
+@dataclass(frozen=True)
+class Bound:
+    """A closed range ``[lo, hi]`` in SI for a number, and what it bounds (for the docs)."""
+
+    lo: float
+    hi: float
+    what: str = ""
+
+
+class BoundsTable:
+    """Ranges for the numbers of one kind of file.
+
+    ``by_key`` maps a normalised dotted key (see ``normalise``) to its
+    :class:`Bound`; a key not in it gets the bound of its kind of quantity
+    (``by_dimension``, keyed by the (kg, m, s, rad) exponents of its unit);
+    a key of a kind not in either gets ``generic`` (a magnitude bound).
+    """
+
+    def __init__(self, by_key: Mapping[str, Bound], by_dimension: Mapping[Dim, Bound],
+                 *, generic: Bound, normalise: Callable[[str], str] = lambda k: k) -> None:
+        self.by_key = dict(by_key)
+        self.by_dimension = dict(by_dimension)
+        self.generic = generic
+        self.normalise = normalise
+
+    def lookup(self, key: str, unit: str) -> tuple[Bound, str]:
+        """The bound for dotted ``key`` in ``unit``, and where it came from (key/kind/generic)."""
+        norm = self.normalise(key)
+        if norm in self.by_key:
+            return self.by_key[norm], "key"
+        dim = parse_unit(unit)[1]
+        if dim in self.by_dimension:
+            return self.by_dimension[dim], "dimension"
+        return self.generic, "generic"
 
 
 class Section:
     """One TOML table with the file it came from and its dotted path."""
 
-    def __init__(self, data: dict[str, Any], *, file: str | Path | None, path: str = "") -> None:
+    def __init__(self, data: dict[str, Any], *, file: str | Path | None, path: str = "",
+                 bounds: BoundsTable | None = None) -> None:
         if not isinstance(data, dict):
             raise InputError(f"found {type(data).__name__}, expected a table", file=_s(file),
                              key=path or None)
         self.data = data
         self.file = _s(file)
         self.path = path
+        self.bounds = bounds
         self._used: set[str] = set()
 
     # -- helpers -----------------------------------------------------------------
@@ -76,19 +122,30 @@ class Section:
         if math.isinf(value) and not allow_inf:
             raise self.error(name, "found infinity, expected a finite number")
         if positive and not value > 0:
-            raise self.error(name, f"found {raw!r}, expected a positive value")
+            raise self.error(name, f"found {show_value(raw)}, expected a positive value")
         if min is not None and value < min:
-            raise self.error(name, f"found {raw!r}, expected at least {_fmt(min, u)}")
+            raise self.error(name, f"found {show_value(raw)}, expected at least {_fmt(min, u)}")
         if max is not None and value > max:
-            raise self.error(name, f"found {raw!r}, expected at most {_fmt(max, u)}")
+            raise self.error(name, f"found {show_value(raw)}, expected at most {_fmt(max, u)}")
+        self._check_bounds(name, raw, value, u)
         return value
+
+    def _check_bounds(self, name: str, raw: Any, value: float, unit: str) -> None:
+        """Refuse a finite ``value`` [SI] outside the bounds table's range for this key."""
+        if self.bounds is None or not math.isfinite(value):
+            return
+        b, _ = self.bounds.lookup(self.key(name), unit)
+        if not b.lo <= value <= b.hi:
+            what = f" ({b.what})" if b.what else ""
+            raise self.error(name, f"found {show_value(raw)}, expected {_fmt_range(b, unit)}"
+                             f"{what}")
 
     def string(self, name: str, default: Any = _MISSING, *, choices: Any = None) -> str:
         raw = self._get(name, default)
         if raw is None:
             return None  # type: ignore[return-value]
         if not isinstance(raw, str):
-            raise self.error(name, f"found {raw!r}, expected a string")
+            raise self.error(name, f"found {show_value(raw)}, expected a string")
         if choices is not None and raw not in choices:
             raise self.error(
                 name,
@@ -100,7 +157,7 @@ class Section:
     def boolean(self, name: str, default: Any = _MISSING) -> bool:
         raw = self._get(name, default)
         if not isinstance(raw, bool):
-            raise self.error(name, f"found {raw!r}, expected true or false")
+            raise self.error(name, f"found {show_value(raw)}, expected true or false")
         return raw
 
     def number_list(self, name: str, length: int | None = None, default: Any = _MISSING,
@@ -110,9 +167,15 @@ class Section:
             return None  # type: ignore[return-value]
         if not isinstance(raw, list) or (length is not None and len(raw) != length):
             want = f"a list of {length} numbers" if length else "a list of numbers"
-            raise self.error(name, f"found {raw!r}, expected {want}")
+            raise self.error(name, f"found {show_value(raw)}, expected {want}")
         u = unit or unit_of_key(name) or "1"
-        return [to_si(v, u, file=self.file, key=self.key(name)) for v in raw]
+        out = [to_si(v, u, file=self.file, key=self.key(name)) for v in raw]
+        for v, x in zip(raw, out):
+            if not math.isfinite(x):
+                raise self.error(name, f"found {show_value(v)} in {show_value(raw)}, expected "
+                                 "finite numbers")
+            self._check_bounds(name, v, x, u)
+        return out
 
     def path_value(self, name: str, default: Any = _MISSING) -> Path | None:
         """A file path, relative to the directory of the file the section came from."""
@@ -120,7 +183,7 @@ class Section:
         if raw is None:
             return None
         if not isinstance(raw, str):
-            raise self.error(name, f"found {raw!r}, expected a file path string")
+            raise self.error(name, f"found {show_value(raw)}, expected a file path string")
         p = Path(raw)
         if not p.is_absolute():
             p = self.base_dir / p
@@ -133,8 +196,12 @@ class Section:
         if raw is None:
             return None
         if not isinstance(raw, dict):
-            raise self.error(name, f"found {raw!r}, expected a table [{self.key(name)}]")
-        return Section(raw, file=self.file, path=self.key(name))
+            raise self.error(name, f"found {show_value(raw)}, expected a table [{self.key(name)}]")
+        return Section(raw, file=self.file, path=self.key(name), bounds=self.bounds)
+
+    def child(self, data: dict[str, Any], path: str) -> Section:
+        """A section of ``data`` from the same file, at dotted ``path``, with the same bounds."""
+        return Section(data, file=self.file, path=path, bounds=self.bounds)
 
     def raw(self, name: str, default: Any = _MISSING) -> Any:
         return self._get(name, default)
@@ -154,3 +221,20 @@ def _fmt(v: float, unit: str) -> str:
     from .units import from_si
 
     return f"{from_si(v, unit):g} {unit}"
+
+
+def _fmt_range(b: Bound, unit: str) -> str:
+    from .units import from_si
+
+    lo, hi = from_si(b.lo, unit), from_si(b.hi, unit)
+    u = "" if unit == "1" else f" {unit}"
+    return f"a value from {lo:g} to {hi:g}{u}"
+
+
+def show_value(raw: Any, limit: int = 60) -> str:
+    """``raw`` as it would be written, shortened to ``limit`` characters, for a message."""
+    try:
+        text = repr(raw)
+    except ValueError:  # an integer too long to print
+        text = "an integer of more than 4300 digits"
+    return text if len(text) <= limit else text[: limit - 3] + "..."

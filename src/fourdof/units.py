@@ -65,6 +65,12 @@ _ALIASES = {"N·m": "N*m", "Nm": "N*m", "°": "deg", "degree": "deg", "degrees":
             "lbs": "lb", "inch": "in", "inches": "in", "mm2": "mm^2", "m2": "m^2", "m3": "m^3"}
 
 _TOKEN = re.compile(r"\s*([*/·])?\s*([A-Za-z%°]+|1)(?:\^(-?\d+))?")
+#: largest exponent a unit may carry (``m^3``, ``s^-2``, ...); a larger one is refused
+MAX_UNIT_POWER = 6
+
+
+def _short(text: str, limit: int = 40) -> str:
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def parse_unit(text: str) -> tuple[float, Dim]:
@@ -80,16 +86,21 @@ def parse_unit(text: str) -> tuple[float, Dim]:
     while pos < len(expr):
         m = _TOKEN.match(expr, pos)
         if not m or m.end() == pos:
-            raise ValueError(f"cannot read unit '{text}'")
+            raise ValueError(f"cannot read unit '{_short(text)}'")
         op, name, power = m.group(1), m.group(2), m.group(3)
         if op is None and not first:
             op = "*"
         sign = -1 if op == "/" else 1
+        if power and (len(power.lstrip("-")) > 2 or abs(int(power)) > MAX_UNIT_POWER):
+            raise ValueError(f"the power ^{_short(power)} in unit '{_short(text)}' is larger "
+                             f"than a unit's power can be (at most {MAX_UNIT_POWER})")
         p = int(power) if power else 1
         if name not in _BASE:
-            raise ValueError(f"unknown unit '{name}' in '{text}'")
+            raise ValueError(f"unknown unit '{_short(name)}' in '{_short(text)}'")
         f, d = _BASE[name]
         factor *= f ** (sign * p)
+        if not 0.0 < factor < math.inf:
+            raise ValueError(f"unit '{_short(text)}' has a conversion factor out of range")
         for i in range(4):
             dim[i] += sign * p * d[i]
         pos = m.end()
@@ -149,8 +160,13 @@ def to_si(value: object, unit: str, *, file: str | None = None, key: str | None 
     factor, dim = parse_unit(unit)
     if isinstance(value, bool):
         raise InputError(f"found {value!r}, expected a number in {unit}", file=file, key=key)
-    if isinstance(value, int | float):
+    if isinstance(value, int):
+        if abs(value) > 1e300:
+            raise InputError("found an integer too large for a number, expected a number in "
+                             f"{unit}", file=file, key=key)
         return float(value) * factor
+    if isinstance(value, float):
+        return value * factor
     if isinstance(value, str):
         text = value.strip()
         if text.lower() in ("inf", "infinite", "rigid", "+inf"):
@@ -158,7 +174,8 @@ def to_si(value: object, unit: str, *, file: str | None = None, key: str | None 
         m = re.match(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*)$", text)
         if not m:
             raise InputError(
-                f"found {value!r}, expected a number or a quantity with units such as '12 {unit}'",
+                f"found {_short(repr(value), 60)}, expected a number or a quantity with units "
+                f"such as '12 {unit}'",
                 file=file, key=key,
             )
         number = float(m.group(1))
@@ -172,11 +189,12 @@ def to_si(value: object, unit: str, *, file: str | None = None, key: str | None 
                              file=file, key=key) from None
         if d2 != dim:
             raise InputError(
-                f"found '{utext}', which is not the same kind of quantity as {unit}",
+                f"found '{_short(utext)}', which is not the same kind of quantity as {unit}",
                 file=file, key=key,
             )
         return number * f2
-    raise InputError(f"found {value!r}, expected a number in {unit}", file=file, key=key)
+    raise InputError(f"found {_short(repr(value), 60)}, expected a number in {unit}",
+                     file=file, key=key)
 
 
 def from_si(value: float, unit: str) -> float:

@@ -33,6 +33,7 @@ from ..registry import KINEMATICS_TYPES, TIRE_TYPES, Registry
 from ..tire import builders as _tire_builders  # noqa: F401  (registers them)
 from ..tire.base import TireModel
 from ..units import unit_of_key
+from .bounds import VEHICLE_BOUNDS
 from .mass import read_mass
 from .model import Aero, AntiRollBar, Axle, BumpStop, Spring, Steering, Vehicle
 from .overrides import apply_overrides, parse_set_options
@@ -44,6 +45,8 @@ DEFAULT_LOADED_RADIUS_M = 0.30
 """Loaded radius [m] used when neither the file nor the tyre gives one (noted)."""
 STEEL_SHEAR_MODULUS_PA = 79.3e9
 """Default anti-roll bar shear modulus G [Pa] (steel)."""
+MAX_FILE_BYTES = 10_000_000
+"""Largest vehicle file read [bytes]; a larger one is refused before it is parsed."""
 
 _SIDES = ("left", "right")
 _TOP_KEYS = ("name", "description", "mass", "geometry", "chassis", "front", "rear", "aero",
@@ -65,12 +68,12 @@ def load_vehicle(path: str | Path, overrides: Mapping[str, Any] | None = None) -
     """
     p = Path(path)
     if not p.is_file():
-        raise InputError("vehicle file not found" if not p.exists() else "not a file",
-                         file=str(p))
-    try:
-        text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"cannot read the file: {exc}", file=str(p)) from None
+        what = ("vehicle file not found" if not p.exists() else
+                "found a directory, expected a vehicle file (TOML)" if p.is_dir() else
+                "not a file: found a special file (a FIFO or a device), expected a regular "
+                "vehicle file (TOML)")
+        raise InputError(what, file=str(p))
+    text = _read_text(p)
     data = _parse_toml(text, str(p))
     return load_vehicle_data(data, source=str(p), base_dir=p.parent, overrides=overrides)
 
@@ -104,6 +107,23 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, Any]) -> Vehicle:
                              overrides=overrides)
 
 
+def _read_text(p: Path) -> str:
+    """The text of a regular file of at most ``MAX_FILE_BYTES``, UTF-8 (a leading BOM is dropped)."""
+    try:
+        with p.open("rb") as fh:
+            blob = fh.read(MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise InputError(f"cannot read the file: {exc.strerror or exc}", file=str(p)) from None
+    if len(blob) > MAX_FILE_BYTES:
+        raise InputError(f"the file is larger than {MAX_FILE_BYTES // 1_000_000} MB, expected a "
+                         "vehicle file of a few kB", file=str(p))
+    try:
+        return blob.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"not UTF-8 text (byte {exc.start}), expected a TOML vehicle file",
+                         file=str(p)) from None
+
+
 def _parse_toml(text: str, file: str) -> dict[str, Any]:
     try:
         return tomllib.loads(text)
@@ -114,6 +134,8 @@ def _parse_toml(text: str, file: str) -> dict[str, Any]:
         msg = re.sub(r"\s*\(at line \d+, column \d+\)", "", msg)
         col = f" at column {m.group(2)}" if m else ""
         raise InputError(f"TOML syntax error{col}: {msg}", file=file, line=line) from None
+    except ValueError as exc:  # a value tomllib cannot convert (an integer of 5000 digits)
+        raise InputError(f"a value cannot be read: {str(exc).split(';')[0]}", file=file) from None
 
 
 # -- small readers ------------------------------------------------------------------------------
@@ -138,7 +160,7 @@ def per_side(sec: Section, name: str, default: Any = None, **kw: Any
     if raw is None:
         return default, default
     if isinstance(raw, dict):
-        s = Section(raw, file=sec.file, path=sec.key(name))
+        s = sec.child(raw, sec.key(name))
         unit = unit_of_key(name)
         left = s.number("left", unit=unit, **kw)
         right = s.number("right", unit=unit, **kw)
@@ -188,10 +210,9 @@ def side_tables(sec: Section, name: str, *, required: bool
             raise InputError(f"missing; [{key}.{sided[0]}] is given, so [{key}.{missing}] is "
                              "required too (nothing is mirrored)", file=sec.file,
                              key=f"{key}.{missing}")
-        return (Section(raw["left"], file=sec.file, path=f"{key}.left"),
-                Section(raw["right"], file=sec.file, path=f"{key}.right"))
-    return (Section(_resolve_side(raw, "left", sec, name), file=sec.file, path=key),
-            Section(_resolve_side(raw, "right", sec, name), file=sec.file, path=key))
+        return (sec.child(raw["left"], f"{key}.left"), sec.child(raw["right"], f"{key}.right"))
+    return (sec.child(_resolve_side(raw, "left", sec, name), key),
+            sec.child(_resolve_side(raw, "right", sec, name), key))
 
 
 def _one_of(sec: Section, names: tuple[str, ...], *, required: bool, **kw: Any) -> float | None:
@@ -449,7 +470,7 @@ def _default_name(file: str) -> str:
 
 
 def _build(data: dict[str, Any], file: str) -> Vehicle:
-    root = Section(data, file=file)
+    root = Section(data, file=file, bounds=VEHICLE_BOUNDS)
     _known(root, _TOP_KEYS)
     notes: list[str] = []
     name = root.string("name", None) or _default_name(file)

@@ -41,7 +41,7 @@ def parse_value(text: str) -> Any:
     t = text.strip()
     try:
         return tomllib.loads(f"v = {t}")["v"]
-    except tomllib.TOMLDecodeError:
+    except ValueError:  # TOMLDecodeError, or an integer too long for Python to read
         pass
     if len(t) >= 2 and t[0] == t[-1] and t[0] in "'\"":
         t = t[1:-1]

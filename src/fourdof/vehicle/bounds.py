@@ -1,0 +1,172 @@
+"""The physical range of every number in a vehicle file: one table, checked in one place.
+
+The loader gives :data:`VEHICLE_BOUNDS` to the root section of the file, so
+every number read from the file (or set with ``--set``), after unit
+conversion and the reader's own checks, must lie in its key's range here, or
+in the range of its kind of quantity for a key without an entry (a hardpoint
+coordinate, say). A number outside is refused in one sentence naming the
+file, the key, the value found and the range expected.
+
+The ranges are deliberately wide: they hold every racing car from a kart to
+a heavy stock car with room to spare, and refuse only values no car can
+have (a 1e300 m bar arm, a 1e19 kg car) or that would overflow or divide by
+zero in the model. They are in SI; ``docs/vehicle_file.md`` lists them in
+the key's own unit (``tests/vehicle/test_vehicle_bounds.py`` checks that the
+two agree).
+
+Keys are normalised before lookup: ``left``/``right`` parts of a dotted key
+are dropped (``front.spring.left.rate_N_per_m`` -> ``front.spring.rate_N_per_m``)
+and the axle name becomes ``axle`` (``axle.spring.rate_N_per_m``).
+"""
+
+from __future__ import annotations
+
+import math
+
+from ..config import Bound, BoundsTable
+from ..units import parse_unit, unit_of_key
+
+_DEG = math.pi / 180.0
+_SIDES = ("left", "right")
+_AXLES = ("front", "rear")
+
+
+def normalise_key(key: str) -> str:
+    """``front.spring.left.rate_N_per_m`` -> ``axle.spring.rate_N_per_m`` (the table's form)."""
+    parts = [p for p in key.split(".") if p not in _SIDES]
+    if parts and parts[0] in _AXLES:
+        parts[0] = "axle"
+    return ".".join(parts)
+
+
+def key_unit(key: str) -> str:
+    """The unit a dotted key's number is in: that of its last part naming one, else ``"1"``.
+
+    ``mass.corner_weights_kg.FL`` -> ``kg``; ``front.static_camber_deg.left`` -> ``deg``.
+    """
+    for part in reversed(key.split(".")):
+        u = unit_of_key(part)
+        if u is not None:
+            return u
+    return "1"
+
+
+def _b(lo: float, hi: float, what: str) -> Bound:
+    return Bound(float(lo), float(hi), what)
+
+
+# Each range is in SI (an angle in rad): ``10.0 / _DEG`` N m/rad is 10 N m/deg.
+_INSTALLATION = _b(0.05, 5.0, "installation ratio, element travel per wheel travel")
+_MOTION = _b(0.2, 20.0, "motion ratio, wheel travel per element travel")
+_CORNERING = _b(1.0 / _DEG, 1e5 / _DEG, "cornering stiffness of one tyre")
+_CAMBER_STIFFNESS = _b(0.0, 1e4 / _DEG, "camber stiffness of one tyre")
+_TYRE_LOAD = _b(10.0, 1e5, "a tyre load")
+_TYRE_RADIUS = _b(0.1, 1.0, "a tyre radius")
+_TYRE_RATE = _b(1e4, 1e8, "a tyre's vertical rate (10 to 100 000 N/mm), or inf for rigid")
+_PRESSURE = _b(1e4, 1e6, "an inflation pressure (10 to 1000 kPa)")
+_CHASSIS = _b(10.0 / _DEG, 1e7 / _DEG, "the chassis torsional stiffness, or inf for rigid")
+_BAR_TORSION = _b(0.0, 1e5 / _DEG, "a bar's torsional rate")
+_KEYS: dict[str, Bound] = {
+    # [mass]
+    "mass.total_kg": _b(20.0, 10000.0, "the car's mass"),
+    "mass.corner_weights_kg.FL": _b(0.0, 5000.0, "one corner's weight"),
+    "mass.corner_weights_kg.FR": _b(0.0, 5000.0, "one corner's weight"),
+    "mass.corner_weights_kg.RL": _b(0.0, 5000.0, "one corner's weight"),
+    "mass.corner_weights_kg.RR": _b(0.0, 5000.0, "one corner's weight"),
+    "mass.front_weight_fraction": _b(0.0, 1.0, "a fraction strictly between 0 and 1"),
+    "mass.cg_lateral_m": _b(-1.0, 1.0, "the CG's offset to the left"),
+    "mass.cg_height_m": _b(0.05, 2.0, "the CG height"),
+    "mass.unsprung_front_kg": _b(0.0, 1000.0, "both front wheels' unsprung mass"),
+    "mass.unsprung_rear_kg": _b(0.0, 1000.0, "both rear wheels' unsprung mass"),
+    "mass.unsprung_front_cg_height_m": _b(0.0, 2.0, "an unsprung CG height"),
+    "mass.unsprung_rear_cg_height_m": _b(0.0, 2.0, "an unsprung CG height"),
+    "mass.driver.mass_kg": _b(1.0, 500.0, "the driver's mass"),
+    "mass.driver.x_m": _b(-5.0, 0.0, "x is forward from the front axle, so behind it "
+                                     "is negative"),
+    "mass.driver.y_m": _b(-1.5, 1.5, "the driver's offset to the left"),
+    "mass.driver.height_m": _b(0.0, 2.0, "the driver's CG height"),
+    # [geometry], [chassis], [aero], [steering]
+    "geometry.wheelbase_m": _b(1.0, 5.0, "the wheelbase"),
+    "chassis.torsional_stiffness_N_m_per_deg": _CHASSIS,
+    "chassis.torsional_stiffness_N_m_per_rad": _CHASSIS,
+    "aero.downforce_area_m2": _b(-5.0, 20.0, "the lift coefficient times area (negative: lift)"),
+    "aero.front_share": _b(0.0, 1.0, "a fraction"),
+    "aero.drag_area_m2": _b(0.0, 10.0, "the drag coefficient times area"),
+    "aero.air_density_kg_per_m3": _b(0.5, 2.0, "the air density"),
+    "steering.ackermann": _b(0.0, 1.0, "a fraction of full Ackermann"),
+    "steering.steering_ratio": _b(1.0, 50.0, "steering-wheel angle per road-wheel angle"),
+    # [front] / [rear]
+    "axle.track_m": _b(0.5, 3.0, "the track"),
+    "axle.loaded_radius_m": _TYRE_RADIUS,
+    "axle.static_camber_deg": _b(-15 * _DEG, 15 * _DEG, "a static camber"),
+    "axle.static_toe_in_deg": _b(-10 * _DEG, 10 * _DEG, "a static toe"),
+    "axle.tire_vertical_rate_N_per_m": _TYRE_RATE,
+    "axle.tire_pressure_kPa": _PRESSURE,
+    "axle.ride_height_m": _b(0.0, 1.0, "a ride height"),
+    "axle.spring.rate_N_per_m": _b(1e3, 1e7, "a spring rate (1 to 10 000 N/mm)"),
+    "axle.spring.installation_ratio": _INSTALLATION,
+    "axle.spring.motion_ratio_wheel_per_spring": _MOTION,
+    "axle.bar.bench_rate_N_per_m": _b(0.0, 1e7, "a bar's rate at its arm end"),
+    "axle.bar.torsional_rate_N_m_per_deg": _BAR_TORSION,
+    "axle.bar.torsional_rate_N_m_per_rad": _BAR_TORSION,
+    "axle.bar.arm_length_m": _b(0.02, 2.0, "a bar's lever arm"),
+    "axle.bar.diameter_m": _b(0.003, 0.2, "a bar's diameter"),
+    "axle.bar.inner_diameter_m": _b(0.0, 0.2, "a tube bar's bore"),
+    "axle.bar.active_length_m": _b(0.05, 3.0, "a bar's twisting length"),
+    "axle.bar.shear_modulus_GPa": _b(1e9, 500e9, "a shear modulus (steel 79 GPa)"),
+    "axle.bar.installation_ratio": _INSTALLATION,
+    "axle.bar.motion_ratio_wheel_per_arm": _MOTION,
+    "axle.bump_stop.gap_m": _b(0.0, 0.5, "a bump-stop gap in wheel travel"),
+    "axle.bump_stop.rate_N_per_m": _b(0.0, 1e8, "a bump-stop rate at the wheel"),
+    # [front.tire] (linear and load_sensitive; the .tir coefficients are the tyre file's)
+    "axle.tire.cornering_stiffness_N_per_deg": _CORNERING,
+    "axle.tire.cornering_stiffness_N_per_rad": _CORNERING,
+    "axle.tire.camber_stiffness_N_per_deg": _CAMBER_STIFFNESS,
+    "axle.tire.camber_stiffness_N_per_rad": _CAMBER_STIFFNESS,
+    "axle.tire.nominal_load_N": _TYRE_LOAD,
+    "axle.tire.stiffness_peak_load_N": _TYRE_LOAD,
+    "axle.tire.friction_coefficient": _b(0.05, 5.0, "a friction coefficient"),
+    "axle.tire.friction_load_sensitivity": _b(-1.0, 0.0, "friction change per nominal load"),
+    "axle.tire.shape_factor": _b(1.0, 1.999, "the Magic Formula shape factor C"),
+    "axle.tire.pressure_Pa": _PRESSURE,
+    "axle.tire.unloaded_radius_m": _TYRE_RADIUS,
+    "axle.tire.vertical_rate_N_per_m": _TYRE_RATE,
+    # [front.kinematics]
+    "axle.kinematics.roll_centre_height_m": _b(-1.0, 3.0, "a roll-centre height"),
+    "axle.kinematics.roll_centre_lateral_m": _b(-1.5, 1.5, "a roll centre's offset to the left"),
+    "axle.kinematics.camber_gain_deg_per_m": _b(-300 * _DEG, 300 * _DEG,
+                                               "camber change per wheel travel"),
+    "axle.kinematics.bump_steer_deg_per_m": _b(-300 * _DEG, 300 * _DEG,
+                                              "steer change per wheel travel"),
+    "axle.kinematics.travel_range_mm": _b(-0.3, 0.3, "a wheel-travel limit"),
+    "axle.kinematics.travel_range_m": _b(-0.3, 0.3, "a wheel-travel limit"),
+    "axle.kinematics.travel_step_mm": _b(1e-4, 0.05, "a wheel-travel step"),
+    "axle.kinematics.travel_step_m": _b(1e-4, 0.05, "a wheel-travel step"),
+    "axle.kinematics.spring_base_m": _b(0.1, 3.0, "the spacing of a beam axle's springs"),
+    "axle.kinematics.bar_base_m": _b(0.1, 3.0, "the spacing of a beam axle's bar links"),
+    "axle.kinematics.panhard_body_end_height_m": _b(0.0, 2.0, "a Panhard-bar end height"),
+    "axle.kinematics.panhard_axle_end_height_m": _b(0.0, 2.0, "a Panhard-bar end height"),
+    "axle.kinematics.panhard_length_m": _b(0.2, 3.0, "the Panhard bar's length"),
+    "axle.kinematics.watts_pivot_height_m": _b(0.0, 2.0, "the Watt's-link pivot height"),
+    "axle.kinematics.roll_steer_deg_per_deg": _b(-1.0, 1.0, "axle steer per degree of roll"),
+}
+
+
+def _dim(unit: str) -> tuple[int, int, int, int]:
+    return parse_unit(unit)[1]
+
+
+#: ranges by kind of quantity, for a key without its own entry (hardpoints given inline, say)
+_BY_DIMENSION: dict[tuple[int, int, int, int], Bound] = {
+    _dim("m"): _b(-10.0, 10.0, "a length or position on the car"),
+    _dim("rad"): _b(-2 * math.pi, 2 * math.pi, "an angle"),
+    _dim("1"): _b(-1e3, 1e3, "a pure number"),
+    _dim("kg"): _b(0.0, 1e4, "a mass"),
+    _dim("N"): _b(-1e6, 1e6, "a force"),
+    _dim("N/m"): _b(0.0, 1e9, "a rate"),
+}
+
+VEHICLE_BOUNDS = BoundsTable(_KEYS, _BY_DIMENSION,
+                             generic=_b(-1e9, 1e9, "a number on a car"),
+                             normalise=normalise_key)
+"""The bounds of every number in a vehicle file (SI); see the module docstring."""
