@@ -1,50 +1,50 @@
 """Benchmark of the analyses: a ~30-point constant-radius sweep to the limit and a 41 x 41 YMD.
 
-Targets: sweep < 0.5 s, YMD < 3 s. Run ``.venv/bin/python benchmarks/bench_analyses.py``;
-prints the best of a few repeats (the car is loaded, and its assembly built, once beforehand).
+Figures are ratios to the overhead unit (``calibration.py``, timed in this process) with the
+absolute time beside them; best of a few repeats (the car is loaded, and its assembly built,
+once beforehand). Run ``.venv/bin/python benchmarks/bench_analyses.py``.
 """
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
+
+from calibration import best_time, calibrate
 
 REPO = Path(__file__).resolve().parents[1]
 CARS = ("formula_ford_a", "minimal")
 
 
-def _best(fn, repeat: int = 3) -> tuple[float, object]:
-    best, out = float("inf"), None
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t)
-    return best, out
-
-
-def main() -> None:
+def main() -> dict:
     from fourdof.analyses import sweep
     from fourdof.analyses.ymd import ymd
     from fourdof.vehicle.loader import load_vehicle
 
+    cal = calibrate(refresh=True)
+    print(cal.describe())
+    out = {}
     for name in CARS:
         path = REPO / "examples" / name / "vehicle.toml"
         if not path.exists():
             continue
-        t = time.perf_counter()
         v = load_vehicle(path)
-        t_load = time.perf_counter() - t
         first = sweep(v, radius_m=50.0)  # warm-up: builds the assembly
         # the step that gives ~30 points to the limit (never above 0.5 m/s^2)
         step = min(0.5, first.limit["lateral_acceleration_m_s2"] / 30.0)
-        t_sw, sw = _best(lambda v=v, step=step: sweep(v, radius_m=50.0, step_m_s2=step))
-        t_ymd, d = _best(lambda v=v: ymd(v, 40.0, n=41), repeat=2)
-        print(f"{name}: load {t_load:.2f} s")
+        sw = sweep(v, radius_m=50.0, step_m_s2=step)
+        t_sw = best_time(lambda v=v, step=step: sweep(v, radius_m=50.0, step_m_s2=step), 3)
+        d = ymd(v, 40.0, n=41)
+        t_ymd = best_time(lambda v=v: ymd(v, 40.0, n=41), 2)
+        out[name] = {"sweep_s": t_sw, "sweep_units": cal.ratio(t_sw), "ymd_s": t_ymd,
+                     "ymd_units": cal.ratio(t_ymd)}
+        print(f"{name}:")
         print(f"  constant-radius sweep (R 50 m) to the limit: {len(sw.points)} points, "
               f"{sw.solves} solves, limit {sw.limit['lateral_acceleration_g']:.3f} g "
-              f"({sw.limit['cause']}): {t_sw:.3f} s (target < 0.5 s)")
+              f"({sw.limit['cause']}): {cal.figure(t_sw)}")
         print(f"  41 x 41 yaw moment diagram at 40 m/s: {d.converged.sum()} converged, "
-              f"{d.n_failed} failed (flagged): {t_ymd:.3f} s (target < 3 s)")
+              f"{d.n_failed} failed (flagged): {cal.figure(t_ymd)}, "
+              f"{cal.figure(t_ymd / d.converged.size)} a point")
+    return out
 
 
 if __name__ == "__main__":

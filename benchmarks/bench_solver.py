@@ -1,8 +1,10 @@
-"""Solver benchmark: one steady-state point of a Magic Formula, hardpoint-kinematics car.
+"""Solver benchmark: one steady-state point of each example car, Newton and fixed-point.
 
-Target: under 2 ms median per point (Newton, from the closed-form start; the
-vehicle's kinematics tables and assembly are built once, as in a sweep).
-Run: ``python benchmarks/bench_solver.py``; ``main()`` returns the figures.
+Each figure is a ratio to the overhead unit (``calibration.py``: 1,000 small numpy calls on
+4-element arrays, timed in this process) with the absolute time beside it. The vehicle's
+kinematics tables and assembly are built once beforehand, as in a sweep; the point is solved
+from the closed-form start. Run: ``python benchmarks/bench_solver.py``; ``main()`` returns
+the figures (seconds and units).
 """
 
 from __future__ import annotations
@@ -11,8 +13,9 @@ import statistics
 import time
 from pathlib import Path
 
+from calibration import calibrate
+
 from fourdof.conventions import G0
-from fourdof.kinematics.builders import _CORNER_CACHE
 from fourdof.solver import solve
 from fourdof.vehicle.loader import load_vehicle
 
@@ -29,29 +32,29 @@ def _time_point(vehicle, ay_g: float, radius: float, method: str, n: int) -> dic
         res = solve(vehicle, ay=ay_g * G0, radius=radius, method=method)
         times.append(time.perf_counter() - t0)
         iters = res.convergence.iterations
-    return {"median_ms": 1e3 * statistics.median(times), "min_ms": 1e3 * min(times),
-            "iterations": iters}
+    return {"median_s": statistics.median(times), "min_s": min(times), "iterations": iters}
 
 
 def main() -> dict:
+    cal = calibrate(refresh=True)
+    print(cal.describe())
     out = {}
     for car in CARS:
         path = EXAMPLES / car / "vehicle.toml"
         if not path.exists():
             continue
-        _CORNER_CACHE.clear()  # time the first load: hardpoint linkages solved and tabulated
-        t0 = time.perf_counter()
         v = load_vehicle(path)
-        load_s = time.perf_counter() - t0
         v2 = load_vehicle(path)
         ay = 1.0 if car not in ("cart_indy",) else 2.5
         radius = 60.0 if car not in ("cart_indy", "winston_cup") else 150.0
         newton = _time_point(v, ay, radius, "newton", 200)
         fixed = _time_point(v2, ay, radius, "fixed-point", 20)
-        out[car] = {"load_vehicle_s": load_s, "newton": newton, "fixed_point": fixed}
-        print(f"solve  {car:15s} {ay:.1f} g R {radius:.0f} m: Newton median {newton['median_ms']:.2f} ms "
-              f"({newton['iterations']} it), fixed-point median {fixed['median_ms']:.2f} ms "
-              f"({fixed['iterations']} it); first load_vehicle {load_s * 1e3:.0f} ms")
+        for d in (newton, fixed):
+            d["median_units"] = cal.ratio(d["median_s"])
+        out[car] = {"newton": newton, "fixed_point": fixed}
+        print(f"solve  {car:15s} {ay:.1f} g R {radius:.0f} m: Newton median "
+              f"{cal.figure(newton['median_s'])} ({newton['iterations']} it); fixed-point median "
+              f"{cal.figure(fixed['median_s'])} ({fixed['iterations']} it)")
     return out
 
 

@@ -1,4 +1,8 @@
-"""``make bench``: every benchmark, figures printed (not part of ``make test``)."""
+"""``make bench``: every benchmark, figures printed (not part of ``make test``).
+
+Each figure is a ratio to calibration work timed in the same process (``calibration.py``)
+with the absolute time beside it; a benchmark module that is absent is skipped.
+"""
 
 from __future__ import annotations
 
@@ -8,7 +12,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-MODULES = ("bench_tire", "bench_kinematics", "bench_solver", "bench_analyses")
+MODULES = ("bench_tire", "bench_kinematics", "bench_solver", "bench_analyses", "bench_engine")
 
 
 def main() -> int:

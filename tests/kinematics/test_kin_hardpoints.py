@@ -62,8 +62,7 @@ def test_pushrod_ir_varies_and_matches_fine_difference():
     assert ir[2] / ir[1] - 1 > 0.10 and 1 - ir[0] / ir[1] > 0.10
     # a fine sweep of the linkage itself, differenced, against the spline IR
     s = np.linspace(-0.04, 0.04, 161)
-    poses = c.linkage.sweep(s)
-    tr = np.array([p["spring_travel_m"] for p in poses])
+    tr = c.linkage.sweep(s)["spring_travel_m"]
     fd = np.gradient(tr, s)
     assert np.max(np.abs(fd[2:-2] - c.evaluate(s[2:-2]).spring_ir)) < 1e-4
     # spline spring travel (integrated IR) matches the linkage's spring travel

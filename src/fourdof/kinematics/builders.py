@@ -288,6 +288,12 @@ def build_double_wishbone(section: Section, *, context: AxleContext) -> AxleKine
 
 
 _CORNER_CACHE: dict[bytes, object] = {}
+"""Solved hardpoint corners keyed by the pickled geometry and options (content, not identity)."""
+
+
+def clear_corner_cache() -> None:
+    """Forget every solved hardpoint corner (the next load solves its linkages again)."""
+    _CORNER_CACHE.clear()
 
 
 def _hardpoint_corner(hp, **kw):

@@ -162,31 +162,38 @@ class TableCorner(CornerKinematics):
                 i = int(np.nonzero(~np.isfinite(a))[0][0])
                 raise KinematicsError(f"{name}: {field_name} is not finite at travel "
                                       f"{s[i] * 1e3:g} mm")
-        coefs = [None] * len(CHANNELS)
-        for ch, arr in (("camber", val(curves.camber_rad, 0.0)),
-                        ("steer", val(curves.steer_rad, 0.0)),
-                        ("cp_y", val(curves.cp_y_m, self.side * half_track_m)),
-                        ("force_line_tan", val(curves.force_line_tan, 0.0))):
-            coefs[_IDX[ch]] = _pad(CubicSpline(s, arr).c)
         self.has_ic = (curves.ic_y_m is not None and curves.ic_z_m is not None
                        and bool(np.all(np.isfinite(curves.ic_y_m)))
                        and bool(np.all(np.isfinite(curves.ic_z_m))))
-        for ch, arr in (("ic_y", curves.ic_y_m), ("ic_z", curves.ic_z_m)):
-            coefs[_IDX[ch]] = _pad(CubicSpline(s, arr if self.has_ic else zero).c)
+        # one spline through every channel at once (the same interpolant as one per channel)
+        cols = [val(curves.camber_rad, 0.0), val(curves.steer_rad, 0.0),
+                val(curves.cp_y_m, self.side * half_track_m), val(curves.force_line_tan, 0.0),
+                np.asarray(curves.ic_y_m, float) if self.has_ic else zero,
+                np.asarray(curves.ic_z_m, float) if self.has_ic else zero]
+        given_ir = []
         for kind, default in (("spring", default_spring_ir), ("bar", default_bar_ir)):
             travel = getattr(curves, f"{kind}_travel_m")
             ir = getattr(curves, f"{kind}_ir")
-            if ir is not None:
-                cs = CubicSpline(s, np.asarray(ir, float))
-                integ = cs.antiderivative()
-                integ = PPoly(integ.c.copy(), integ.x)
-                integ.c[-1] -= float(integ(0.0))  # zero travel at static
-                c_tr, c_ir = integ.c, cs.c
-            else:
-                tr = (np.asarray(travel, float) - float(CubicSpline(s, travel)(0.0))
-                      if travel is not None else default * s)
-                cs = CubicSpline(s, tr)
-                c_tr, c_ir = cs.c, cs.derivative().c
+            given_ir.append(ir is not None)
+            cols.append(np.asarray(ir, float) if ir is not None else
+                        np.asarray(travel, float) if travel is not None else default * s)
+        cs = CubicSpline(s, np.column_stack(cols))
+        d_cs, i_cs = cs.derivative(), cs.antiderivative()
+        i0 = np.searchsorted(s, 0.0, side="right") - 1  # the segment holding s = 0
+        i0 = min(max(i0, 0), s.size - 2)
+        coefs = [None] * len(CHANNELS)
+        for k, ch in enumerate(("camber", "steer", "cp_y", "force_line_tan", "ic_y", "ic_z")):
+            coefs[_IDX[ch]] = _pad(cs.c[..., k])
+        for j, kind in enumerate(("spring", "bar")):
+            k = 6 + j
+            if given_ir[j]:  # IR splined, travel its integral from static (zero at s = 0)
+                c_tr = i_cs.c[..., k].copy()
+                c_ir = cs.c[..., k]
+            else:  # travel splined (shifted to zero at static), IR its derivative
+                c_tr = cs.c[..., k].copy()
+                c_ir = d_cs.c[..., k]
+            t0 = 0.0 - s[i0]
+            c_tr[-1] -= np.polyval(c_tr[:, i0], t0)  # zero travel at static
             coefs[_IDX[f"{kind}_travel"]] = _pad(c_tr)
             coefs[_IDX[f"{kind}_ir"]] = _pad(c_ir)
         self._pp = _FastPoly(PPoly(np.stack(coefs, axis=-1), s, extrapolate=True))
@@ -433,32 +440,28 @@ def write_table_csv(path: str | Path, curves: CornerCurves, *, side: float) -> P
     return write_atomic(path, "\n".join(lines) + "\n")
 
 
-_PAIR_CACHE: dict[tuple[int, int], tuple] = {}
+def pair_coefficients(left, right) -> np.ndarray | None:
+    """Both corners' solver-channel coefficients stacked, or None when they cannot be paired.
+
+    Two plain table corners on the same travel grid (every hardpoint axle) pair: their
+    channels then come from one search and one gather (:func:`pair_raw`). The axle computes
+    this once, when it is built.
+    """
+    ok = (isinstance(left, TableCorner) and isinstance(right, TableCorner)
+          and type(left).evaluate is TableCorner.evaluate
+          and type(right).evaluate is TableCorner.evaluate
+          and left._pp.x.shape == right._pp.x.shape and np.array_equal(left._pp.x, right._pp.x)
+          and left._pp.order == right._pp.order)
+    return np.stack([left._pp.c[..., :8], right._pp.c[..., :8]]) if ok else None
 
 
-def pair_raw(left: TableCorner, right: TableCorner, travel_left, travel_right):
+def pair_raw(c: np.ndarray, left: TableCorner, right: TableCorner, travel_left, travel_right):
     """Both corners' solver channels (..., 2, 8) from one polynomial evaluation, or None.
 
-    Used by ``IndependentAxle.evaluate_channels`` when the two corners are tables on the same
-    travel grid (every hardpoint axle): one search and one gather for the pair instead of two.
-    Returns None (the caller evaluates the corners one by one) when they are not, or when a
-    travel is outside the table (so range errors and extrapolation stay in one place).
+    ``c`` comes from :func:`pair_coefficients`. Returns None (the caller evaluates the corners
+    one by one) when a travel is outside the table, so range errors and extrapolation stay in
+    one place.
     """
-    key = (id(left), id(right))
-    hit = _PAIR_CACHE.get(key)
-    if hit is None or hit[0] is not left or hit[1] is not right:
-        ok = (type(left).evaluate is TableCorner.evaluate
-              and type(right).evaluate is TableCorner.evaluate
-              and left._pp.x.shape == right._pp.x.shape and np.array_equal(left._pp.x, right._pp.x)
-              and left._pp.order == right._pp.order)
-        c = np.stack([left._pp.c[..., :8], right._pp.c[..., :8]]) if ok else None
-        hit = (left, right, c)
-        if len(_PAIR_CACHE) > 256:
-            _PAIR_CACHE.clear()
-        _PAIR_CACHE[key] = hit
-    c = hit[2]
-    if c is None:
-        return None
     s = np.stack(np.broadcast_arrays(np.asarray(travel_left, float),
                                      np.asarray(travel_right, float)), -1)
     lo, hi = left.travel_range_m
