@@ -250,72 +250,21 @@ def flatten(res: SolveResult) -> dict:
 
 
 def axle_capacity(asm, alpha, gamma, fz, sign: float):
-    """Most lateral force [N] each axle can give at these loads and cambers (front, rear).
+    """Most lateral force [N] each axle can give (re-exported: ``fourdof.limits.axle_capacity``)."""
+    from .limits import axle_capacity as capacity
 
-    The axle's wheels keep their slip-angle differences (Ackermann, toe, bump steer) and
-    a common slip change is scanned: an axle's two tyres cannot both sit at their own peaks.
-    """
-    shifts = np.deg2rad(np.linspace(-25.0, 25.0, 251))[:, None]
-    A = np.asarray(alpha, float)[None, :] + shifts
-    G = np.broadcast_to(gamma, A.shape)
-    F = np.broadcast_to(np.maximum(fz, 0.0), A.shape)
-    fy, _ = asm.tire_forces(A, np.array(G), np.array(F))
-    ax = np.stack([fy[:, 0] + fy[:, 1], fy[:, 2] + fy[:, 3]], -1) * sign
-    return ax.max(0)
+    return capacity(asm, alpha, gamma, fz, sign)
 
 
 def diagnose_limit(asm, op, X, result: SolveResult) -> list[str]:
-    """Why a point cannot be held: a lifted wheel or a saturated axle (empty if it can)."""
-    d = result.details
-    causes = []
-    travel = getattr(result.convergence, "travel_limit", None)
-    if travel and not result.converged:
-        causes.append(f"travel limit reached: {travel}")
-    Fz = d["Fz"]
-    for i, name in enumerate(CORNERS):
-        if Fz[i] <= 0.0:
-            causes.append(f"inside-wheel lift at {name} (load {Fz[i]:.0f} N)")
-    a = op.lateral_acceleration_m_s2
-    if result.converged:
-        # a solution on the far side of an axle's peak is not a holdable steady state
-        h = 1e-5
-        fy0 = d["fy"]
-        fy1 = asm.lateral_forces(d["alpha"] + h, d["gamma"], np.maximum(Fz, 0.0), d.get("kappa"))
-        slope = (fy1 - fy0) / h * np.cos(d["steer"])
-        for ax, name in enumerate(AXLES):
-            s = float(np.sum(slope[2 * ax:2 * ax + 2]))
-            if s >= 0.0:
-                causes.append(f"{name} axle saturated: past the peak of its tyres "
-                              f"(axle cornering stiffness {s:.0f} N/rad)")
-        return causes
-    if causes:
-        return causes
-    sign = 1.0 if a > 0 else -1.0
-    cap = axle_capacity(asm, d["alpha"], d["gamma"], Fz, sign)
-    # what each axle must carry: the yaw balance about the CG splits m a by the CG position
-    L = asm.L
-    share_front = (asm.x_cg - asm.x[2]) / L
-    demand = np.abs(asm.m * a) * np.array([share_front, 1.0 - share_front])
-    ratio = demand / np.maximum(cap, 1e-9)
-    worst = int(np.argmax(ratio))
-    if ratio.max() > 0.97:
-        # both axles are near their capacity: the one whose tyres have lost most of their
-        # cornering stiffness (tangent, at the last iterate) is the one that limits
-        h = 1e-5
-        fz_t = np.maximum(Fz, 0.0)
-        fy1 = asm.lateral_forces(d["alpha"] + h, d["gamma"], fz_t, d.get("kappa"))
-        slope = (fy1 - d["fy"]) / h
-        axle_slope = np.array([slope[0] + slope[1], slope[2] + slope[3]])
-        k0 = np.zeros(4)
-        for tire, idx, _s in asm.tire_groups:
-            k0[idx] = tire.cornering_stiffness(asm.Fz_static[idx], np.zeros(idx.size))
-        axle_k0 = np.array([k0[0] + k0[1], k0[2] + k0[3]])
-        remaining = axle_slope / np.where(axle_k0 == 0, -1.0, axle_k0)
-        worst = int(np.argmin(remaining))
-    if ratio.max() > 0.97:
-        causes.append(f"{AXLES[worst]} axle saturated: needs {demand[worst]:.0f} N, its tyres give "
-                      f"at most {cap[worst]:.0f} N at these loads and slip-angle split")
-    return causes
+    """Why a point cannot be held, as sentences (empty if it can).
+
+    The structured causes are ``fourdof.limits.diagnose``; this gives their texts for the
+    solver's ``limit_causes``. ``X`` is unused (the result carries its state).
+    """
+    from .limits import diagnose
+
+    return [c.text for c in diagnose(asm, op.lateral_acceleration_m_s2, result)]
 
 
 def force_path_summary(res: SolveResult) -> str:

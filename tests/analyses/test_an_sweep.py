@@ -13,6 +13,7 @@ from fourdof.analyses.sweep import SweepSpec
 from fourdof.conventions import CORNERS, G0
 from fourdof.errors import ConvergenceError, InputError
 from fourdof.solver import solve
+from fourdof.state import STATE
 
 
 def _series(sw):
@@ -53,7 +54,7 @@ def test_the_held_quantity_is_held():
     v = load_sensitive()
     d0 = math.radians(3.0)
     sw = sweep(v, steer_rad=d0)
-    assert all(abs(p.state[0] - d0) < 1e-8 for p in sw.points)
+    assert all(abs(p.state[STATE.steer] - d0) < 1e-8 for p in sw.points)
     sw = sweep(v, speed_m_s=35.0)
     assert all(abs(p.operating_point["speed_m_s"] - 35.0) < 1e-12 for p in sw.points)
 

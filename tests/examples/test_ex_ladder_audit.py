@@ -87,6 +87,21 @@ def test_audit_passes(name):
         assert na == allowed, na
 
 
+@pytest.mark.parametrize("name", ["formula_ford_a", "winston_cup"])
+def test_ladder_and_audit_use_the_sweeps_limit(name):
+    """One car, one radius, one limit: the ladder's and the audit's limit is the sweep's, to the
+    last bit (the sweep's bisection precision, 2.5e-4 g; README's headline limits)."""
+    from fourdof.analyses.sweep import sweep
+
+    sw = sweep(car(name), radius_m=50.0)
+    lim = sw.limit["lateral_acceleration_g"]
+    assert ladder(name).limit_g == lim == audit(name).limit_g
+    assert ladder(name).radius_m == audit(name).radius_m == 50.0
+    # the headline figure, as the README gives it
+    headline = {"formula_ford_a": 1.353, "winston_cup": 1.187}[name]
+    assert round(lim, 3) == headline
+
+
 def test_audit_symmetry_is_na_only_for_the_oval_car():
     sym = audit("winston_cup").check("left/right symmetry")
     assert sym.status == "N/A" and "stagger" in sym.detail and "left side" in sym.detail

@@ -52,3 +52,23 @@ def test_report_renders_in_chromium(tmp_path):
     imgs = re.findall(r"<img [^>]*src=\"data:image/png;base64,[A-Za-z0-9+/=]{1000,}\"", dom)
     assert len(imgs) == n_img >= 1
     assert not [ln for ln in r.stderr.splitlines() if "CONSOLE" in ln]
+
+
+def test_report_with_a_comparison_renders_in_chromium(tmp_path):
+    from fourdof.report import build_report
+    from fourdof.vehicle.loader import load_vehicle
+
+    base = load_vehicle(MINIMAL)
+    changed = load_vehicle(MINIMAL, overrides={"front.bar.bench_rate_N_per_m": 30000.0})
+    rep = build_report(base, ay_g=1.0, cap_g=3.0, changed=changed,
+                       changes={"front.bar.bench_rate_N_per_m": 30000.0})
+    page = tmp_path / "report.html"
+    rep.write(page)
+    r = _chromium(tmp_path, "--dump-dom", page.as_uri())
+    dom = r.stdout
+    assert "<section id=\"comparison\">" in dom
+    sec = dom.split("<section id=\"comparison\">")[1].split("</section>")[0]
+    assert "Verdict:" in sec and "front elastic load transfer [N]" in sec
+    imgs = re.findall(r"<img [^>]*src=\"data:image/png;base64,[A-Za-z0-9+/=]{1000,}\"", sec)
+    assert len(imgs) == 1
+    assert not [ln for ln in r.stderr.splitlines() if "CONSOLE" in ln]

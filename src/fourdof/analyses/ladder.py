@@ -15,8 +15,8 @@ pass  adds                                                        options
 Every run is solved with the fixed-point method (the block-by-block loop whose
 iteration count the lesson talks about) and with Newton (recorded beside it).
 The three points are a low, a mid and a near-limit lateral acceleration for the
-car: by default 25 %, 60 % and 90 % of the limit found by bisection with the full
-model at the ladder's radius (:func:`find_limit`).
+car: by default 25 %, 60 % and 90 % of the limit the sweep finds with the full
+model at the ladder's radius (:func:`find_limit`, the one search of ``fourdof.limits``).
 
 Between passes the ladder tabulates which outputs changed and by how much, and
 runs the *ownership check* (:data:`OWNERSHIP_RULES`): each pass may change only
@@ -33,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import limits
 from ..conventions import AXLES, CORNERS, G0
 from ..errors import ConvergenceError, FourDofError, InputError
 from ..result import SolveResult
@@ -311,54 +312,13 @@ def safe_solve(vehicle, **kw) -> tuple[SolveResult | None, str]:
         return None, f"{type(exc).__name__}: {exc}"
 
 
-def _feasible(vehicle, ay: float, radius: float, initial=None) -> SolveResult | None:
-    res, _ = safe_solve(vehicle, ay=ay, radius=radius, method="newton", initial=initial)
-    if res is not None and res.converged and not res.limit_causes:
-        return res
-    if initial is not None:  # a fresh start can succeed where continuation jumped branch
-        res, _ = safe_solve(vehicle, ay=ay, radius=radius, method="newton")
-        if res is not None and res.converged and not res.limit_causes:
-            return res
-    return None
+def find_limit(vehicle, radius_m: float, *, options=None) -> float:
+    """|Limit lateral acceleration| [g] at path radius ``radius_m`` [m], full model.
 
-
-def find_limit(vehicle, radius_m: float, *, start_g: float = 0.5, max_g: float = 8.0,
-               tolerance_g: float = 0.005) -> float:
-    """Limit lateral acceleration [g] at path radius ``radius_m`` [m], full model, by bisection.
-
-    A point is holdable when the full model (Newton) converges with no limit cause
-    (no lifted wheel, no axle past its peak). Steps up by 15 % from ``start_g``
-    until a point fails, then bisects to ``tolerance_g``.
+    The one limit search of ``fourdof.limits`` (the sweep's: steps of 0.5 m/s^2, bisection
+    to 2.5e-4 g), so the ladder, the audit and the sweep give the same limit for a car.
     """
-    sign = 1.0 if radius_m > 0 else -1.0
-    lo, lo_res = 0.0, None
-    a = start_g
-    while a <= max_g:
-        r = _feasible(vehicle, sign * a * G0, radius_m, lo_res)
-        if r is None:
-            break
-        lo, lo_res = a, r
-        a *= 1.15
-    hi = min(a, max_g)
-    if lo == 0.0:
-        a = start_g
-        while a > 0.02:
-            a *= 0.5
-            r = _feasible(vehicle, sign * a * G0, radius_m)
-            if r is not None:
-                lo, lo_res = a, r
-                break
-            hi = a
-        if lo == 0.0:
-            return 0.0
-    while hi - lo > tolerance_g:
-        mid = 0.5 * (lo + hi)
-        r = _feasible(vehicle, sign * mid * G0, radius_m, lo_res)
-        if r is None:
-            hi = mid
-        else:
-            lo, lo_res = mid, r
-    return lo
+    return limits.find_limit(vehicle, radius_m=radius_m, options=options).magnitude_g
 
 
 DEFAULT_RADIUS_M = 50.0

@@ -50,41 +50,20 @@ from typing import Any
 
 import numpy as np
 
+from .. import limits
 from ..conventions import CORNERS, G0
-from ..errors import ConvergenceError, FourDofError, InputError, KinematicsError
+from ..errors import InputError
+from ..limits import LimitCause, PointFailedError, point_events
 from ..result import SolveResult, flatten
+from ..state import STATE
 from .progress import Progress, make_progress
 
 RAD2DEG = 180.0 / math.pi
 MODES = ("constant_radius", "constant_speed", "constant_steer")
 MODE_UNITS = {"constant_radius": "m", "constant_speed": "m/s", "constant_steer": "rad"}
-MAX_STEP_M_S2 = 0.5
-#: Newton iteration cap of a sweep point (continued points converge in 2-5; a point that needs
-#: more is treated as failing, and the limit bisection brackets it)
-SWEEP_MAX_ITERATIONS = 20
-
-
-class PointFailedError(Exception):
-    """A sweep point that could not be held (internal; carries a cause and detail)."""
-
-    def __init__(self, cause: str, detail: str, result: SolveResult | None = None) -> None:
-        super().__init__(detail)
-        self.cause = cause
-        self.detail = detail
-        self.result = result
-
-
-# -- one point --------------------------------------------------------------------------------
-def classify_causes(causes: list[str], message: str = "") -> str:
-    """Map solver limit messages to one category: front/rear axle saturation, inside-wheel lift."""
-    text = " ".join(causes).lower()
-    if "lift" in text:
-        return "inside-wheel lift"
-    if "front axle saturated" in text:
-        return "front axle saturation"
-    if "rear axle saturated" in text:
-        return "rear axle saturation"
-    return "solver failure"
+MAX_STEP_M_S2 = limits.STEP_M_S2
+#: Newton iteration cap of a sweep point (the limit search's, ``fourdof.limits``)
+SWEEP_MAX_ITERATIONS = limits.MAX_ITERATIONS
 
 
 @dataclass(frozen=True)
@@ -100,8 +79,6 @@ class SweepSpec:
         if not math.isfinite(self.value) or self.value == 0:
             raise InputError(f"the held {self.mode.replace('_', ' ')} value {self.value} must be "
                              "finite and non-zero")
-        if self.mode == "constant_speed" and self.value <= 0:
-            raise InputError(f"speed {self.value} m/s must be positive", key="speed")
 
     @classmethod
     def from_args(cls, radius_m: float | None = None, speed_m_s: float | None = None,
@@ -116,51 +93,32 @@ class SweepSpec:
 
     @property
     def sign(self) -> float:
-        """+1 for a left turn, -1 for a right turn (constant speed sweeps turn left)."""
-        return -1.0 if self.mode != "constant_speed" and self.value < 0 else 1.0
+        """+1 for a left turn, -1 for a right turn: the sign of the held radius, speed or steer."""
+        return -1.0 if self.value < 0 else 1.0
 
     def describe(self) -> str:
         if self.mode == "constant_radius":
             return f"constant radius {self.value:g} m"
         if self.mode == "constant_speed":
-            return f"constant speed {self.value:g} m/s"
+            return (f"constant speed {abs(self.value):g} m/s"
+                    + (", right turn" if self.value < 0 else ""))
         return f"constant steer {self.value * RAD2DEG:g} deg (road wheel)"
-
-
-def _check_result(res: SolveResult) -> None:
-    if not res.converged:
-        raise PointFailedError(classify_causes(res.limit_causes), res.convergence.message or
-                           "did not converge", res)
 
 
 def solve_point(vehicle, spec: SweepSpec, ay: float, initial: SolveResult | None = None, *,
                 options=None, max_speed_m_s: float = 150.0) -> SolveResult:
     """Solve the sweep's operating point at lateral acceleration ``ay`` [m/s^2].
 
-    Raises ``PointFailedError`` (with a cause category) when the point cannot be held.
+    Raises ``fourdof.limits.PointFailedError`` (with its structured causes) when the point
+    cannot be held.
     """
-    from ..solver import solve
-
     def one(init, **kw) -> SolveResult:
-        try:
-            res = solve(vehicle, ay=ay, options=options, initial=init, **kw)
-        except ConvergenceError as exc:
-            r = exc.result
-            causes = r.limit_causes if r is not None else []
-            raise PointFailedError(classify_causes(causes), str(exc), r) from None
-        except KinematicsError as exc:
-            raise PointFailedError("travel limit", f"kinematics: {exc}") from None
-        except InputError:
-            raise
-        except FourDofError as exc:
-            raise PointFailedError("solver failure", str(exc)) from None
-        _check_result(res)
-        return res
+        return limits.solve_held(vehicle, ay, init, options=options, **kw)
 
     if spec.mode == "constant_radius":
-        return one(initial, radius=spec.value)
+        return one(initial, radius_m=spec.value)
     if spec.mode == "constant_speed":
-        return one(initial, speed=spec.value)
+        return one(initial, speed_m_s=abs(spec.value))
     return _solve_constant_steer(vehicle, spec.value, ay, initial, one, max_speed_m_s)
 
 
@@ -168,7 +126,7 @@ def _solve_constant_steer(vehicle, delta0: float, ay: float, initial, one, vmax:
     """Secant on the path curvature k = 1/R [1/m] so that the steer equals delta0 [rad]."""
     L = vehicle.wheelbase_m
     if initial is not None:
-        u_prev = float(initial.state[0]) - L / initial.operating_point["radius_m"]
+        u_prev = float(initial.state[STATE.steer]) - L / initial.operating_point["radius_m"]
         ay_prev = initial.lateral_acceleration_m_s2
         k = (delta0 - u_prev * ay / ay_prev) / L
     else:
@@ -178,12 +136,13 @@ def _solve_constant_steer(vehicle, delta0: float, ay: float, initial, one, vmax:
     k_prev = f_prev = None
     for _ in range(40):
         if not k * ay > 0:
-            raise PointFailedError("no steady state", "at this steer the required radius is infinite "
-                               "(the steer is used up by understeer)", last)
+            why = "at this steer the required radius is infinite (the steer is used up by understeer)"
+            raise PointFailedError([LimitCause(limits.NO_STEADY_STATE, why)], why, last)
         if math.sqrt(ay / k) > vmax:
-            raise PointFailedError("speed cap", f"the speed would exceed {vmax:g} m/s", last)
-        res = one(last, radius=1.0 / k)
-        f = float(res.state[0]) - delta0
+            why = f"the speed would exceed {vmax:g} m/s"
+            raise PointFailedError([LimitCause(limits.SPEED_CAP, why)], why, last)
+        res = one(last, radius_m=1.0 / k)
+        f = float(res.state[STATE.steer]) - delta0
         if abs(f) < 1e-9:
             return res
         if k_prev is not None and f != f_prev:
@@ -193,70 +152,11 @@ def _solve_constant_steer(vehicle, delta0: float, ay: float, initial, one, vmax:
         k_prev, f_prev = k, f
         last = res
         k = k - f / slope
-    raise PointFailedError("solver failure", "the constant-steer radius iteration did not converge",
-                       last)
-
-
-# -- which axle saturates --------------------------------------------------------------------
-def axle_margins(vehicle, res: SolveResult, options=None) -> dict[str, dict[str, float]]:
-    """Per axle at ``res``: lateral force, peak force at these loads/inclinations (the axle's
-    wheels keeping their slip-angle split), utilisation
-    (force / peak) and the axle's cornering stiffness dFy/dalpha [N/rad] (vehicle frame, sign
-    such that a positive value means the axle still gains force with slip)."""
-    from ..result import axle_capacity
-    from ..solver import SolveOptions, get_assembly
-
-    asm = get_assembly(vehicle, options or SolveOptions())
-    d = res.details
-    fz = np.maximum(d["Fz"], 0.0)
-    h = 1e-5
-    fy0 = asm.lateral_forces(d["alpha"], d["gamma"], fz, d.get("kappa"))
-    fy1 = asm.lateral_forces(d["alpha"] - h, d["gamma"], fz, d.get("kappa"))
-    slope = (fy1 - fy0) / h * np.cos(d["steer"])
-    sgn = 1.0 if res.lateral_acceleration_m_s2 >= 0 else -1.0
-    cap = axle_capacity(asm, d["alpha"], d["gamma"], fz, sgn)
-    out = {}
-    for i, name in enumerate(("front", "rear")):
-        sl = slice(2 * i, 2 * i + 2)
-        f = float(np.sum(d["fy"][sl])) * sgn
-        peak = float(cap[i])
-        out[name] = {"lateral_force_N": f, "peak_force_N": peak,
-                     "utilisation": f / peak if peak > 0 else float("nan"),
-                     "cornering_stiffness_N_per_rad": float(np.sum(slope[sl])) * sgn}
-    return out
-
-
-def _saturating_axle(vehicle, first: SolveResult, last: SolveResult, options) -> tuple[str, dict]:
-    """The axle whose cornering stiffness has fallen most (relative to the first point)."""
-    m0 = axle_margins(vehicle, first, options)
-    m1 = axle_margins(vehicle, last, options)
-    ratios = {}
-    for name in ("front", "rear"):
-        k0 = m0[name]["cornering_stiffness_N_per_rad"]
-        m1[name]["stiffness_ratio_to_first_point"] = (m1[name]["cornering_stiffness_N_per_rad"] / k0
-                                                      if k0 > 0 else float("nan"))
-        ratios[name] = m1[name]["stiffness_ratio_to_first_point"]
-    worst = min(ratios, key=lambda k: ratios[k] if math.isfinite(ratios[k]) else math.inf)
-    return worst, m1
+    why = "the constant-steer radius iteration did not converge"
+    raise PointFailedError([LimitCause(limits.NO_CONVERGENCE, why)], why, last)
 
 
 # -- events -----------------------------------------------------------------------------------
-def point_events(vehicle, res: SolveResult) -> list[str]:
-    """Bump stops in contact and wheel travel outside the kinematics' travel range at ``res``."""
-    out = []
-    for i, name in enumerate(CORNERS):
-        c = res.corners[name]
-        if c.get("bump_stop_force_N", 0.0) > 1e-3:
-            out.append(f"bump stop at {name} in contact")
-        axle = vehicle.front if i < 2 else vehicle.rear
-        lo, hi = axle.kinematics.travel_range_m
-        s = c["wheel_travel_m"]
-        if s < lo or s > hi:
-            out.append(f"travel limit at {name}: {s * 1e3:+.1f} mm outside the kinematics' range "
-                       f"[{lo * 1e3:.0f}, {hi * 1e3:.0f}] mm")
-    return out
-
-
 def _event_key(text: str) -> str:
     return text.split(":")[0]
 
@@ -400,8 +300,9 @@ def _num(x: float) -> float | None:
 # -- the sweep --------------------------------------------------------------------------------
 def sweep(vehicle, spec: SweepSpec | None = None, *, radius_m: float | None = None,
           speed_m_s: float | None = None, steer_rad: float | None = None,
-          step_m_s2: float = MAX_STEP_M_S2, start_m_s2: float = 0.1, cap_g: float = 5.0,
-          limit_tolerance_g: float = 2.5e-4, linear_fraction: float = 0.4,
+          step_m_s2: float = MAX_STEP_M_S2, start_m_s2: float = limits.START_M_S2,
+          cap_g: float = limits.CAP_G, limit_tolerance_g: float = limits.TOLERANCE_G,
+          linear_fraction: float = 0.4,
           max_speed_m_s: float = 150.0, options=None,
           progress: bool | Progress | None = False) -> SweepResult:
     """Run one ISO 4138 steady-state circular test to the limit (see the module docstring).
@@ -425,118 +326,34 @@ def sweep(vehicle, spec: SweepSpec | None = None, *, radius_m: float | None = No
     if not 0 < limit_tolerance_g <= 1e-3:
         raise InputError(f"limit tolerance {limit_tolerance_g} g must be in (0, 0.001]",
                          key="limit_tolerance")
-    if options is None:
-        from ..solver import SolveOptions
-
-        options = SolveOptions(max_iterations=SWEEP_MAX_ITERATIONS)
     t0 = time.perf_counter()
-    sgn = spec.sign
-    cap = cap_g * G0
-    bar = make_progress(progress, int(cap / step_m_s2) + 1, f"sweep {spec.describe()}")
-    points: list[SolveResult] = []
-    kinds: list[str] = []
+    options = limits.search_options(options)
+    bar = make_progress(progress, int(cap_g * G0 / step_m_s2) + 1, f"sweep {spec.describe()}")
+
+    def point(ay: float, init):
+        return solve_point(vehicle, spec, ay, init, options=options, max_speed_m_s=max_speed_m_s)
+
+    with bar:
+        found = limits.search_limit(vehicle, point, sign=spec.sign, options=options,
+                                    start_m_s2=start_m_s2, step_m_s2=step_m_s2, cap_g=cap_g,
+                                    tolerance_g=limit_tolerance_g, describe=spec.describe(),
+                                    progress=bar)
     events: dict[str, dict] = {}
-    solves = 0
-
-    def attempt(a: float, init):
-        nonlocal solves
-        solves += 1
-        return solve_point(vehicle, spec, sgn * a, init, options=options,
-                           max_speed_m_s=max_speed_m_s)
-
-    def record(res: SolveResult, kind: str) -> None:
-        points.append(res)
-        kinds.append(kind)
+    for res in found.points:
         for e in point_events(vehicle, res):
             k = _event_key(e)
             if k not in events:
                 events[k] = {"lateral_acceleration_g": res.operating_point["lateral_acceleration_g"],
                              "event": e}
-
-    a = start_m_s2
-    failure: PointFailedError | None = None
-    fail_a = None
-    prev = None
-    with bar:
-        while True:
-            if a > cap + 1e-12:
-                break
-            try:
-                res = attempt(a, prev)
-            except PointFailedError as exc:
-                failure, fail_a = exc, a
-                break
-            record(res, "step")
-            prev = res
-            bar.update(1, f"{a / G0:.3f} g")
-            if a >= cap - 1e-12:
-                break
-            a = min(a + step_m_s2, cap)
-        if failure is None:
-            if not points:  # pragma: no cover - the loop always runs once
-                raise ConvergenceError("the sweep produced no points")
-            last = points[-1]
-            limit = {"cause": "cap", "detail": f"no limit found up to the cap of {cap_g:g} g "
-                     "(tyres that never saturate: e.g. linear tyres)",
-                     "bracket_g": [last.lateral_acceleration_m_s2 / G0,
-                                   last.lateral_acceleration_m_s2 / G0]}
-        else:
-            if prev is None:
-                raise ConvergenceError(
-                    f"the first sweep point ({sgn * start_m_s2 / G0:.3f} g, "
-                    f"{spec.describe()}) could not be solved: {failure.cause}: {failure.detail}",
-                    result=failure.result)
-            lo, hi = prev.lateral_acceleration_m_s2 * sgn, fail_a
-            lo_res = prev
-            tol = limit_tolerance_g * G0
-            while hi - lo > tol:
-                mid = 0.5 * (lo + hi)
-                try:
-                    r = attempt(mid, lo_res)
-                except PointFailedError as exc:
-                    hi, failure = mid, exc
-                else:
-                    lo, lo_res = mid, r
-                bar.update(0, f"limit {lo / G0:.4f}-{hi / G0:.4f} g")
-            if lo_res is not prev:
-                record(lo_res, "limit")
-            else:
-                kinds[-1] = "limit"
-            cause, detail = failure.cause, failure.detail
-            ev = point_events(vehicle, lo_res)
-            if cause == "solver failure" and ev:
-                cause = "travel limit"
-                detail = "; ".join(ev) + f" (then: {failure.detail})"
-            limit = {"cause": cause, "detail": detail, "bracket_g": [lo / G0, hi / G0]}
-            if cause in ("front axle saturation", "rear axle saturation", "solver failure"):
-                worst, margins = _saturating_axle(vehicle, points[0], lo_res, options)
-                limit["axles"] = margins
-                util = margins[worst]["utilisation"]
-                if cause != "solver failure" or util > 0.97:
-                    if f"{worst} axle saturation" != cause:
-                        limit["solver_diagnosis"] = cause
-                    limit["cause"] = f"{worst} axle saturation"
-                    limit["detail"] = (f"{worst} axle at {100 * util:.1f} % of its peak force, its "
-                                       "cornering stiffness down to "
-                                       f"{100 * margins[worst]['stiffness_ratio_to_first_point']:.0f}"
-                                       " % of the first point's (then: " + detail + ")")
-    last = points[-1]
-    limit.update({
-        "lateral_acceleration_m_s2": last.lateral_acceleration_m_s2,
-        "lateral_acceleration_g": last.lateral_acceleration_m_s2 / G0,
-        "speed_m_s": last.operating_point["speed_m_s"],
-        "radius_m": last.operating_point["radius_m"],
-        "steer_deg": last.body["steer_deg"],
-    })
-    limit["bracket_g"] = [sgn * limit["bracket_g"][0], sgn * limit["bracket_g"][1]]
     result = SweepResult(
-        vehicle=vehicle.name, spec=spec, points=points, kinds=kinds, limit=limit, gradients={},
-        local={}, events=sorted(events.values(), key=lambda e: abs(e["lateral_acceleration_g"])),
+        vehicle=vehicle.name, spec=spec, points=found.points, kinds=found.kinds,
+        limit=found.limit, gradients={}, local={},
+        events=sorted(events.values(), key=lambda e: abs(e["lateral_acceleration_g"])),
         wheelbase_m=vehicle.wheelbase_m, steering_ratio=vehicle.steering.steering_ratio,
         settings={"step_m_s2": step_m_s2, "start_m_s2": start_m_s2, "cap_g": cap_g,
                   "limit_tolerance_g": limit_tolerance_g, "linear_fraction": linear_fraction,
                   "max_speed_m_s": max_speed_m_s},
-        solves=solves)
+        solves=found.solves)
     from .gradients import compute_gradients
 
     result.gradients, result.local = compute_gradients(result, linear_fraction)

@@ -25,7 +25,7 @@ def register(sub) -> None:
     p.add_argument("--ay", type=float, default=None, metavar="G",
                    help="reference lateral acceleration [g] (default 1.0, or 80 %% of the lower "
                         "limit when that is lower)")
-    from ..analyses.cli_args import add_sweep_args
+    from .cli_args import add_sweep_args
 
     add_sweep_args(p)
     _common.add_outputs(p)
@@ -35,10 +35,10 @@ def register(sub) -> None:
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from ..analyses.cli_args import sweep_setup
     from ..analyses.compare import compare
     from ..errors import InputError
     from ..vehicle.loader import load_vehicle, parse_set_options
+    from .cli_args import sweep_setup
 
     spec, kw, options = sweep_setup(args)
     both = parse_set_options(args.overrides_both)

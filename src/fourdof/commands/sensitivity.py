@@ -23,7 +23,7 @@ def register(sub) -> None:
     p.add_argument("--param2", default=None, metavar="KEY", help="second key for a 2-D map")
     p.add_argument("--range2", default=None, metavar="A:B", help="range of the second key")
     p.add_argument("--steps2", type=int, default=None, help="values of the second key (default --steps)")
-    from ..analyses.cli_args import add_sweep_args
+    from .cli_args import add_sweep_args
 
     add_sweep_args(p)
     _common.add_outputs(p)
@@ -31,8 +31,8 @@ def register(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..analyses.cli_args import sweep_setup
     from ..analyses.sensitivity import sensitivity
+    from .cli_args import sweep_setup
 
     spec, kw, options = sweep_setup(args)
     vehicle = _common.load(args)

@@ -13,7 +13,7 @@ def register(sub) -> None:
                                    "a constant radius, at a constant speed or at a constant steer "
                                    "angle; bracket the limit; report gradients.")
     _common.add_vehicle(p)
-    from ..analyses.cli_args import add_sweep_args
+    from .cli_args import add_sweep_args
 
     add_sweep_args(p)
     _common.add_outputs(p)
@@ -21,8 +21,8 @@ def register(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..analyses.cli_args import sweep_setup
     from ..analyses.sweep import sweep
+    from .cli_args import sweep_setup
 
     spec, kw, options = sweep_setup(args)
     vehicle = _common.load(args)

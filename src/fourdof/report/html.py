@@ -2,8 +2,9 @@
 
 Contents: the car's data summary (``fourdof.vehicle.summary``), the force path
 at one chosen point (the ``SolveResult.summary()`` content as tables), the
-sweep plots and headline figures, the convergence evidence of every solved
-point, and the model's limits. Plots are embedded as base64 PNG, the CSS is
+sweep plots and headline figures, optionally the balance audit of a change
+(``report.comparison``), the convergence evidence of every solved point, and
+the model's limits. Plots are embedded as base64 PNG, the CSS is
 inline, there is no JavaScript and no external resource; every text that
 comes from data is HTML-escaped.
 """
@@ -352,6 +353,7 @@ class Report:
     sweep: Any
     point: SolveResult
     note: str
+    comparison: Any = None
 
     def write(self, path) -> None:
         from ..io import write_atomic
@@ -360,12 +362,16 @@ class Report:
 
 
 def build_report(vehicle, *, ay_g: float | None = None, spec=None, options=None,
-                 progress=False, **sweep_kw) -> Report:
+                 progress=False, changed=None, changes: dict | None = None,
+                 **sweep_kw) -> Report:
     """Run the sweep and the chosen point and build the HTML (see the module docstring).
 
     ``ay_g`` the chosen point's lateral acceleration [g] (default 1.0, or 80 % of
     the limit when that is lower); ``spec`` the ISO 4138 test (default constant
-    radius 50 m).
+    radius 50 m). ``changed`` a changed car (``changes`` the overrides that made it, for
+    the text): the report then carries the balance audit of the change
+    (``fourdof.analyses.compare.compare`` of ``vehicle`` against ``changed`` on the same test,
+    reference point ``ay_g``), and its base sweep is the report's sweep.
     """
     from ..analyses.compare import _options
     from ..analyses.sweep import SweepSpec, solve_point, sweep
@@ -373,7 +379,15 @@ def build_report(vehicle, *, ay_g: float | None = None, spec=None, options=None,
     if ay_g is not None and (not math.isfinite(ay_g) or ay_g <= 0):
         raise InputError(f"--ay: found {ay_g:g}, expected a positive lateral acceleration in g")
     spec = spec or SweepSpec("constant_radius", 50.0)
-    sw = sweep(vehicle, spec, options=options, progress=progress, **sweep_kw)
+    cmp = None
+    if changed is not None:
+        from ..analyses.compare import compare
+
+        cmp = compare(vehicle, changed, spec, ay_ref_g=ay_g, changes=changes, options=options,
+                      progress=progress, **sweep_kw)
+        sw = cmp.base
+    else:
+        sw = sweep(vehicle, spec, options=options, progress=progress, **sweep_kw)
     lim = abs(sw.limit["lateral_acceleration_g"])
     want = 1.0 if ay_g is None else ay_g
     note = ""
@@ -397,10 +411,16 @@ def build_report(vehicle, *, ay_g: float | None = None, spec=None, options=None,
             ("front share of lateral LT",
              f"{100 * sw.gradients['lateral_load_transfer_front_share']:.1f} %"),
             ("chosen point", f"{want:.3f} g at {point.operating_point['speed_m_s']:.1f} m/s"),
-        ])),
+        ] + ([("change", cmp.direction)] if cmp is not None else []))),
         car_section(vehicle),
         force_path_section(point, note),
         sweep_section(sw),
+    ]
+    if cmp is not None:
+        from .comparison import comparison_section
+
+        body.append(comparison_section(cmp))
+    body += [
         convergence_section(sw, point),
         limits_section(point, sw),
     ]
@@ -410,4 +430,4 @@ def build_report(vehicle, *, ay_g: float | None = None, spec=None, options=None,
               f"{esc(_dt.datetime.now().strftime('%Y-%m-%d %H:%M'))}. ISO 8855 axes: left turn "
               "positive; SI inside, degrees and millimetres in this report.")
     html = tpl.PAGE.format(title=esc(title), subtitle=esc(sub), body="\n".join(body), footer=footer)
-    return Report(html=html, sweep=sw, point=point, note=note)
+    return Report(html=html, sweep=sw, point=point, note=note, comparison=cmp)

@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 import math
 
+from ..analyses.sweep import MAX_STEP_M_S2, SweepSpec
 from ..errors import InputError
-from .sweep import MAX_STEP_M_S2, SweepSpec
 
 
 def add_test(p: argparse.ArgumentParser, *, default_radius: float = 50.0) -> None:
@@ -16,7 +16,7 @@ def add_test(p: argparse.ArgumentParser, *, default_radius: float = 50.0) -> Non
                    help=f"constant-radius test on this path radius [m] (default {default_radius:g} m; "
                         "negative: right turn)")
     g.add_argument("--speed", type=float, default=None, metavar="M_S",
-                   help="constant-speed test at this speed [m/s]")
+                   help="constant-speed test at this speed [m/s] (negative: right turn)")
     g.add_argument("--steer", type=float, default=None, metavar="DEG",
                    help="constant-steer-angle test at this road-wheel steer [deg]")
     p.add_argument("--step", type=float, default=MAX_STEP_M_S2, metavar="M_S2",
@@ -46,8 +46,8 @@ def sweep_kwargs(args: argparse.Namespace) -> dict:
 
 def solve_options(args: argparse.Namespace):
     """SolveOptions from the shared solver arguments (``_common.add_solver``)."""
+    from ..analyses.sweep import SWEEP_MAX_ITERATIONS
     from ..solver import SolveOptions
-    from .sweep import SWEEP_MAX_ITERATIONS
 
     return SolveOptions(method=args.method, relaxation=args.relaxation, tolerance=args.tolerance,
                         max_iterations=args.max_iterations or (
@@ -59,7 +59,7 @@ def solve_options(args: argparse.Namespace):
 
 def add_sweep_args(p: argparse.ArgumentParser) -> None:
     """The sweep test and the solver options, for every command that runs a sweep."""
-    from ..commands import _common
+    from . import _common
 
     add_test(p)
     _common.add_solver(p)

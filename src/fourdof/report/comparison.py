@@ -1,0 +1,79 @@
+"""The report's comparison section: the balance audit of a change (``fourdof compare``) as HTML.
+
+The content is the ``CompareResult`` of ``fourdof.analyses.compare``: the change made, the
+reference point, per axle the geometric / elastic / unsprung / total load transfer, the front
+share of lateral load transfer, roll, wheel loads, steer, understeer angle and body slip at
+the reference point, the linear-range understeer gradient and the limit (with its cause) of
+both cars, the one-line verdict, and the two sweeps overlaid.
+"""
+
+from __future__ import annotations
+
+from ..conventions import AXLES, CORNERS
+from .html import cards, esc, figure_html, fmt, para, section, table
+
+PARTS = ("geometric", "elastic", "unsprung", "total")
+
+
+def _change(d: float, spec: str) -> str:
+    """A signed change; one that rounds to zero is printed as 0, without a sign."""
+    txt = fmt(d, "+" + spec)
+    return fmt(0.0, spec) if txt.lstrip("+-").strip("0.") == "" else txt
+
+
+def _rows(cmp) -> list[list[str]]:
+    m = cmp.metrics
+    rows: list[list[str]] = []
+
+    def row(label: str, key: str, spec: str = ".1f", scale: float = 1.0) -> None:
+        b, c = m["base"][key] * scale, m["changed"][key] * scale
+        rows.append([label, fmt(b, spec), fmt(c, spec), _change(c - b, spec)])
+
+    for a in AXLES:
+        for part in PARTS:
+            row(f"{a} {part} load transfer [N]", f"{a}_{part}_load_transfer_N")
+    row("front share of lateral load transfer [%]", "lateral_load_transfer_front_share", ".2f",
+        100.0)
+    row("roll front [deg]", "roll_front_deg", ".3f")
+    row("roll rear [deg]", "roll_rear_deg", ".3f")
+    for c in CORNERS:
+        row(f"load {c} [N]", f"{c}_normal_load_N", ".0f")
+    row("steer [deg] (road wheel)", "steer_deg", ".3f")
+    row("understeer angle δ − L/R [deg]", "understeer_angle_deg", ".4f")
+    row("body slip [deg]", "body_slip_deg", ".3f")
+    gb, gc = cmp.base.gradients["understeer_deg_per_g"], cmp.changed.gradients["understeer_deg_per_g"]
+    rows.append(["understeer gradient [deg/g] (linear range)", fmt(gb, ".4f"), fmt(gc, ".4f"),
+                 _change(gc - gb, ".4f")])
+    lb = cmp.base.limit["lateral_acceleration_g"]
+    lc = cmp.changed.limit["lateral_acceleration_g"]
+    rows.append(["limit lateral acceleration [g]", fmt(lb, ".4f"), fmt(lc, ".4f"),
+                 _change(lc - lb, ".4f")])
+    rows.append(["limit cause", cmp.base.limit["cause"], cmp.changed.limit["cause"], ""])
+    return rows
+
+
+def comparison_section(cmp) -> str:
+    """The balance audit of the change ``cmp`` (a ``CompareResult``) as a report section."""
+    change = (", ".join(f"{k} = {v}" for k, v in cmp.changes.items()) if cmp.changes
+              else f"the car of {cmp.changed_name}")
+    parts = [para(f"Base {cmp.base_name} against changed {cmp.changed_name} ({change}), both on "
+                  f"the same test ({cmp.base.spec.describe()}) and solved at the same reference "
+                  f"point, {cmp.reference_ay_g:.3f} g"
+                  + (f" ({cmp.reference_note})" if cmp.reference_note else "") + "."),
+             cards([("direction", cmp.direction),
+                    ("front LT share", f"{100 * cmp.metrics['base']['lateral_load_transfer_front_share']:.1f}"
+                     f" → {100 * cmp.metrics['changed']['lateral_load_transfer_front_share']:.1f} %"),
+                    ("limit", f"{cmp.base.limit['lateral_acceleration_g']:.3f} → "
+                     f"{cmp.changed.limit['lateral_acceleration_g']:.3f} g")]),
+             f'<p class="verdict"><strong>Verdict:</strong> {esc(cmp.verdict)}</p>',
+             table(["at the reference point", "base", "changed", "change"], _rows(cmp)),
+             figure_html(cmp.plot(), "The base and the changed car's sweeps overlaid (steer, "
+                         "roll, wheel loads and load-transfer split against lateral acceleration).",
+                         "comparison sweep plots")]
+    for label, sw in (("base", cmp.base), ("changed", cmp.changed)):
+        if sw.limit.get("detail"):
+            parts.append(para(f"Limit of the {label} car: {sw.limit['detail']}", "note"))
+    return section("comparison", "Comparison: the balance audit of the change", "\n".join(parts))
+
+
+__all__ = ["comparison_section"]

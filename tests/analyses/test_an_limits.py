@@ -1,0 +1,202 @@
+"""The one limit finder: structured causes, the same answer from every entry point, no NaN text."""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+from an_cars import REPO, load_sensitive, minimal
+
+from fourdof import limits
+from fourdof.analyses import sweep as sweep_mod
+from fourdof.analyses.ladder import find_limit
+from fourdof.analyses.sweep import sweep
+from fourdof.cli import main
+from fourdof.conventions import G0
+from fourdof.errors import LimitExceededError
+from fourdof.result import diagnose_limit
+from fourdof.solver import SolveOptions, get_assembly, solve
+from fourdof.vehicle.loader import load_vehicle
+
+FF_A = REPO / "examples" / "formula_ford_a" / "vehicle.toml"
+
+
+def test_causes_are_data_not_parsed_sentences():
+    assert not hasattr(sweep_mod, "classify_causes")
+    with pytest.raises(ValueError):
+        limits.LimitCause("something else", "text")
+
+
+def test_linear_tyres_end_at_lift_of_the_inside_wheel_with_its_load():
+    for radius, inside in ((50.0, ("FL", "RL")), (-50.0, ("FR", "RR"))):
+        sw = sweep(minimal(), radius_m=radius)
+        c = sw.limit["limiting_cause"]
+        assert sw.limit["cause"] == c["kind"] == limits.WHEEL_LIFT
+        assert c["corner"] in inside
+        assert c["load_N"] <= 0.0
+        assert c["text"] == sw.limit["detail"] and c["corner"] in c["text"]
+        # the held limit point still has that wheel on the ground (lift is just past it)
+        assert sw.points[-1].corners[c["corner"]]["normal_load_N"] > 0.0
+
+
+def test_saturation_names_the_axle_with_its_margin_and_capacity():
+    sw = sweep(load_sensitive(), radius_m=50.0)
+    c = sw.limit["limiting_cause"]
+    assert c["kind"] in (limits.FRONT_SATURATION, limits.REAR_SATURATION)
+    axle = c["axle"]
+    assert c["kind"] == f"{axle} axle saturation" and c["corner"] is None
+    m = sw.limit["axles"][axle]
+    # margin = 1 - force / peak at the limit point, force and peak from the per-axle margins
+    assert c["margin"] == pytest.approx(1.0 - m["lateral_force_N"] / m["peak_force_N"], rel=1e-12)
+    assert 0.0 <= c["margin"] < 1.0 - limits.SATURATION_UTILISATION
+    assert c["capacity_N"] == pytest.approx(m["peak_force_N"])
+    # the named axle is the one whose stiffness fell most from the first point
+    other = "rear" if axle == "front" else "front"
+    assert (sw.limit["axles"][axle]["stiffness_ratio_to_first_point"]
+            <= sw.limit["axles"][other]["stiffness_ratio_to_first_point"])
+    assert sw.limit["failing_point_causes"], "the failing neighbour's diagnosis is kept"
+
+
+def test_solver_sentences_are_the_structured_causes_texts():
+    v = load_sensitive()
+    lim = sweep(v, radius_m=50.0).limit["lateral_acceleration_g"]
+    with pytest.raises(LimitExceededError) as info:
+        solve(v, ay=(lim + 0.05) * G0, radius=50.0)
+    res = info.value.result
+    asm = get_assembly(v, SolveOptions())
+    structured = limits.diagnose(asm, res.lateral_acceleration_m_s2, res)
+    assert structured and res.limit_causes == [c.text for c in structured]
+    assert all(c.kind in limits.KINDS for c in structured)
+    # the result.py re-export gives the same sentences
+    op = SimpleNamespace(lateral_acceleration_m_s2=res.lateral_acceleration_m_s2)
+    assert diagnose_limit(asm, op, None, res) == res.limit_causes
+
+
+def test_axle_capacity_is_the_peak_of_the_scanned_axle_force():
+    v = load_sensitive()
+    res = solve(v, ay=0.8 * G0, radius=50.0)
+    asm = get_assembly(v, SolveOptions())
+    d = res.details
+    cap = limits.axle_capacity(asm, d["alpha"], d["gamma"], d["Fz"], 1.0)
+    # independently: a fine scan of the front pair's common slip shift with each tyre's own Fy
+    shifts = np.deg2rad(np.linspace(-25.0, 25.0, 2001))
+    front = []
+    for s in shifts:
+        f = 0.0
+        for j in range(2):
+            t = v.front.tires[j]
+            f += float(t.lateral_force(d["alpha"][j] + s, d["gamma"][j], d["Fz"][j],
+                                       pressure=v.front.pressure_Pa[j]))
+        front.append(f)
+    assert cap[0] == pytest.approx(max(front), rel=2e-4)
+    assert cap[0] >= res.axles["front"]["lateral_force_N"]
+
+
+@pytest.mark.parametrize("name", ["formula_ford_a", "winston_cup"])
+def test_one_limit_from_sweep_ladder_and_compare(name):
+    """The same car and radius give the same limit (to the last bit) from every entry point;
+    the audit's is checked in tests/examples (it runs the audit once per car)."""
+    from fourdof.analyses.compare import compare
+
+    v = load_vehicle(REPO / "examples" / name / "vehicle.toml")
+    sw = sweep(v, radius_m=50.0)
+    found = limits.find_limit(v, radius_m=50.0)
+    assert found.lateral_acceleration_g == sw.limit["lateral_acceleration_g"]
+    assert find_limit(v, 50.0) == abs(sw.limit["lateral_acceleration_g"])
+    cmp = compare(v, v)
+    assert cmp.base.limit["lateral_acceleration_g"] == sw.limit["lateral_acceleration_g"]
+    assert cmp.to_dict()["limit"]["base"]["cause"] == sw.limit["cause"]
+    # bisection precision: the bracket is within the search tolerance
+    lo, hi = sw.limit["bracket_g"]
+    assert 0 < hi - lo <= limits.TOLERANCE_G
+
+
+_BAD_NUMBER = re.compile(r"\b(nan|inf|-inf|infinity)\b", re.IGNORECASE)
+
+
+def _no_bad_numbers(text: str, what: str) -> None:
+    m = _BAD_NUMBER.search(text)
+    assert m is None, f"{what}: '{m.group(0)}' in ...{text[max(0, m.start() - 80):m.end() + 20]}"
+
+
+def _strict_json(text: str):
+    def refuse(c):
+        raise AssertionError(f"non-finite JSON constant {c}")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+@pytest.mark.parametrize("args", [["--radius", "-5"], ["--radius", "5"], ["--speed", "-20"],
+                                  ["--radius", "-50", "--step", "0.5"]])
+def test_no_nan_in_any_sweep_message(args, capsys):
+    assert main(["sweep", str(FF_A), *args]) == 0
+    _no_bad_numbers(capsys.readouterr().out, f"sweep {args} text")
+    assert main(["sweep", str(FF_A), *args, "--json"]) == 0
+    d = _strict_json(capsys.readouterr().out)
+    _no_bad_numbers(d["limit"]["detail"], "limit detail")
+    for c in [d["limit"]["limiting_cause"], *d["limit"]["failing_point_causes"]]:
+        _no_bad_numbers(c["text"], "cause text")
+
+
+def test_right_turn_stiffness_ratio_is_finite_and_mirrors_the_left():
+    v = load_sensitive()
+    left = sweep(v, radius_m=8.0)
+    right = sweep(v, radius_m=-8.0)
+    for a in ("front", "rear"):
+        rl = left.limit["axles"][a]["stiffness_ratio_to_first_point"]
+        rr = right.limit["axles"][a]["stiffness_ratio_to_first_point"]
+        assert rl is not None and rr is not None and math.isfinite(rr)
+        assert rr == pytest.approx(rl, abs=1e-6)
+    assert right.limit["cause"] == left.limit["cause"]
+
+
+def test_constant_speed_right_turn_mirrors_the_left():
+    v = load_sensitive()
+    assert not __import__("fourdof.analyses.audit", fromlist=["asymmetries"]).asymmetries(v)
+    left = sweep(v, speed_m_s=30.0)
+    right = sweep(v, speed_m_s=-30.0)
+    assert right.spec.sign == -1.0 and "right turn" in right.spec.describe()
+    assert len(left.points) == len(right.points)
+    for pl, pr in zip(left.points, right.points, strict=True):
+        assert pr.lateral_acceleration_m_s2 == pytest.approx(-pl.lateral_acceleration_m_s2,
+                                                             abs=1e-12)
+        assert pr.operating_point["speed_m_s"] == pytest.approx(30.0)
+        assert pr.operating_point["radius_m"] == pytest.approx(-pl.operating_point["radius_m"])
+        for k in ("steer_deg", "body_slip_deg", "roll_front_deg", "roll_rear_deg"):
+            assert pr.body[k] == pytest.approx(-pl.body[k], abs=1e-9 * (1 + abs(pl.body[k])))
+        for a, b in (("FL", "FR"), ("FR", "FL"), ("RL", "RR"), ("RR", "RL")):
+            assert pr.corners[b]["normal_load_N"] == pytest.approx(
+                pl.corners[a]["normal_load_N"], rel=1e-9)
+    assert right.limit["lateral_acceleration_g"] == pytest.approx(
+        -left.limit["lateral_acceleration_g"], abs=1e-9)
+    assert right.limit["cause"] == left.limit["cause"]
+    assert right.gradients["understeer_deg_per_g"] == pytest.approx(
+        left.gradients["understeer_deg_per_g"], abs=1e-6)
+
+
+def test_find_limit_refuses_a_bad_held_value():
+    from fourdof.errors import InputError
+
+    for kw in ({"radius_m": 0.0}, {"speed_m_s": math.nan}, {}, {"radius_m": 5.0, "speed_m_s": 5.0}):
+        with pytest.raises(InputError):
+            limits.find_limit(minimal(), **kw)
+
+
+def test_nothing_below_the_cli_imports_the_cli_layer():
+    src = Path(limits.__file__).resolve().parent
+    pattern = re.compile(r"^\s*(from|import)\s+(fourdof\.(cli|commands)\b|\.+(cli|commands)\b"
+                         r"|\.\.+\s+import\s+.*\b(cli|commands)\b)", re.MULTILINE)
+    offenders = []
+    for f in src.rglob("*.py"):
+        rel = f.relative_to(src)
+        if rel.parts[0] == "commands" or (rel.name == "cli.py" and len(rel.parts) == 1):
+            continue
+        text = f.read_text(encoding="utf-8")
+        if pattern.search(text) or "from ..commands" in text or "from ..cli" in text:
+            offenders.append(str(rel))
+    assert not offenders, f"modules below the CLI importing it: {offenders}"
