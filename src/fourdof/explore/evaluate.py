@@ -1,0 +1,214 @@
+"""How one chunk of setups is evaluated: the only place that knows how setups are solved.
+
+A chunk is a small table of setups (``setup_id`` and one column per varied key). Its
+evaluator returns one row per setup x point with the identity columns of
+``fourdof.explore.metrics.IDENTITY``, the parameter values and the analysis's metrics.
+A setup whose car cannot be built, whose point does not converge or whose sweep fails
+is a row with ``converged = False`` and its ``error`` text, never dropped, never a
+silent number.
+
+The evaluators are top-level functions of plain data (paths, dicts, frames) so Dask
+can ship them to worker processes or to a cluster (whose workers must see the vehicle
+file, and the files it refers to, at the same path).
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from ..conventions import AXLES, CORNERS
+from ..errors import ConvergenceError, FourDofError
+from .metrics import IDENTITY, METRICS
+from .plan import Point
+
+_EVALUATORS: dict[str, Callable[[dict[str, Any]], pd.DataFrame]] = {}
+
+
+def _register(name: str):
+    def deco(fn):
+        _EVALUATORS[name] = fn
+        return fn
+    return deco
+
+
+def _read(vehicle_path: str | Path) -> tuple[dict[str, Any], Path]:
+    p = Path(vehicle_path)
+    return tomllib.loads(p.read_text(encoding="utf-8")), p
+
+
+def _car(data: dict[str, Any], path: Path, base: Mapping[str, Any], setup: Mapping[str, Any]):
+    from ..vehicle.loader import load_vehicle_data
+
+    return load_vehicle_data(data, source=str(path), base_dir=path.parent,
+                             overrides={**base, **setup})
+
+
+def _params(row: pd.Series, keys: Sequence[str]) -> dict[str, Any]:
+    out = {}
+    for k in keys:
+        v = row[k]
+        out[k] = v.item() if isinstance(v, np.generic) else v
+    return out
+
+
+def _blank(setup_id: int, point: str, params: dict[str, Any], metrics: Sequence[str],
+           error: str, cause: str = "") -> dict[str, Any]:
+    row = {"setup_id": setup_id, "point": point, "converged": False, "iterations": 0,
+           "max_scaled_residual": math.nan, "limit_cause": cause, "error": error, **params}
+    row.update({m: math.nan for m in metrics})
+    return row
+
+
+def _point_row(res, wheelbase_m: float) -> dict[str, Any]:
+    op, body = res.operating_point, res.body
+    row = {"lateral_acceleration_g": op["lateral_acceleration_g"], "speed_m_s": op["speed_m_s"],
+           "radius_m": op["radius_m"], "steer_deg": body["steer_deg"],
+           "understeer_angle_deg": body["steer_deg"] - math.degrees(wheelbase_m / op["radius_m"]),
+           "body_slip_deg": body["body_slip_deg"], "roll_front_deg": body["roll_front_deg"],
+           "roll_rear_deg": body["roll_rear_deg"],
+           "lateral_load_transfer_front_share": res.balance["lateral_load_transfer_front_share"]}
+    for c in CORNERS:
+        row[f"{c}_normal_load_N"] = res.corners[c]["normal_load_N"]
+    for a in AXLES:
+        for part, v in res.axles[a]["load_transfer_N"].items():
+            row[f"{a}_{part}_load_transfer_N"] = v
+    return row
+
+
+def _solve_points_chunk(vehicle_path: str | Path, base_overrides: Mapping[str, Any],
+                        setups_frame: pd.DataFrame, points: Sequence[Point],
+                        options: Mapping[str, Any]) -> pd.DataFrame:
+    """Solve every setup of the chunk at every named point: one row per setup x point.
+
+    Today one car build and one ``fourdof.solve`` per setup and point (failures flagged,
+    ``raise_on_failure=False``); the batched engine path replaces this body, the columns
+    stay.
+    """
+    from ..solver import SolveOptions, solve
+
+    data, path = _read(vehicle_path)
+    opts = SolveOptions(**{**dict(options), "raise_on_failure": False})
+    keys = [c for c in setups_frame.columns if c != "setup_id"]
+    metrics = METRICS["points"]
+    rows: list[dict[str, Any]] = []
+    for _, s in setups_frame.iterrows():
+        sid, params = int(s["setup_id"]), _params(s, keys)
+        try:
+            car = _car(data, path, base_overrides, params)
+        except FourDofError as exc:
+            rows.extend(_blank(sid, p.name, params, metrics, f"car not built: {exc}")
+                        for p in points)
+            continue
+        for p in points:
+            try:
+                res = solve(car, options=opts, **p.kwargs())
+            except (ConvergenceError, FourDofError) as exc:
+                rows.append(_blank(sid, p.name, params, metrics, str(exc)))
+                continue
+            row = {"setup_id": sid, "point": p.name, "converged": bool(res.converged),
+                   "iterations": int(res.convergence.iterations),
+                   "max_scaled_residual": float(res.convergence.max_scaled_residual),
+                   "limit_cause": "; ".join(res.limit_causes),
+                   "error": "" if res.converged else (res.convergence.message or
+                                                      "did not converge"), **params}
+            row.update(_point_row(res, car.wheelbase_m))
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+@_register("points")
+def _points(task: dict[str, Any]) -> pd.DataFrame:
+    return _solve_points_chunk(task["vehicle_path"], task["base_overrides"], task["setups"],
+                               task["points"], task["solver"])
+
+
+def _sweep_rows(task: dict[str, Any], *, gradients_only: bool) -> pd.DataFrame:
+    from ..analyses.sweep import SWEEP_MAX_ITERATIONS, SweepSpec, sweep
+    from ..solver import SolveOptions
+
+    a = task["analysis"]
+    data, path = _read(task["vehicle_path"])
+    solver = {"max_iterations": SWEEP_MAX_ITERATIONS, **task["solver"]}
+    opts = SolveOptions(**solver)
+    value = math.radians(a["value"]) if a["test"] == "steer_deg" else a["value"]
+    mode = {"radius_m": "constant_radius", "speed_m_s": "constant_speed",
+            "steer_deg": "constant_steer"}[a["test"]]
+    spec = SweepSpec(mode, value)
+    cap = a["up_to_g"] if gradients_only else a["cap_g"]
+    kw = {"step_m_s2": a["step_m_s2"], "cap_g": cap,
+          "linear_fraction": 1.0 if gradients_only else 0.4}
+    metrics = METRICS["gradients" if gradients_only else "sweep"]
+    name = "gradients" if gradients_only else "sweep"
+    keys = [c for c in task["setups"].columns if c != "setup_id"]
+    rows = []
+    for _, s in task["setups"].iterrows():
+        sid, params = int(s["setup_id"]), _params(s, keys)
+        try:
+            car = _car(data, path, task["base_overrides"], params)
+            sw = sweep(car, spec, options=opts, **kw)
+        except FourDofError as exc:
+            rows.append(_blank(sid, name, params, metrics, str(exc)))
+            continue
+        g, lim = sw.gradients, sw.limit
+        cause = lim["cause"]
+        row = {"setup_id": sid, "point": name, "converged": True, "iterations": int(sw.solves),
+               "max_scaled_residual": max(p.convergence.max_scaled_residual for p in sw.points),
+               "limit_cause": "" if gradients_only and cause == "cap" else cause, "error": "",
+               **params,
+               "limit_ay_g": (math.nan if gradients_only and cause == "cap"
+                              else lim["lateral_acceleration_g"]),
+               "limit_speed_m_s": lim["speed_m_s"], "limit_steer_deg": lim["steer_deg"],
+               "understeer_gradient_deg_per_g": g["understeer_deg_per_g"],
+               "roll_front_gradient_deg_per_g": g["roll_front_deg_per_g"],
+               "roll_rear_gradient_deg_per_g": g["roll_rear_deg_per_g"],
+               "body_slip_gradient_deg_per_g": g["body_slip_deg_per_g"],
+               "lateral_load_transfer_front_share": g["lateral_load_transfer_front_share"],
+               "characteristic_speed_m_s": g["characteristic_speed_m_s"] or math.nan,
+               "critical_speed_m_s": g["critical_speed_m_s"] or math.nan,
+               "sweep_points": len(sw.points)}
+        rows.append({k: v for k, v in row.items() if k in metrics or k not in METRICS["sweep"]})
+    return pd.DataFrame(rows)
+
+
+@_register("sweep")
+def _sweep(task: dict[str, Any]) -> pd.DataFrame:
+    return _sweep_rows(task, gradients_only=False)
+
+
+@_register("gradients")
+def _gradients(task: dict[str, Any]) -> pd.DataFrame:
+    return _sweep_rows(task, gradients_only=True)
+
+
+def evaluate_chunk(task: dict[str, Any]) -> pd.DataFrame:
+    """Evaluate one chunk (the unit of work Dask ships): rows with fixed columns and dtypes.
+
+    ``task``: vehicle_path, base_overrides, setups (frame), analysis (dict), points,
+    solver (SolveOptions fields), metrics (kept columns; empty = all).
+    """
+    kind = task["analysis"]["type"]
+    frame = _EVALUATORS[kind](task)
+    keys = [c for c in task["setups"].columns if c != "setup_id"]
+    kept = list(task.get("metrics") or METRICS[kind])
+    cols = [*IDENTITY[:2], *keys, *IDENTITY[2:], *kept]
+    for m in kept:
+        if m not in frame.columns:
+            frame[m] = math.nan
+    frame = frame[cols].copy()
+    frame["setup_id"] = frame["setup_id"].astype(np.int64)
+    frame["iterations"] = frame["iterations"].astype(np.int64)
+    frame["converged"] = frame["converged"].astype(bool)
+    for c in ("point", "limit_cause", "error"):
+        frame[c] = frame[c].astype(str)
+    for m in kept:
+        frame[m] = frame[m].astype(float)
+    frame["max_scaled_residual"] = frame["max_scaled_residual"].astype(float)
+    return frame
+
