@@ -87,6 +87,9 @@ def _solve_points_chunk(vehicle_path: str | Path, base_overrides: Mapping[str, A
                         options: Mapping[str, Any]) -> pd.DataFrame:
     """Solve every setup of the chunk at every named point: one row per setup x point.
 
+    A point that does not converge is a row with converged False, its error and limit
+    cause, iterations and residual, and NaN metrics.
+
     Today one car build and one ``fourdof.solve`` per setup and point (failures flagged,
     ``raise_on_failure=False``); the batched engine path replaces this body, the columns
     stay.
@@ -118,7 +121,9 @@ def _solve_points_chunk(vehicle_path: str | Path, base_overrides: Mapping[str, A
                    "limit_cause": "; ".join(res.limit_causes),
                    "error": "" if res.converged else (res.convergence.message or
                                                       "did not converge"), **params}
-            row.update(_point_row(res, car.wheelbase_m))
+            # a point that did not converge keeps its evidence, not its (meaningless) numbers
+            row.update(_point_row(res, car.wheelbase_m) if res.converged
+                       else dict.fromkeys(metrics, math.nan))
             rows.append(row)
     return pd.DataFrame(rows)
 
