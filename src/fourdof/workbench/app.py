@@ -1,0 +1,151 @@
+"""The workbench's ASGI app (Starlette): one page, its three scripts/styles and a JSON API.
+
+Routes:
+
+* ``GET /`` — the page (``static/index.html``);
+* ``GET /static/{name}`` — only ``app.js``, ``style.css`` (this package) and
+  ``plotly.min.js`` (from the installed ``plotly`` package: no CDN, works offline);
+  any other name is 404, so no path can reach another file;
+* ``GET /api/setup`` — the car's editable keys, grouped by axle and block;
+* ``POST /api/evaluate`` ``{fields: {key: text}, test: {mode, value, ay_g}}`` — the audit;
+* ``POST /api/save`` ``{name, fields, overwrite}`` — the edited setup as a TOML beside the base.
+
+Requests that change or compute something must be ``application/json`` (so a
+foreign web page cannot send them without a CORS preflight, which this app
+never grants), with an ``Origin``, when the browser sends one, equal to the
+page's own; the ``Host`` header must name the address served (no DNS
+rebinding). Bodies are capped at 64 kB. Nothing from a request is executed or
+evaluated: values are read as TOML literals and validated by the vehicle loader.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from starlette.applications import Starlette
+from starlette.concurrency import run_in_threadpool
+from starlette.middleware import Middleware
+from starlette.middleware.trustedhost import TrustedHostMiddleware
+from starlette.requests import Request
+from starlette.responses import JSONResponse, Response
+from starlette.routing import Route
+
+from ..errors import FourDofError, InputError
+from .evaluate import Workbench
+from .save import save_setup
+
+MAX_BODY = 64 * 1024
+_TYPES = {".js": "text/javascript; charset=utf-8", ".css": "text/css; charset=utf-8",
+          ".html": "text/html; charset=utf-8"}
+#: security headers on every response: scripts only from this server, no framing
+_HEADERS = {
+    "Content-Security-Policy": "default-src 'self'; script-src 'self'; style-src 'self' "
+                               "'unsafe-inline'; img-src 'self' data:; connect-src 'self'; "
+                               "frame-ancestors 'none'; base-uri 'none'; form-action 'none'",
+    "X-Content-Type-Options": "nosniff",
+    "Referrer-Policy": "no-referrer",
+    "Cache-Control": "no-store",
+}
+
+
+def plotly_js() -> Path:
+    """The plotly.js bundle shipped inside the ``plotly`` Python package."""
+    return Path(str(resources.files("plotly") / "package_data" / "plotly.min.js"))
+
+
+def static_files() -> dict[str, Path]:
+    """The only files the app serves under /static/, by name."""
+    here = Path(str(resources.files("fourdof.workbench") / "static"))
+    return {"app.js": here / "app.js", "style.css": here / "style.css",
+            "plotly.min.js": plotly_js()}
+
+
+def _file(path: Path) -> Response:
+    return Response(path.read_bytes(), media_type=_TYPES.get(path.suffix, "text/plain"),
+                    headers=_HEADERS)
+
+
+def _json(obj: Any, status: int = 200) -> JSONResponse:
+    return JSONResponse(obj, status_code=status, headers=_HEADERS)
+
+
+async def _body(request: Request) -> dict[str, Any] | JSONResponse:
+    """The request's JSON object, or the error response that refuses it."""
+    ctype = request.headers.get("content-type", "").split(";")[0].strip().lower()
+    if ctype != "application/json":
+        return _json({"ok": False, "message": "expected an application/json request"}, 415)
+    origin = request.headers.get("origin")
+    if origin is not None and origin.rstrip("/") != f"{request.url.scheme}://{request.url.netloc}":
+        return _json({"ok": False, "message": f"requests from {origin} are refused"}, 403)
+    raw = await request.body()
+    if len(raw) > MAX_BODY:
+        return _json({"ok": False, "message": f"request larger than {MAX_BODY} bytes"}, 413)
+    try:
+        data = json.loads(raw)
+    except (ValueError, UnicodeDecodeError):
+        return _json({"ok": False, "message": "the request is not valid JSON"}, 400)
+    if not isinstance(data, dict):
+        return _json({"ok": False, "message": "expected a JSON object"}, 400)
+    return data
+
+
+def create_app(vehicle_path: str | Path, *,
+               allowed_hosts: Iterable[str] = ("127.0.0.1", "localhost")) -> Starlette:
+    """The workbench app for the car in ``vehicle_path`` (loads it; raises its InputError)."""
+    wb = Workbench(vehicle_path)
+    files = static_files()
+
+    async def index(request: Request) -> Response:
+        return _file(Path(str(resources.files("fourdof.workbench") / "static" / "index.html")))
+
+    async def static(request: Request) -> Response:
+        path = files.get(request.path_params["name"])
+        if path is None or not path.is_file():
+            return _json({"ok": False, "message": "not found"}, 404)
+        return _file(path)
+
+    async def setup(request: Request) -> Response:
+        return _json(wb.setup())
+
+    async def evaluate(request: Request) -> Response:
+        data = await _body(request)
+        if isinstance(data, Response):
+            return data
+        out = await run_in_threadpool(wb.evaluate, data.get("fields", {}), data.get("test"))
+        # a refused value or a failed point is an answer, not a failed request: 200 with ok false
+        return _json(out)
+
+    async def save(request: Request) -> Response:
+        data = await _body(request)
+        if isinstance(data, Response):
+            return data
+        try:
+            overrides, errors = wb.overrides(data.get("fields", {}))
+        except InputError as exc:
+            return _json({"ok": False, "errors": {}, "message": str(exc)}, 422)
+        if not errors:
+            car, errors, message = wb.validate(overrides)
+            if car is None:
+                return _json({"ok": False, "errors": errors, "message": message}, 422)
+        if errors:
+            return _json({"ok": False, "errors": errors, "message": None}, 422)
+        try:
+            path = await run_in_threadpool(save_setup, wb.path, data.get("name"), overrides,
+                                           overwrite=data.get("overwrite") is True)
+        except FourDofError as exc:
+            exists = "confirm to overwrite" in str(exc)
+            return _json({"ok": False, "message": str(exc), "exists": exists},
+                         409 if exists else 422)
+        return _json({"ok": True, "name": path.name, "edits": len(overrides)})
+
+    routes = [Route("/", index), Route("/static/{name}", static), Route("/api/setup", setup),
+              Route("/api/evaluate", evaluate, methods=["POST"]),
+              Route("/api/save", save, methods=["POST"])]
+    app = Starlette(routes=routes,
+                    middleware=[Middleware(TrustedHostMiddleware, allowed_hosts=list(allowed_hosts))])
+    app.state.workbench = wb
+    return app

@@ -1,0 +1,230 @@
+"""One evaluation of the workbench: edited fields -> loader validation -> the balance audit.
+
+The page sends the text of every edited field (dotted key -> text) and the
+test. Each text is read exactly as ``--set`` reads it
+(:func:`fourdof.vehicle.overrides.parse_value`: TOML literals, or the string
+itself for ``"220 lbf/in"``; nothing is evaluated) and the car is rebuilt by
+the vehicle loader with those overrides, so every value meets the loader's
+validation. A rejected value comes back as the loader's one sentence, tied to
+the field it names. A valid car is compared with the base by
+:func:`fourdof.analyses.compare.compare` on the chosen test (the same call
+``fourdof compare BASE --set ...`` makes), and the result is reduced to what
+the page draws: the two sweeps (only converged points; the limit and its
+cause), both reference points with their force path and convergence records,
+the gradients, the limit and the verdict.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+from collections import OrderedDict
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from ..analyses.compare import CompareResult, compare, understeer_angle_deg
+from ..analyses.sweep import PointFailedError, SweepResult, SweepSpec
+from ..conventions import AXLES, CORNERS
+from ..errors import FourDofError, InputError
+from ..vehicle.loader import load_vehicle, load_vehicle_data
+from ..vehicle.overrides import parse_value
+from .setup_keys import SetupKey, grouped, setup_keys
+
+#: the tests the page offers and the held quantity of each
+TESTS = {"constant_radius": "radius [m]", "constant_speed": "speed [m/s]"}
+MAX_TEXT = 200
+_CACHE_SIZE = 16
+
+
+def clean(obj: Any) -> Any:
+    """A JSON-safe copy: non-finite floats -> None, numpy scalars -> float, tuples -> lists."""
+    if isinstance(obj, Mapping):
+        return {str(k): clean(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [clean(v) for v in obj]
+    if isinstance(obj, bool) or obj is None or isinstance(obj, str | int):
+        return obj
+    try:
+        f = float(obj)
+    except (TypeError, ValueError):
+        return str(obj)
+    return f if math.isfinite(f) else None
+
+
+def _curve(sw: SweepResult) -> dict[str, Any]:
+    """What the plots need of one sweep (every point in it converged: the sweep keeps no other)."""
+    pts = [p for p in sw.points if p.converged]
+    out: dict[str, Any] = {
+        "ay_g": [p.operating_point["lateral_acceleration_g"] for p in pts],
+        "steer_deg": [p.body["steer_deg"] for p in pts],
+        "understeer_angle_deg": [understeer_angle_deg(p, sw.wheelbase_m) for p in pts],
+        "roll_front_deg": [p.body["roll_front_deg"] for p in pts],
+        "roll_rear_deg": [p.body["roll_rear_deg"] for p in pts],
+        "front_share": [p.balance["lateral_load_transfer_front_share"] for p in pts],
+    }
+    for c in CORNERS:
+        out[f"load_{c}_N"] = [p.corners[c]["normal_load_N"] for p in pts]
+    for a in AXLES:
+        for part in ("geometric", "elastic", "unsprung"):
+            out[f"{a}_{part}_N"] = [p.axles[a]["load_transfer_N"][part] for p in pts]
+    conv = [p.convergence for p in pts]
+    out["convergence"] = {
+        "points": len(pts), "all_converged": all(p.converged for p in pts),
+        "max_iterations": max((c.iterations for c in conv), default=0),
+        "worst_scaled_residual": max((c.max_scaled_residual for c in conv), default=0.0),
+        "tolerance": conv[0].tolerance if conv else None, "solves": sw.solves,
+    }
+    out["limit"] = dict(sw.limit)
+    out["events"] = list(sw.events)
+    out["gradients"] = dict(sw.gradients)
+    return out
+
+
+def shape(res: CompareResult) -> dict[str, Any]:
+    """The page's view of a compare result."""
+    d = res.to_dict()
+    return {
+        "verdict": res.verdict, "direction": res.direction,
+        "reference_ay_g": res.reference_ay_g, "reference_note": res.reference_note,
+        "test": res.base.spec.describe(),
+        "metrics": d["at_reference"], "gradients": d["gradients"], "limit": d["limit"],
+        "base_point": d["base_point"], "edited_point": d["changed_point"],
+        "base_curve": _curve(res.base), "edited_curve": _curve(res.changed),
+        "changes": {k: str(v) for k, v in res.changes.items()},
+    }
+
+
+class Workbench:
+    """The base car of one ``fourdof serve`` session and its evaluations (thread-safe)."""
+
+    def __init__(self, vehicle_path: str | Path) -> None:
+        self.path = Path(vehicle_path).resolve()
+        self.source = str(vehicle_path)  # the file as the user named it, for messages
+        self.folder = self.path.parent
+        self.base = load_vehicle(vehicle_path)
+        self.raw = dict(self.base.source_data or {})
+        self.keys: list[SetupKey] = setup_keys(self.raw)
+        self._by_key = {k.key: k for k in self.keys}
+        self._lock = threading.Lock()
+        self._cache: OrderedDict[Any, dict[str, Any]] = OrderedDict()
+
+    # -- what the page shows first --------------------------------------------------------
+    def setup(self) -> dict[str, Any]:
+        return {"name": self.base.name, "file": self.path.name,
+                "groups": grouped(self.keys), "tests": TESTS,
+                "default_test": {"mode": "constant_radius", "value": 50.0, "ay_g": 1.0}}
+
+    # -- edits ------------------------------------------------------------------------------
+    def overrides(self, fields: Any) -> tuple[dict[str, Any], dict[str, str]]:
+        """(overrides, errors per key) from the page's ``{dotted key: text}``."""
+        if not isinstance(fields, Mapping):
+            raise InputError("edits: expected an object of dotted key -> text")
+        out: dict[str, Any] = {}
+        errors: dict[str, str] = {}
+        for key, text in fields.items():
+            if key not in self._by_key:
+                errors[str(key)[:80]] = f"'{str(key)[:80]}' is not an editable key of this car"
+                continue
+            if not isinstance(text, str) or not text.strip() or len(text) > MAX_TEXT:
+                errors[key] = f"key '{key}': expected a value (at most {MAX_TEXT} characters)"
+                continue
+            value = parse_value(text)
+            base = self._by_key[key].base
+            if value == base and type(value) is type(base):
+                continue
+            out[key] = value
+        return out, errors
+
+    def _field_of(self, exc: InputError, overrides: Mapping[str, Any]) -> str | None:
+        """The edited key a loader error belongs to (its key, or the one edit that fails alone)."""
+        k = exc.key
+        if k in overrides:
+            return k
+        near = [o for o in overrides if k and (o.startswith(k + ".") or k.startswith(o + "."))]
+        if len(near) == 1:
+            return near[0]
+        for o in overrides:
+            try:
+                load_vehicle_data(self.raw, source=self.source, base_dir=self.folder,
+                                  overrides={o: overrides[o]})
+            except FourDofError:
+                return o
+        return None
+
+    def validate(self, overrides: Mapping[str, Any]):
+        """(edited vehicle or None, errors per key, message not tied to one key or None)."""
+        try:
+            car = load_vehicle_data(self.raw, source=self.source, base_dir=self.folder,
+                                    overrides=dict(overrides) or None)
+        except InputError as exc:
+            field = self._field_of(exc, overrides)
+            return None, ({field: str(exc)} if field else {}), (None if field else str(exc))
+        except FourDofError as exc:
+            field = self._field_of(InputError(str(exc)), overrides)
+            return None, ({field: str(exc)} if field else {}), (None if field else str(exc))
+        return car, {}, None
+
+    # -- one evaluation ---------------------------------------------------------------------
+    @staticmethod
+    def test_spec(test: Any) -> tuple[SweepSpec, float]:
+        if not isinstance(test, Mapping):
+            raise InputError("test: expected an object with mode, value and ay_g")
+        mode = test.get("mode")
+        if mode not in TESTS:
+            raise InputError(f"test mode {mode!r}: expected one of {', '.join(TESTS)}", key="mode")
+        try:
+            value, ay = float(test.get("value")), float(test.get("ay_g"))
+        except (TypeError, ValueError):
+            raise InputError("test value and reference a_y: expected numbers", key="test") from None
+        if not (math.isfinite(ay) and 0.0 < ay <= 5.0):
+            raise InputError(f"reference a_y: found {ay:g} g, expected a value in (0, 5] g",
+                             key="ay_g")
+        return SweepSpec(mode, value), ay
+
+    def evaluate(self, fields: Any, test: Any) -> dict[str, Any]:
+        """The page's answer to one edit set (never raises for user input)."""
+        t0 = time.perf_counter()
+        try:
+            overrides, errors = self.overrides(fields)
+            spec, ay = self.test_spec(test)
+        except InputError as exc:
+            return {"ok": False, "errors": {}, "message": str(exc)}
+        if errors:
+            return {"ok": False, "errors": errors, "message": None}
+        car, errors, message = self.validate(overrides)
+        if car is None:
+            return {"ok": False, "errors": errors, "message": message}
+        key = (tuple(sorted((k, repr(v)) for k, v in overrides.items())), spec, ay)
+        with self._lock:
+            if key in self._cache:
+                self._cache.move_to_end(key)
+                hit = dict(self._cache[key])
+                hit["compute_s"] = time.perf_counter() - t0
+                hit["cached"] = True
+                return hit
+            try:
+                res = compare(self.base, car, spec, ay_ref_g=ay, changes=overrides)
+            except PointFailedError as exc:
+                return {"ok": False, "errors": {}, "failed": {"cause": exc.cause,
+                                                              "detail": exc.detail},
+                        "message": f"the edited car has no converged point at the reference a_y: "
+                                   f"{exc.cause} ({exc.detail})"}
+            except FourDofError as exc:
+                return {"ok": False, "errors": {}, "failed": {"cause": type(exc).__name__,
+                                                              "detail": str(exc)},
+                        "message": str(exc)}
+            except Exception as exc:  # a bug, but the page must keep its last good results
+                return {"ok": False, "errors": {}, "failed": {"cause": "internal error",
+                                                              "detail": repr(exc)},
+                        "message": f"internal error: {exc!r}"}
+            out = clean({"ok": True, "overrides": {k: str(v) for k, v in overrides.items()},
+                         **shape(res)})
+            self._cache[key] = out
+            if len(self._cache) > _CACHE_SIZE:
+                self._cache.popitem(last=False)
+        out = dict(out)
+        out["compute_s"] = time.perf_counter() - t0
+        out["cached"] = False
+        return out

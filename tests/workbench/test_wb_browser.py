@@ -1,0 +1,123 @@
+"""The workbench in a real browser (Playwright driving the system's headless Chromium).
+
+Opens the page for (a private copy of) examples/formula_ford_a, changes the front bar rate
+and checks that the page shows the changes of the front load-transfer share and of the steer
+at the reference point that ``fourdof compare BASE --set front.bar.bench_rate_N_per_m=...``
+prints; enters a bad value and checks the loader's sentence beside the field with the last
+good results kept; saves the edited setup and checks it with ``fourdof check``.
+
+Skipped only when no Chromium executable is found (the skip reason says so). All traffic
+goes to the test's own server on 127.0.0.1.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+from pathlib import Path
+
+import pytest
+from wb_paths import copy_car
+
+from fourdof.cli import main
+from fourdof.vehicle.loader import load_vehicle
+from fourdof.vehicle.overrides import parse_value
+from fourdof.workbench.server import BackgroundServer
+
+CANDIDATES = ("/usr/bin/chromium", "/usr/bin/chromium-browser")
+CHROMIUM = next((p for p in CANDIDATES if Path(p).exists()), None) or shutil.which("chromium")
+ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+        "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+BAR = "front.bar.bench_rate_N_per_m"
+NEW_RATE = "21000"
+
+pytestmark = [pytest.mark.browser,
+              pytest.mark.skipif(CHROMIUM is None,
+                                 reason="no browser executable found (looked for "
+                                        f"{', '.join(CANDIDATES)} and chromium on PATH): "
+                                        "the workbench browser test did not run")]
+
+
+def _compare_changes(car: Path, capsys) -> dict[str, str]:
+    """The 'change' column of `fourdof compare` for the bar edit, as printed."""
+    capsys.readouterr()
+    assert main(["compare", str(car), "--set", f"{BAR}={NEW_RATE}"]) == 0
+    out = capsys.readouterr().out
+    got = {}
+    for label, key in (("front share of lateral LT [%]", "share"),
+                       ("steer [deg] (road wheel)", "steer")):
+        m = re.search(re.escape(label) + r"\s+(\S+)\s+(\S+)\s+(\S+)", out)
+        assert m, out
+        got[key] = m.group(3)
+    return got
+
+
+def _text(page, testid: str) -> str:
+    return page.locator(f'[data-testid="{testid}"]').inner_text().strip()
+
+
+def test_workbench_in_chromium(tmp_path, capsys):
+    from playwright.sync_api import expect, sync_playwright
+
+    car = copy_car(tmp_path)
+    expected = _compare_changes(car, capsys)
+    problems: list[str] = []
+    requests: list[str] = []
+    with BackgroundServer(car) as url, sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        try:
+            page = browser.new_page(viewport={"width": 1400, "height": 1600})
+            page.on("pageerror", lambda e: problems.append(f"page error: {e}"))
+            page.on("console", lambda m: problems.append(m.text) if m.type == "error" else None)
+            page.on("request", lambda r: requests.append(r.url))
+            page.goto(url)
+            status = page.locator('[data-testid="status"]')
+            expect(status).to_contain_text("0 edited key(s)", timeout=40000)
+            assert _text(page, "car-name") == "formula_ford_a"
+            assert _text(page, "change-lateral_load_transfer_front_share") == "+0.00"
+            assert page.locator(".plot .main-svg").count() >= 6  # plotly drew the six plots
+
+            # change the front bar rate: the page shows the changes compare prints
+            field = page.locator(f'[data-testid="field-{BAR}"]')
+            assert field.input_value() == "14000"
+            field.fill(NEW_RATE)
+            field.press("Enter")
+            expect(status).to_contain_text("1 edited key(s)", timeout=40000)
+            share = _text(page, "change-lateral_load_transfer_front_share")
+            steer = _text(page, "change-steer_deg")
+            assert share == expected["share"], (share, expected)
+            assert steer == expected["steer"], (steer, expected)
+            assert float(share) != 0.0 and float(steer) != 0.0
+            assert "converged by newton" in _text(page, "conv-point")
+            assert "every one converged" in _text(page, "conv-sweep")
+            assert _text(page, "verdict").startswith("toward")
+
+            # a bad value: the loader's sentence beside the field, last good results kept
+            try:
+                load_vehicle(str(car), overrides={BAR: parse_value("stiff")})
+            except Exception as exc:  # the loader's own message, computed independently
+                sentence = str(exc)
+            field.fill("stiff")
+            field.press("Enter")
+            err = page.locator(f'[data-testid="error-{BAR}"]')
+            expect(err).to_have_text(sentence, timeout=20000)
+            expect(status).to_contain_text("not applied")
+            assert _text(page, "change-lateral_load_transfer_front_share") == share
+            assert _text(page, "change-steer_deg") == steer
+
+            # back to a good value, then save beside the base
+            field.fill(NEW_RATE)
+            field.press("Enter")
+            expect(err).to_have_text("", timeout=20000)
+            expect(status).to_contain_text("1 edited key(s)", timeout=40000)
+            page.locator('[data-testid="save-name"]').fill("ff_stiffer_bar.toml")
+            page.locator('[data-testid="save-button"]').click()
+            expect(page.locator('[data-testid="save-status"]')).to_contain_text(
+                "saved ff_stiffer_bar.toml", timeout=20000)
+        finally:
+            browser.close()
+    saved = car.parent / "ff_stiffer_bar.toml"
+    assert main(["check", str(saved)]) == 0
+    assert load_vehicle(saved).source_data == load_vehicle(car, overrides={BAR: 21000}).source_data
+    assert not problems, problems
+    assert requests and all(r.startswith(url) for r in requests), requests
