@@ -80,16 +80,17 @@ def test_serve_command_refuses_bad_arguments(capsys, tmp_path):
 def test_a_failed_edited_car_is_flagged_not_plotted(monkeypatch):
     """When compare cannot hold the edited car's point, the answer is a flagged failure with
     its cause and carries no curves or numbers of the edited car."""
-    from fourdof.analyses.sweep import PointFailedError
+    from fourdof.limits import FRONT_SATURATION, LimitCause, PointFailedError
 
     def fail(*a, **k):
-        raise PointFailedError("front axle saturation", "needs 3000 N, gives at most 2800 N")
+        raise PointFailedError([LimitCause(FRONT_SATURATION, "front axle saturated", axle="front")],
+                               "needs 3000 N, gives at most 2800 N")
 
     wb = Workbench(FF)
     monkeypatch.setattr(wb_evaluate, "compare", fail)
     out = wb.evaluate({"front.bar.bench_rate_N_per_m": "19000"},
                       {"mode": "constant_radius", "value": 50, "ay_g": 1.0})
     assert out["ok"] is False
-    assert out["failed"] == {"cause": "front axle saturation",
+    assert out["failed"] == {"cause": "front axle saturated", "kind": FRONT_SATURATION,
                              "detail": "needs 3000 N, gives at most 2800 N"}
     assert "edited_curve" not in out and "metrics" not in out

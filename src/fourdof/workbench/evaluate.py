@@ -207,10 +207,11 @@ class Workbench:
             try:
                 res = compare(self.base, car, spec, ay_ref_g=ay, changes=overrides)
             except PointFailedError as exc:
-                return {"ok": False, "errors": {}, "failed": {"cause": exc.cause,
+                cause = exc.cause
+                return {"ok": False, "errors": {}, "failed": {"cause": cause.text, "kind": cause.kind,
                                                               "detail": exc.detail},
                         "message": f"the edited car has no converged point at the reference a_y: "
-                                   f"{exc.cause} ({exc.detail})"}
+                                   f"{cause.text} ({exc.detail})"}
             except FourDofError as exc:
                 return {"ok": False, "errors": {}, "failed": {"cause": type(exc).__name__,
                                                               "detail": str(exc)},
