@@ -13,7 +13,11 @@ import numpy as np
 
 from .conventions import G0
 from .errors import InputError
-from .solver import N_STATES, SolveOptions, get_assembly
+from .solver.assembly import get_assembly
+from .solver.options import SolveOptions
+from .state import STATE
+
+N_STATES = STATE.size
 
 
 @dataclass(frozen=True)
@@ -82,20 +86,22 @@ def solve_batch(vehicle, speed_m_s, steer_rad, body_slip_rad=None, *,
     N = V.size
     if np.any(V <= 0):
         raise InputError("every speed must be positive", key="speed")
-    # unknowns: a, (beta), zf, zr, phif, phir, Fz1..4
-    free = [1] if not released else []
-    idx_state = free + [2, 3, 4, 5, 6, 7, 8, 9]  # which state entries are unknown besides a
-    rows = [0] + ([1] if not released else []) + [2, 3, 4, 5, 6, 7, 8, 9]
+    # unknowns: a, (beta), heave, roll, the four loads
+    body = list(range(STATE.attitude.start, STATE.loads.stop))  # attitude and loads
+    free = [STATE.body_slip] if not released else []
+    idx_state = free + body  # which state entries are unknown besides a
+    rows = [STATE.lateral_force] + ([STATE.yaw_moment] if not released else []) + body
     n = 1 + len(idx_state)
+    load_idx = set(range(STATE.loads.start, STATE.loads.stop))
     X = np.zeros((N, N_STATES))
-    X[:, 0] = delta
-    X[:, 1] = beta
+    X[:, STATE.steer] = delta
+    X[:, STATE.body_slip] = beta
     if initial is not None:
         st = initial.states if hasattr(initial, "states") else np.asarray(initial, float)
         st = np.broadcast_to(st, shape + (N_STATES,)).reshape(N, N_STATES)
-        X[:, 2:] = st[:, 2:]
+        X[:, body] = st[:, body]
         if not released:
-            X[:, 1] = st[:, 1]
+            X[:, STATE.body_slip] = st[:, STATE.body_slip]
         if initial_ay is not None:
             a = np.asarray(initial_ay, float)
         elif hasattr(initial, "lateral_acceleration_m_s2"):
@@ -105,7 +111,7 @@ def solve_batch(vehicle, speed_m_s, steer_rad, body_slip_rad=None, *,
                              "of those states)", key="initial_ay")
         a = np.broadcast_to(a, shape).reshape(N).copy()
     else:
-        X[:, 6:10] = asm.Fz_static
+        X[:, STATE.loads] = asm.Fz_static
         # bicycle estimate of the lateral acceleration the fixed steer/slip give at static loads
         op0 = _ArrayPoint(np.full(N, 1e-6), V)
         _, d0 = asm.evaluate(X, op0, full=True)
@@ -132,7 +138,7 @@ def solve_batch(vehicle, speed_m_s, steer_rad, body_slip_rad=None, *,
         Xa, Aa, Va, Ra = X[ia], a[ia], V[ia], R[ia]
         m = ia.size
         # batched forward-difference Jacobian: (m, n+... ) perturbations
-        hs = np.r_[h_a, [1e-7 if j < 6 else 1e-7 * asm.W for j in idx_state]]
+        hs = np.r_[h_a, [1e-7 * asm.W if j in load_idx else 1e-7 for j in idx_state]]
         Xp = np.repeat(Xa[:, None, :], n, 1)
         Ap = np.repeat(Aa[:, None], n, 1)
         Ap[:, 0] += h_a
@@ -174,11 +180,12 @@ def solve_batch(vehicle, speed_m_s, steer_rad, body_slip_rad=None, *,
             best_n[pending] = nt[pending]
         X[ia], a[ia], R[ia], norm[ia] = best_X, best_A, best_R, best_n
         it_count[ia] += 1
-    conv = (norm < tol) & np.all(X[:, 6:10] > 0, -1)
+    conv = (norm < tol) & np.all(X[:, STATE.loads] > 0, -1)
     Rfull = asm.evaluate(X, _ArrayPoint(a, V))
     return BatchResult(
-        lateral_acceleration_m_s2=a.reshape(shape), yaw_moment_N_m=Rfull[:, 1].reshape(shape),
-        steer_rad=X[:, 0].reshape(shape), body_slip_rad=X[:, 1].reshape(shape),
+        lateral_acceleration_m_s2=a.reshape(shape), yaw_moment_N_m=Rfull[:, STATE.yaw_moment].reshape(shape),
+        steer_rad=X[:, STATE.steer].reshape(shape),
+        body_slip_rad=X[:, STATE.body_slip].reshape(shape),
         speed_m_s=V.reshape(shape), converged=conv.reshape(shape),
         iterations=it_count.reshape(shape), max_scaled_residual=norm.reshape(shape),
         states=X.reshape(shape + (N_STATES,)), yaw_released=released, tolerance=tol)

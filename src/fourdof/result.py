@@ -12,13 +12,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import springs
+from . import chassis, roll, springs
 from .conventions import AXLES, CORNERS, G0
+from .state import RESIDUAL_FAMILIES, STATE
 
-RESIDUAL_FAMILIES = ("lateral_force_N", "yaw_moment_N_m", "vertical_force_N", "pitch_moment_N_m",
-                     "roll_moment_front_N_m", "roll_moment_rear_N_m", "wheel_load_FL_N",
-                     "wheel_load_FR_N", "wheel_load_RL_N", "wheel_load_RR_N")
-"""Names of the residual families, in state-vector order (N for forces, N m for moments)."""
+__all__ = ["MODEL_SCOPE", "RESIDUAL_FAMILIES", "SolveResult", "axle_capacity", "diagnose_limit",
+           "flatten", "force_path_summary"]
 
 RAD2DEG = 180.0 / math.pi
 
@@ -53,15 +52,19 @@ class SolveResult:
     # -- construction ---------------------------------------------------------------
     @classmethod
     def build(cls, asm, op, X, rec, details=None) -> SolveResult:
-        """The result at state X; ``details`` = (residuals, blocks' intermediates) if already evaluated."""
+        """The result at state X from the blocks' outputs there.
+
+        ``details`` = (residuals, the blocks' named outputs) where the solver already
+        evaluated X; otherwise the assembly evaluates it once.
+        """
         R, d = details if details is not None else asm.evaluate(X, op, full=True)
-        rec.residuals = {name: float(R[i]) for i, name in enumerate(RESIDUAL_FAMILIES)}
+        rec.residuals = STATE.residuals_as_dict(R)
         rec.max_scaled_residual = float(np.max(np.abs(R / asm.scale)))
         v = asm.vehicle
         corners = {}
         chs = d["channels"]  # the kinematics block's packed state at the solution
-        elastic = ([springs.elastic_parts(asm.axles[i], chs[i], d["travel"][2 * i:2 * i + 2],
-                                          asm.preload[i], asm.Q0_gen[i]) for i in range(2)]
+        # the springs & bars block's breakdown of the elastic forces (spring, bar, stop)
+        elastic = ([asm.elastic_parts(i, chs[i], d["travel"][2 * i:2 * i + 2]) for i in range(2)]
                    if asm.options.loads == "full" else [None, None])
         d = dict(d, elastic=elastic)
         # plain Python lists once (cheaper than a float() per element)
@@ -102,16 +105,15 @@ class SolveResult:
                 "bump_stop_force_N": float(el.bump_stop[j]) if el is not None else 0.0,
                 "contact_patch_y_m": L["y_cp"][i],
                 "tire_model": axle.tires[j].name,
+                "pressure_Pa": (axle.pressure_Pa[j] if axle.pressure_Pa[j] is not None
+                                else axle.tires[j].inflation_pressure_Pa),
             }
         axles = {}
         for ax, name in enumerate(AXLES):
             sl = slice(2 * ax, 2 * ax + 2)
             ch = chs[ax]
-            Fz = d["Fz"][sl]
-            lt_total = 0.5 * ((Fz[1] - asm.Fz_static[2 * ax + 1]) - (Fz[0] - asm.Fz_static[2 * ax]))
-            geo = 0.5 * (d["jack"][sl][1] - d["jack"][sl][0])
-            ela = 0.5 * (d["dq"][sl][1] - d["dq"][sl][0])
-            uns = 0.5 * (d["unsprung"][sl][1] - d["unsprung"][sl][0])
+            split = roll.load_transfer_split(d["Fz"][sl], asm.Fz_static[sl], d["jack"][sl],
+                                             d["dq"][sl], d["unsprung"][sl])
             ks = springs.roll_stiffness(asm.axles[ax], ch)
             axles[name] = {
                 "lateral_force_N": float(np.sum(d["fy_v"][sl])),
@@ -120,28 +122,28 @@ class SolveResult:
                 "bar_roll_stiffness_N_m_per_deg": ks["bar"] / RAD2DEG,
                 "roll_centre_height_m": float(ch.roll_centre_height_m),
                 "roll_centre_lateral_m": float(ch.roll_centre_lateral_m),
-                "load_transfer_N": {"total": float(lt_total), "geometric": float(geo),
-                                    "elastic": float(ela), "unsprung": float(uns)},
+                "load_transfer_N": split,
                 "downforce_N": float(d["downforce"][ax]),
             }
         lt_f = axles["front"]["load_transfer_N"]["total"] * v.front.track_m
         lt_r = axles["rear"]["load_transfer_N"]["total"] * v.rear.track_m
         share = lt_f / (lt_f + lt_r) if abs(lt_f + lt_r) > 1e-9 else float("nan")
-        phi_f, phi_r = float(X[4]), float(X[5])
+        x = STATE.as_dict(X)
+        phi_f, phi_r = x["roll_front"], x["roll_rear"]
         body = {
-            "steer_deg": float(X[0] * RAD2DEG),
-            "body_slip_deg": float(X[1] * RAD2DEG),
+            "steer_deg": x["steer"] * RAD2DEG,
+            "body_slip_deg": x["body_slip"] * RAD2DEG,
             "roll_front_deg": phi_f * RAD2DEG,
             "roll_rear_deg": phi_r * RAD2DEG,
-            "heave_front_m": float(X[2]),
-            "heave_rear_m": float(X[3]),
-            "pitch_deg": float((X[3] - X[2]) / asm.L * RAD2DEG),
+            "heave_front_m": x["heave_front"],
+            "heave_rear_m": x["heave_rear"],
+            "pitch_deg": float((x["heave_rear"] - x["heave_front"]) / asm.L * RAD2DEG),
             "yaw_rate_deg_s": op.yaw_rate_rad_s * RAD2DEG,
-            "chassis_torque_N_m": (0.0 if asm.rigid else asm.k_ch * (phi_r - phi_f)),
+            "chassis_torque_N_m": float(chassis.torsion_moments(phi_f, phi_r, asm.k_ch)[0]),
         }
         if v.steering.steering_ratio:
             body["steering_wheel_deg"] = body["steer_deg"] * v.steering.steering_ratio
-        beta = float(X[1])
+        beta = x["body_slip"]
         a = op.lateral_acceleration_m_s2
         drag = float(v.aero.drag_N(op.speed_m_s))
         fx_v = float(np.sum(d["fx_v"]))
@@ -153,7 +155,7 @@ class SolveResult:
         balance = {
             "sum_lateral_force_N": float(np.sum(d["fy_v"])),
             "required_lateral_force_N": asm.m * a * math.cos(beta),
-            "sum_yaw_moment_N_m": float(R[1]),
+            "sum_yaw_moment_N_m": float(R[STATE.yaw_moment]),
             "sum_normal_load_N": float(np.sum(d["Fz"])),
             "weight_plus_downforce_N": asm.W + float(sum(d["downforce"])),
             "drag_N": drag,

@@ -39,6 +39,7 @@ import numpy as np
 
 from ..conventions import CORNERS, G0
 from ..errors import InputError
+from ..state import STATE
 from .progress import Progress, make_progress
 
 DEG = math.pi / 180.0
@@ -104,10 +105,12 @@ class YMDResult:
             "converged": self.converged.ravel(),
             "iterations": self.iterations.ravel(),
             "max_scaled_residual": self.max_scaled_residual.ravel(),
-            "roll_front_deg": st[..., 4].ravel() / DEG, "roll_rear_deg": st[..., 5].ravel() / DEG,
+            "roll_front_deg": st[..., STATE.roll_front].ravel() / DEG,
+            "roll_rear_deg": st[..., STATE.roll_rear].ravel() / DEG,
         }
+        loads = st[..., STATE.loads]
         for k, c in enumerate(CORNERS):
-            cols[f"{c}_normal_load_N"] = st[..., 6 + k].ravel()
+            cols[f"{c}_normal_load_N"] = loads[..., k].ravel()
         return pd.DataFrame(cols)
 
     def to_dict(self) -> dict[str, Any]:
@@ -216,7 +219,7 @@ def _cn(batch, W: float, L: float) -> np.ndarray:
 
 
 def _solve(vehicle, V, delta, beta, options, initial=None):
-    from ..solver import solve_batch
+    from ..batch import solve_batch
 
     return solve_batch(vehicle, V, delta, beta, options=options, initial=initial)
 

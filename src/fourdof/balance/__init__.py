@@ -60,3 +60,25 @@ def balance_residuals(fx_v, fy_v, mz, x, y, mass_kg: float, accel, beta, x_cg: f
     r_y = fy_v.sum(-1) - mass_kg * accel * np.cos(beta)
     r_mz = ((x - x_cg) * fy_v - (y - y_cg) * fx_v + mz).sum(-1)
     return r_y, r_mz
+
+
+def wheel_steer(delta, kinematic_steer, track_m, wheelbase_m, ackermann: float,
+                front_steered: bool, rear_steered: bool):
+    """Steer of the four wheels [rad] (..., 4): the steer input at the steered axles
+    (with the Ackermann correction of ``wheel_steer_front``) added to each wheel's own
+    kinematic steer (toe, bump steer) from the kinematics block."""
+    dl, dr = wheel_steer_front(delta, track_m, wheelbase_m, ackermann)
+    steer = np.array(kinematic_steer, dtype=float)
+    if front_steered:
+        steer[..., 0] += dl
+        steer[..., 1] += dr
+    if rear_steered:
+        steer[..., 2] += dl
+        steer[..., 3] += dr
+    return steer
+
+
+def axle_lateral_forces(fy_vehicle_N):
+    """(front, rear) axle lateral forces [N] in the vehicle frame from the four corners."""
+    f = np.asarray(fy_vehicle_N, float)
+    return f[..., 0:2].sum(-1), f[..., 2:4].sum(-1)

@@ -14,11 +14,21 @@ import numpy as np
 
 
 def torsion_moments(phi_front, phi_rear, stiffness_N_m_per_rad: float):
-    """Roll moments [N m] the chassis puts on the (front, rear) halves; zero for a rigid chassis."""
-    if math.isinf(stiffness_N_m_per_rad):
-        z = np.zeros(np.broadcast(phi_front, phi_rear).shape)
-        return z, z
-    m = stiffness_N_m_per_rad * (np.asarray(phi_rear) - np.asarray(phi_front))
+    """Roll moments [N m] the chassis puts on the (front, rear) halves: ``K_ch (φ_r - φ_f)`` on
+    the front and its opposite on the rear; zero for a rigid chassis (K_ch = inf).
+
+    ``stiffness_N_m_per_rad`` may be an array (a batch of setups) that broadcasts with the rolls.
+    """
+    k = stiffness_N_m_per_rad
+    if np.ndim(k) == 0:
+        if math.isinf(k):
+            z = np.zeros(np.broadcast(phi_front, phi_rear).shape)
+            return z, z
+        m = k * (np.asarray(phi_rear) - np.asarray(phi_front))
+        return m, -m
+    k = np.asarray(k, float)
+    m = np.where(np.isinf(k), 0.0, np.where(np.isinf(k), 0.0, k)
+                 * (np.asarray(phi_rear) - np.asarray(phi_front)))
     return m, -m
 
 
@@ -47,3 +57,17 @@ def delivered_fraction(k_total_N_m_per_rad: float, k_chassis_N_m_per_rad: float,
         return kf * phi[0] / (kf * phi[0] + kr * phi[1])
 
     return (lltd(front_share + eps) - lltd(front_share - eps)) / (2 * eps)
+
+
+def roll_residuals(roll_residual_front, roll_residual_rear, phi_front, phi_rear, rigid: bool,
+                   moment_scale_N_m):
+    """The two roll residuals [N m] the solver closes, from the half-bodies' roll residuals.
+
+    A torsionally flexible chassis keeps each half's own balance; a rigid one (K = inf)
+    has one body: the two halves' moments summed, and ``phi_r = phi_f`` held (scaled by
+    ``moment_scale_N_m`` [N m/rad] so it weighs like a moment).
+    """
+    if rigid:
+        return (roll_residual_front + roll_residual_rear,
+                (phi_rear - phi_front) * moment_scale_N_m)
+    return roll_residual_front, roll_residual_rear

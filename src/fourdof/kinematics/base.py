@@ -140,6 +140,9 @@ class CornerKinematics(ABC):
     roll_centre_method: str = "fixed"
     #: a frozen-motion-ratio variant exists and this flag says whether it is frozen
     motion_ratio_frozen: bool = False
+    #: capability: the corner is a tabulated curve set that ``table.pair_raw`` can evaluate
+    #: together with the other corner of its axle in one polynomial evaluation
+    pairable_table: bool = False
 
     @abstractmethod
     def evaluate(self, travel_m: ArrayLike, rack_m: ArrayLike = 0.0) -> CornerState:
@@ -229,7 +232,7 @@ class IndependentAxle(AxleKinematics):
         self.static_camber_rad = static_camber_rad
         self.static_toe_in_rad = static_toe_in_rad
         self.roll_centre_method = left.roll_centre_method
-        self._pairable = hasattr(left, "_pp") and hasattr(right, "_pp")
+        self._pairable = left.pairable_table and right.pairable_table
         s0l, s0r = left.evaluate(0.0), right.evaluate(0.0)
         self._camber_shift = (
             0.0 if static_camber_rad[0] is None else static_camber_rad[0] - float(s0l.camber_rad),

@@ -126,6 +126,8 @@ class TableCorner(CornerKinematics):
     roll_centre_method : recorded for reports ("table", "velocity", "wishbone_planes")
     """
 
+    pairable_table = True
+
     def __init__(self, curves: CornerCurves, *, side: float, half_track_m: float,
                  name: str = "corner", extrapolate: str = "error",
                  default_spring_ir: float = 1.0, default_bar_ir: float = 1.0,

@@ -57,3 +57,123 @@ def half_body_roll_residual(mass_kg: float, accel, cg_height_m: float, rc_height
     overturn = mass_kg * g * (cg_height_m - rc_height) * np.sin(phi)
     weight = -mass_kg * g * cg_y_static_m
     return inertia + overturn + suspension_moment + weight + torsion
+
+
+# -- the block's equations, as the assembly wires them (arrays broadcast over a batch) --------
+def jacking_loads(ch, link_force_N):
+    """Jacking load on each tyre of one axle [N] (..., 2): ``J = G @ F_link``.
+
+    ``ch`` is the axle's packed kinematic state (``AxleChannels``); where its jacking
+    matrix is diagonal (independent corners) each corner is on its own force line,
+    ``J_i = tan_i * F_link,i``. ``link_force_N`` (..., 2) is the lateral force that
+    reaches the body through each corner's links [N].
+    """
+    G = ch.jacking_matrix
+    if G is None:
+        return ch.values[..., 3] * link_force_N
+    f0, f1 = link_force_N[..., 0], link_force_N[..., 1]
+    return np.stack([G[..., 0, 0] * f0 + G[..., 0, 1] * f1,
+                     G[..., 1, 0] * f0 + G[..., 1, 1] * f1], -1)
+
+
+def link_forces(fy_vehicle_N, unsprung_corner_kg, accel):
+    """Lateral force through each corner's links [N] (..., 4): tyre Fy less the unsprung inertia."""
+    return fy_vehicle_N - unsprung_corner_kg * accel[..., None]
+
+
+def heave_pitch_residuals(suspension_N, x_m, wheelbase_m, downforce_front_N, downforce_rear_N):
+    """(vertical force [N], pitch moment [N m]) residuals of the body (..., 4 corners summed).
+
+    The change of suspension force (elastic + jacking) at each corner carries the
+    downforce: ``Σ(dQ + J) = D_f + D_r`` and ``Σ x (dQ + J) = -L D_r`` (rear axle at x = -L).
+    """
+    vertical = suspension_N.sum(-1) - (downforce_front_N + downforce_rear_N)
+    pitch = (x_m * suspension_N).sum(-1) + wheelbase_m * downforce_rear_N
+    return vertical, pitch
+
+
+def suspension_roll_moment(y_static_m, phi, static_sprung_load_N, elastic_N, y_cp_m, jacking_N):
+    """Moment about x [N m] of one half-body's suspension forces (..., 2 corners summed).
+
+    The elastic wheel forces (static + change) act at their travel lever arms
+    ``y cos(phi)`` (virtual work), the jacking loads at the contact patches.
+    """
+    lever = y_static_m * np.cos(phi)[..., None]
+    return ((lever * (static_sprung_load_N + elastic_N)).sum(-1)
+            + np.sum(y_cp_m * jacking_N, -1))
+
+
+def wheel_loads(static_load_N, elastic_N, jacking_N, unsprung_N):
+    """Tyre loads of the roll block [N]: ``Fz = Fz_static + dQ + J + U``."""
+    return static_load_N + elastic_N + jacking_N + unsprung_N
+
+
+def rigid_split_loads(fy_vehicle_N, cg_height_m, track_m, static_load_N, aero_corner_N):
+    """The ladder's ``rigid_split`` load model: (tyre loads, their change) [N] (..., 4).
+
+    Each axle transfers its own lateral force times the whole car's CG height over its
+    track, ``ΔFz = F_y,axle h / t``, with no roll model; the downforce is split equally.
+    """
+    lt_f = (fy_vehicle_N[..., 0:2]).sum(-1) * cg_height_m / track_m[..., 0]
+    lt_r = (fy_vehicle_N[..., 2:4]).sum(-1) * cg_height_m / track_m[..., 1]
+    lt = np.stack([-lt_f, lt_f, -lt_r, lt_r], -1)
+    return static_load_N + aero_corner_N + lt, lt + aero_corner_N
+
+
+def static_loads(static_load_N, aero_corner_N, shape):
+    """The ladder's ``static`` load model: (tyre loads, their change) [N], no load transfer."""
+    fz = static_load_N + aero_corner_N + np.zeros(shape)
+    return fz, fz - static_load_N
+
+
+def aero_corner_loads(downforce_front_N, downforce_rear_N):
+    """Downforce at each tyre [N] (..., 4): each axle's share split equally left/right."""
+    df, dr = downforce_front_N, downforce_rear_N
+    return np.stack(np.broadcast_arrays(df / 2, df / 2, dr / 2, dr / 2), -1)
+
+
+def held_attitude_residuals(heave, phi, weight_N, wheelbase_m):
+    """Residuals that hold heave and roll at zero when the roll block is switched off [N, N m]."""
+    return (heave[..., 0] * weight_N, heave[..., 1] * weight_N * wheelbase_m,
+            phi[..., 0] * weight_N * wheelbase_m, phi[..., 1] * weight_N * wheelbase_m)
+
+
+def load_transfer_split(load_N, static_load_N, jacking_N, elastic_N, unsprung_N) -> dict:
+    """One axle's lateral load transfer [N] and its geometric, elastic and unsprung parts.
+
+    Each is half the (right - left) change of the (left, right) pair, positive in a left
+    turn; the parts sum to the total because ``Fz - Fz_static = dQ + J + U``.
+    """
+    total = 0.5 * ((load_N[1] - static_load_N[1]) - (load_N[0] - static_load_N[0]))
+    return {"total": float(total), "geometric": float(0.5 * (jacking_N[1] - jacking_N[0])),
+            "elastic": float(0.5 * (elastic_N[1] - elastic_N[0])),
+            "unsprung": float(0.5 * (unsprung_N[1] - unsprung_N[0]))}
+
+
+def rigid_chassis_estimate(*, accel, half_mass_kg, sprung_cg_height_m, roll_stiffness_N_m_per_rad,
+                           roll_centre_height_m, tyre_roll_stiffness_N_m_per_rad,
+                           unsprung_axle_kg, unsprung_cg_height_m, track_m, g: float):
+    """The block's linear closed form for a start estimate: (body roll [rad], ΔFz per axle [N]).
+
+    Rigid chassis, roll about the mass-weighted roll axis, each axle's unsprung mass
+    rolling ``theta_i`` on its tyres in series with the suspension:
+    ``K_t theta = K_s (phi - theta) + M_u + M_g``; the body's moment balance gives
+    ``phi = (m_s a h1 + Σ K d) / (Σ K (1 - c) - m_s g h1)`` with ``h1`` the CG height above
+    the roll axis (Milliken & Milliken, RCVD ch. 18, extended for tyre compliance). The
+    axle transfer is ``(M_g + K (phi - theta) + M_u) / t``. Only a seed for the solver:
+    the answer comes from the full equations above.
+    """
+    m_half = half_mass_kg
+    ms = float(m_half.sum())
+    K, rc, Kt = roll_stiffness_N_m_per_rad, roll_centre_height_m, tyre_roll_stiffness_N_m_per_rad
+    h_ra = (m_half[0] * rc[0] + m_half[1] * rc[1]) / ms
+    h1 = sprung_cg_height_m - h_ra
+    Mu = unsprung_axle_kg * accel * np.asarray(unsprung_cg_height_m)
+    Mg = m_half * accel * rc
+    c = np.where(np.isinf(Kt), 0.0, K / np.where(np.isinf(Kt), 1.0, Kt + K))
+    d = np.where(np.isinf(Kt), 0.0, (Mu + Mg) / np.where(np.isinf(Kt), 1.0, Kt + K))
+    denom = float(np.sum(K * (1 - c))) - ms * g * h1
+    phi = (ms * accel * h1 + float(np.sum(K * d))) / denom if denom > 0 else 0.0
+    theta = c * phi + d
+    lt = [(Mg[i] + K[i] * (phi - theta[i]) + Mu[i]) / track_m[i] for i in range(2)]
+    return phi, lt

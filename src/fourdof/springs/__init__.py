@@ -53,43 +53,73 @@ class ElasticForces:
         return self.spring + self.bar + self.bump_stop
 
 
-def _elastic_terms(axle, ch, travel, preload_N, static_generalised_N):
+@dataclass(frozen=True)
+class ElasticConstants:
+    """What the springs & bars block needs of one axle, computed once (SI, shape (..., 2)).
+
+    A leading setup axis is allowed on every array (a batch of setups): the
+    formulas broadcast over it.
+
+    spring_rate_N_per_m : (left, right) spring rates at the springs [N/m]
+    bar_rate_N_per_m : bar bench rate [N/m] (0 where the axle has no bar)
+    stop_rate_N_per_m, stop_gap_m, stop_force_static_N : bump stops (rate 0 where none),
+        or None when no corner of the axle has one
+    preload_N : spring forces at static [N] (left, right)
+    static_generalised_N : generalised spring wheel forces at static [N] (left, right)
+    """
+
+    spring_rate_N_per_m: np.ndarray
+    bar_rate_N_per_m: np.ndarray | float
+    stop_rate_N_per_m: np.ndarray | None
+    stop_gap_m: np.ndarray | None
+    stop_force_static_N: np.ndarray | None
+    preload_N: np.ndarray
+    static_generalised_N: np.ndarray
+    has_bar: bool = True
+
+
+def elastic_constants(axle, preload_N, static_generalised_N) -> ElasticConstants:
+    """The springs & bars block's constants of ``axle`` (rates, stops, static preloads)."""
+    k = np.array([axle.springs[0].rate_N_per_m, axle.springs[1].rate_N_per_m])
+    has_bar = axle.bar is not None and axle.bar.bench_rate_N_per_m > 0.0
+    kb = axle.bar.bench_rate_N_per_m if has_bar else 0.0
+    stops = _stop_constants(axle)
+    k_bs, gap, f0 = stops if stops is not None else (None, None, None)
+    return ElasticConstants(spring_rate_N_per_m=k, bar_rate_N_per_m=kb, stop_rate_N_per_m=k_bs,
+                            stop_gap_m=gap, stop_force_static_N=f0,
+                            preload_N=np.asarray(preload_N, float),
+                            static_generalised_N=np.asarray(static_generalised_N, float),
+                            has_bar=has_bar)
+
+
+def elastic_terms(c: ElasticConstants, ch, travel):
     """(spring, bar or None, bump stop or None) wheel force changes [N] (..., 2).
 
     ``ch`` is the axle's packed kinematic state (``AxleChannels``): spring and bar
     travels and installation ratios, with 2x2 Jacobians where the sides are coupled.
     """
     v = ch.values
-    fs = preload_N + _spring_rates(axle) * v[..., 4]
+    fs = c.preload_N + c.spring_rate_N_per_m * v[..., 4]
     J = ch.spring_jacobian
     q = (fs * v[..., 5] if J is None
          else fs[..., 0, None] * J[..., 0, :] + fs[..., 1, None] * J[..., 1, :])
-    spring = q - static_generalised_N
+    spring = q - c.static_generalised_N
     bar = None
-    if axle.bar is not None and axle.bar.bench_rate_N_per_m > 0.0:
-        fb = axle.bar.bench_rate_N_per_m * (v[..., 0, 6] - v[..., 1, 6])
+    if c.has_bar:
+        fb = c.bar_rate_N_per_m * (v[..., 0, 6] - v[..., 1, 6])
         Jb = ch.bar_jacobian
         bar = (fb[..., None] * v[..., 7] * _LR if Jb is None
                else fb[..., None] * (Jb[..., 0, :] - Jb[..., 1, :]))
     bump = None
-    stops = _stop_constants(axle)
-    if stops is not None:
-        k_bs, gap, f0 = stops
-        bump = k_bs * _softplus(np.asarray(travel, float) - gap, BUMP_STOP_SMOOTHING_M) - f0
+    if c.stop_rate_N_per_m is not None:
+        bump = (c.stop_rate_N_per_m * _softplus(np.asarray(travel, float) - c.stop_gap_m,
+                                                BUMP_STOP_SMOOTHING_M) - c.stop_force_static_N)
     return spring, bar, bump
 
 
-def elastic_parts(axle, ch, travel, preload_N, static_generalised_N) -> ElasticForces:
-    """Spring, bar and bump-stop wheel force changes [N] (..., 2) from packed kinematics."""
-    spring, bar, bump = _elastic_terms(axle, ch, travel, preload_N, static_generalised_N)
-    zero = np.zeros_like(spring)
-    return ElasticForces(spring=spring, bar=zero if bar is None else bar,
-                         bump_stop=zero if bump is None else bump)
-
-
-def elastic_total(axle, ch, travel, preload_N, static_generalised_N) -> np.ndarray:
+def elastic_total_from(c: ElasticConstants, ch, travel) -> np.ndarray:
     """Total elastic wheel force change [N] (..., 2): the solver's hot loop (no zero parts)."""
-    q, bar, bump = _elastic_terms(axle, ch, travel, preload_N, static_generalised_N)
+    q, bar, bump = elastic_terms(c, ch, travel)
     if bar is not None:
         q = q + bar
     if bump is not None:
@@ -97,19 +127,31 @@ def elastic_total(axle, ch, travel, preload_N, static_generalised_N) -> np.ndarr
     return q
 
 
+def elastic_parts_from(c: ElasticConstants, ch, travel) -> ElasticForces:
+    """Spring, bar and bump-stop wheel force changes [N] (..., 2)."""
+    spring, bar, bump = elastic_terms(c, ch, travel)
+    zero = np.zeros_like(spring)
+    return ElasticForces(spring=spring, bar=zero if bar is None else bar,
+                         bump_stop=zero if bump is None else bump)
+
+
+def elastic_parts(axle, ch, travel, preload_N, static_generalised_N) -> ElasticForces:
+    """Spring, bar and bump-stop wheel force changes [N] (..., 2) from packed kinematics."""
+    return elastic_parts_from(elastic_constants(axle, preload_N, static_generalised_N), ch,
+                              travel)
+
+
+def elastic_total(axle, ch, travel, preload_N, static_generalised_N) -> np.ndarray:
+    """Total elastic wheel force change [N] (..., 2) from packed kinematics."""
+    return elastic_total_from(elastic_constants(axle, preload_N, static_generalised_N), ch,
+                              travel)
+
+
 _LR = np.array([1.0, -1.0])
-_RATE_CACHE: dict[int, tuple] = {}
 
 
 def _spring_rates(axle) -> np.ndarray:
-    hit = _RATE_CACHE.get(id(axle))
-    if hit is not None and hit[0] is axle:
-        return hit[1]
-    k = np.array([axle.springs[0].rate_N_per_m, axle.springs[1].rate_N_per_m])
-    if len(_RATE_CACHE) > 256:
-        _RATE_CACHE.clear()
-    _RATE_CACHE[id(axle)] = (axle, k)
-    return k
+    return np.array([axle.springs[0].rate_N_per_m, axle.springs[1].rate_N_per_m])
 
 
 def spring_preloads(axle, static_sprung_loads_N) -> np.ndarray:
@@ -122,22 +164,8 @@ def spring_preloads(axle, static_sprung_loads_N) -> np.ndarray:
     return np.linalg.solve(J.T, np.asarray(static_sprung_loads_N, float))
 
 
-_STOP_CACHE: dict[int, tuple] = {}
-
-
 def _stop_constants(axle):
     """(rates, gaps, force at static) of the axle's bump stops, or None without stops."""
-    hit = _STOP_CACHE.get(id(axle))
-    if hit is not None and hit[0] is axle:
-        return hit[1]
-    consts = _stop_constants_uncached(axle)
-    if len(_STOP_CACHE) > 256:
-        _STOP_CACHE.clear()
-    _STOP_CACHE[id(axle)] = (axle, consts)
-    return consts
-
-
-def _stop_constants_uncached(axle):
     if not any(st is not None and st.rate_N_per_m > 0 for st in axle.bump_stops):
         return None
     k = np.array([st.rate_N_per_m if st is not None else 0.0 for st in axle.bump_stops])

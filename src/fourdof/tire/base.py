@@ -46,6 +46,22 @@ class TireModel(ABC):
     #: nominal load [N] the model was characterised around
     nominal_load_N: float = 4000.0
 
+    # -- capabilities (declared by each model; the solver reads them, never probes) --
+    #: the model has a scalar path (plain floats in, float out) with the array path's numbers
+    fast_scalar: bool = False
+    #: the model gives a longitudinal force (combined slip); set automatically for a model
+    #: that overrides ``longitudinal_force`` unless it declares otherwise
+    gives_longitudinal_force: bool = False
+    #: the inflation pressure [Pa] the model runs at when none is passed (None: the model
+    #: has no pressure input)
+    inflation_pressure_Pa: float | None = None
+
+    def __init_subclass__(cls, **kwargs) -> None:
+        super().__init_subclass__(**kwargs)
+        if ("gives_longitudinal_force" not in cls.__dict__
+                and "longitudinal_force" in cls.__dict__ and cls.__name__ != "MirroredTire"):
+            cls.gives_longitudinal_force = True
+
     @abstractmethod
     def lateral_force(
         self,
@@ -150,6 +166,9 @@ class MirroredTire(TireModel):
     def __init__(self, base: TireModel) -> None:
         self.base = base
         self.name = f"{base.name} (mirrored)"
+        self.fast_scalar = base.fast_scalar
+        self.gives_longitudinal_force = base.gives_longitudinal_force
+        self.inflation_pressure_Pa = base.inflation_pressure_Pa
         self.unloaded_radius_m = base.unloaded_radius_m
         self.vertical_stiffness_N_per_m = base.vertical_stiffness_N_per_m
         self.nominal_load_N = base.nominal_load_N

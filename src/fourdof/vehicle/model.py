@@ -166,6 +166,9 @@ class Vehicle:
     notes: str = ""
     driver_kg: float = 0.0  # driver mass included in ``mass`` [kg]
     from_corner_weights: bool = False  # masses given as four corner weights
+    #: the solver's assemblies of this car, by options (per instance: ``replace`` starts empty)
+    solver_cache: dict[Any, Any] = field(default_factory=dict, init=False, repr=False,
+                                         compare=False)
 
     # -- derived quantities -------------------------------------------------------
     @property

@@ -1,0 +1,34 @@
+"""The solver: the assembled blocks (``assembly``), the solver core (``core``) and ``solve``.
+
+Unknowns and residuals follow the one state layout ``fourdof.state.STATE``::
+
+    steer, body slip, heave front/rear, roll front/rear (half bodies), the four tyre loads
+
+Residuals (same order; scaled by ``STATE.residual_scale`` inside the solver, reported in
+N and N m): ΣFy - m a cos β, ΣMz, the body's vertical and pitch equilibrium, the
+half-body roll moments (rigid chassis: their sum, and φ_r - φ_f), and each tyre load
+against the roll block's ``Fz = static + dQ + J + U``.
+
+``solve`` solves one point (Newton or the lesson's fixed-point loop, ``core``);
+``fourdof.batch.solve_batch`` many independent points; ``fourdof.setups.solve_setups``
+many setups of one car at once.
+"""
+
+from __future__ import annotations
+
+from ..state import N_STATES, STATE_NAMES
+from .assembly import Assembly, get_assembly
+from .options import ConvergenceRecord, OperatingPoint, SolveOptions
+from .point import solve
+
+__all__ = ["N_STATES", "STATE_NAMES", "Assembly", "BatchResult", "ConvergenceRecord",
+           "OperatingPoint", "SolveOptions", "get_assembly", "solve", "solve_batch"]
+
+
+def __getattr__(name: str):
+    # the batch solver builds on this package (not the other way round): re-exported lazily
+    if name in ("solve_batch", "BatchResult"):
+        from .. import batch
+
+        return getattr(batch, name)
+    raise AttributeError(name)

@@ -1,0 +1,527 @@
+"""The assembly: the vehicle's blocks wired together, one named array to the next.
+
+``Assembly.evaluate`` is a model chain. It owns no equation: each step calls
+the block that owns it and hands its named outputs to the next block::
+
+    state (STATE layout)
+      -> kinematics.wheel.wheel_travel           heave, roll, tyre deflection -> travel
+      -> kinematics (AxleKinematics)             travel -> camber, steer, y_cp, IR, force lines
+      -> balance.wheel_steer / slip_angles       steer input, body slip, yaw rate -> slip angles
+      -> kinematics.wheel.road_camber/inclination body camber, roll -> tyre inclination
+      -> tyre (TireModel)                        slip, inclination, load -> Fy, Mz
+      -> balance.to_vehicle_frame / residuals    ΣFy - m a cos β, ΣMz
+      -> roll.link_forces / jacking_loads        force lines -> jacking (geometric transfer)
+      -> springs.elastic_total_from              travel, IR -> elastic wheel forces
+      -> roll.heave_pitch_residuals              vertical and pitch equilibrium
+      -> roll.suspension_roll_moment /
+         half_body_roll_residual, chassis.*      each half-body's roll balance, torsion
+      -> roll.wheel_loads                        Fz = static + dQ + J + U
+
+Every residual sits at its family's index of ``fourdof.state.STATE``. Parameters
+are plain attributes; a batch of setups (``fourdof.setups``) gives the same
+attributes a leading setup axis and runs this same chain.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import balance, chassis, roll, springs
+from ..conventions import CORNERS, G0, SIDE_SIGN
+from ..errors import InputError
+from ..kinematics import wheel
+from ..state import STATE
+from ..tire.base import MirroredTire, TireForces
+from .options import OperatingPoint, SolveOptions
+
+_SCALAR_LOOP_MAX = 8
+"""Up to this many contact patches a tyre with a scalar path is called point by point."""
+
+_AXLE_OF_CORNER = np.array([0, 0, 1, 1])
+
+
+@dataclass(frozen=True)
+class TireGroup:
+    """Corners that share one base tyre model, so that it is called once per residual.
+
+    idx : corner indices (into FL FR RL RR); sign : +1, or -1 where mounted mirrored
+    pressure : each corner's inflation pressure [Pa], or None (the tyre's nominal)
+    scalar : the model declares an exact scalar path (cheaper for a handful of points)
+    """
+
+    tire: object
+    idx: np.ndarray
+    sign: np.ndarray
+    pressure: np.ndarray | None
+    scalar: bool
+
+    def __iter__(self):
+        # unpacks as (tire, idx, sign), the form the limit diagnosis reads
+        return iter((self.tire, self.idx, self.sign))
+
+
+def tire_groups(axles, source_file=None) -> list[TireGroup]:
+    """The vehicle's tyres grouped by base model (mirrored tyres share their base)."""
+    groups: list[list] = []
+    for i in range(4):
+        a = axles[i // 2]
+        t = a.tires[i % 2]
+        sign = 1.0
+        if isinstance(t, MirroredTire):
+            t, sign = t.base, -1.0
+        for g in groups:
+            if g[0] is t:
+                break
+        else:
+            g = [t, [], [], []]
+            groups.append(g)
+        g[1].append(i)
+        g[2].append(sign)
+        g[3].append(a.pressure_Pa[i % 2])
+    out = []
+    for t, idx, sg, ps in groups:
+        if all(p is None for p in ps):
+            p = None
+        elif any(p is None for p in ps):
+            raise InputError("give the tyre pressure at every corner that shares a tyre "
+                             "model, or at none", file=source_file, key="tire_pressure_kPa")
+        else:
+            p = np.array(ps, float)
+        out.append(TireGroup(t, np.array(idx), np.array(sg), p, bool(t.fast_scalar)))
+    return out
+
+
+def group_tire_forces(groups, alpha, gamma, fz, aligning_moment: bool):
+    """Fy and Mz (..., 4) of the four corners from their tyre groups (ISO-W of each tyre)."""
+    fy = np.empty(np.broadcast(alpha, gamma, fz).shape)
+    mz = np.zeros_like(fy)
+    for g in groups:
+        idx, sign, p = g.idx, g.sign, g.pressure
+        a = alpha[..., idx] * sign
+        gm = gamma[..., idx] * sign
+        tire = g.tire
+        if aligning_moment:
+            f = tire.forces(a, gm, fz[..., idx], pressure=p)
+            fy[..., idx] = f.fy * sign
+            mz[..., idx] = f.mz * sign
+        elif a.size <= _SCALAR_LOOP_MAX and g.scalar:
+            # a handful of contact patches: the tyre's scalar path is several times
+            # cheaper than its array path (same equations, same results)
+            fl = tire.lateral_force
+            fzi = fz[..., idx]
+            pp = (None if p is None else np.broadcast_to(p, a.shape).ravel().tolist())
+            vals = [float(fl(aa, gg, ff, pressure=None if pp is None else pp[k]))
+                    for k, (aa, gg, ff) in
+                    enumerate(zip(a.ravel().tolist(), gm.ravel().tolist(), fzi.ravel().tolist()))]
+            fy[..., idx] = np.array(vals).reshape(a.shape) * sign
+        else:
+            fy[..., idx] = tire.lateral_force(a, gm, fz[..., idx], pressure=p) * sign
+    return fy, mz
+
+
+class Assembly:
+    """The vehicle's blocks wired together; parameters precomputed once per vehicle and options."""
+
+    def __init__(self, vehicle, options: SolveOptions | None = None) -> None:
+        self.vehicle = vehicle
+        self.options = options or SolveOptions()
+        v = vehicle
+        o = self.options
+        self.L = v.wheelbase_m
+        self.W = v.weight_N
+        self.m = v.mass.total_kg
+        kin_f, kin_r = v.front.kinematics, v.rear.kinematics
+        if o.freeze_motion_ratio:
+            kin_f, kin_r = kin_f.frozen_motion_ratio(), kin_r.frozen_motion_ratio()
+        self.kin = (kin_f, kin_r)
+        self.axles = (v.front, v.rear)
+        self.aero = v.aero
+        self.steered = (v.front.steered, v.rear.steered)
+        self.ackermann = v.steering.ackermann
+        self.cg_height = v.mass.cg_height_m
+        self.x = np.array([v.front.x_m, v.front.x_m, v.rear.x_m, v.rear.x_m])
+        # CG from the static loads (consistent with corner weights)
+        fzs = v.static_loads_N
+        self.x_cg = float(np.sum(fzs * self.x) / np.sum(fzs))
+        self.y_cg = v.mass.cg_y_m
+        st0 = [k.evaluate(0.0, 0.0) for k in self.kin]
+        self.static_kin = st0
+        self.y0 = np.array([float(st0[0].left.cp_y_m), float(st0[0].right.cp_y_m),
+                            float(st0[1].left.cp_y_m), float(st0[1].right.cp_y_m)])
+        self.Fz_static = v.static_loads_N.astype(float)
+        self.m_u = v.unsprung_corner_kg
+        self.h_u = v.mass.unsprung_cg_height_m
+        q_s = v.static_sprung_loads_N
+        if np.any(q_s <= 0):
+            bad = CORNERS[int(np.argmin(q_s))]
+            raise InputError(f"the static sprung load at {bad} is not positive: the unsprung mass "
+                             "is larger than the corner weight", file=v.source_file, key="mass")
+        self.Q_static = q_s
+        self.preload = [springs.spring_preloads(a, q_s[2 * i:2 * i + 2])
+                        for i, a in enumerate(self.axles)]
+        self.Q0_gen = [np.asarray(self.preload[i], float)
+                       @ np.asarray(st0[i].spring_jacobian, float).reshape(2, 2) for i in range(2)]
+        self.elastic = [springs.elastic_constants(a, self.preload[i], self.Q0_gen[i])
+                        for i, a in enumerate(self.axles)]
+        # half bodies from the static sprung corner loads
+        self.m_half = np.array([q_s[0] + q_s[1], q_s[2] + q_s[3]]) / G0
+        self.ms = float(self.m_half.sum())
+        self.y_cg_half = np.array([(self.y0[0] * q_s[0] + self.y0[1] * q_s[1]) / (q_s[0] + q_s[1]),
+                                   (self.y0[2] * q_s[2] + self.y0[3] * q_s[3]) / (q_s[2] + q_s[3])])
+        self.h_s = v.sprung_cg[2]
+        self.k_ch = v.chassis_torsional_stiffness_N_m_per_rad
+        self.rigid = math.isinf(self.k_ch)
+        comp = []
+        for a in self.axles:
+            for k in a.tire_vertical_rate_N_per_m:
+                comp.append(0.0 if math.isinf(k) else 1.0 / k)
+        self.compliance = np.array(comp)
+        self.track = np.array([v.front.track_m, v.rear.track_m])
+        self.tire_groups = tire_groups(self.axles, v.source_file)
+        # unsprung load transfer per unit lateral acceleration (roll block's formula, a = 1)
+        self._unsprung_coef = np.concatenate([
+            np.array(roll.unsprung_transfer(2 * self.m_u[2 * i], self.h_u[i], self.track[i], 1.0))
+            for i in range(2)])
+        C0 = np.zeros(4)
+        for g in self.tire_groups:
+            C0[g.idx] = np.abs(g.tire.cornering_stiffness(self.Fz_static[g.idx],
+                                                          np.zeros(g.idx.size)))
+        self._static_cornering_stiffness = C0
+        # combined slip at the driven wheels, where the option asks and the tyres have Fx
+        self._drive_corners = None
+        if self.options.drive == "combined":
+            driven = [i for i in range(4) if self.axles[i // 2].driven]
+            if not driven:
+                raise InputError("drive = 'combined' needs a driven axle ([rear] driven = true)",
+                                 file=vehicle.source_file, key="driven")
+            if all(self.axles[i // 2].tires[i % 2].gives_longitudinal_force for i in driven):
+                self._drive_corners = np.array(driven)
+            else:
+                raise InputError("drive = 'combined' needs a tyre model with a longitudinal force "
+                                 "(a Magic Formula .tir) at every driven wheel",
+                                 file=vehicle.source_file, key="tire")
+        # (tyre model, mirror sign, pressure) per corner, for scalar calls
+        self._corner_tyres = []
+        for i in range(4):
+            for g in self.tire_groups:
+                if i in g.idx:
+                    k = int(np.nonzero(g.idx == i)[0][0])
+                    self._corner_tyres.append((g.tire, float(g.sign[k]),
+                                               self.axles[i // 2].pressure_Pa[i % 2]))
+        self.pressure = [a.pressure_Pa[j] for a in self.axles for j in range(2)]
+        heave = []
+        for ax in self.axles:
+            k_susp = springs.static_rates(ax)["heave_rate_N_per_m"]
+            k_tyre = sum(k for k in ax.tire_vertical_rate_N_per_m)
+            heave.append(springs.series(k_susp, k_tyre) if k_susp > 0 else 1.0)
+        self._static_heave_rate = np.array(heave)
+        # roll stiffness of each axle's tyres [N m/rad] (inf: rigid)
+        self._tyre_roll_stiffness = np.array([
+            math.inf if any(math.isinf(k) for k in ax.tire_vertical_rate_N_per_m)
+            else 0.5 * float(np.mean(ax.tire_vertical_rate_N_per_m)) * ax.track_m**2
+            for ax in self.axles])
+        self._static_roll = (
+            np.maximum(np.array([springs.static_rates(ax)["roll_stiffness_N_m_per_rad"]
+                                 for ax in self.axles]), 1.0),
+            np.array([float(st.roll_centre_height_m) for st in st0]))
+        self.scale = STATE.residual_scale(self.W, self.L)
+        self._aero_cache: dict[float, tuple] = {}
+
+    # -- the tyre block, called per group of corners ------------------------------------
+    def tire_forces(self, alpha, gamma, fz):
+        """Fy and Mz of the four corners (..., 4) in each tyre's ISO-W frame."""
+        return group_tire_forces(self.tire_groups, alpha, gamma, fz, self.options.aligning_moment)
+
+    def axle_channels(self, travel):
+        """The kinematics block of each axle at the corners' travel (..., 4): AxleChannels."""
+        return [self.kin[i].evaluate_channels(travel[..., 2 * i], travel[..., 2 * i + 1])
+                for i in range(2)]
+
+    def elastic_forces(self, i: int, ch, travel):
+        """The springs & bars block of axle ``i``: total elastic wheel force change [N] (..., 2)."""
+        return springs.elastic_total_from(self.elastic[i], ch, travel)
+
+    def elastic_parts(self, i: int, ch, travel):
+        """The springs & bars block's parts (spring, bar, bump stop) of axle ``i`` [N]."""
+        return springs.elastic_parts_from(self.elastic[i], ch, travel)
+
+    def corner_slice(self, name: str, i: int):
+        """Axle ``i``'s (left, right) pair of the per-corner parameter ``name``."""
+        return getattr(self, name)[..., 2 * i:2 * i + 2]
+
+    # -- the chain --------------------------------------------------------------------
+    def evaluate(self, X, op: OperatingPoint, *, full: bool = False):
+        """Residuals (..., N) in physical units at states X (..., N); with ``full`` the details.
+
+        The layout of X and of the residuals is ``fourdof.state.STATE``.
+        """
+        o = self.options
+        X = np.asarray(X, float)
+        delta, beta = X[..., STATE.steer], X[..., STATE.body_slip]
+        z = X[..., STATE.heave]
+        phi = X[..., STATE.roll]
+        Fz = X[..., STATE.loads]
+        a = op.lateral_acceleration_m_s2
+        V = op.speed_m_s
+        r = op.yaw_rate_rad_s
+        if np.ndim(V) or np.ndim(r):
+            V = np.asarray(V, float)[..., None]
+            r = np.asarray(r, float)[..., None]
+        ay_v = a * np.cos(beta)
+        body_on = o.loads == "full"
+        kin_on = o.kinematics == "full"
+        # kinematics block: travel from heave, roll and tyre deflection, then the corners
+        zc = z[..., _AXLE_OF_CORNER]
+        phic = phi[..., _AXLE_OF_CORNER]
+        travel = wheel.wheel_travel(zc, phic, Fz, self.Fz_static, self.y0, self.compliance)
+        travel_k = travel if kin_on else np.zeros_like(travel)
+        chs = self.axle_channels(travel_k)
+        kv = np.concatenate([chs[0].values, chs[1].values], -2)  # (..., 4 corners, 8 channels)
+        y_cp = kv[..., 2]
+        # balance block: each wheel's steer and slip angle
+        steer = balance.wheel_steer(delta, kv[..., 1], self.track[..., 0], self.L,
+                                    self.ackermann, *self.steered)
+        camber = wheel.road_camber(kv[..., 0], phic if body_on else np.zeros_like(phic),
+                                   SIDE_SIGN)
+        gamma = wheel.inclination(camber, SIDE_SIGN)
+        alpha = balance.slip_angles(V, beta[..., None], r, self.x, y_cp, steer)
+        V = op.speed_m_s
+        # tyre block
+        fz_t = np.maximum(Fz, 0.0)
+        fy, mz = self.tire_forces(alpha, gamma, fz_t)
+        if self._drive_corners is not None:
+            fx, fy, kappa = self._combined_drive(alpha, gamma, fz_t, steer, fy, beta, a, V)
+        else:
+            fx, kappa = 0.0, None
+        fx_v, fy_v = balance.to_vehicle_frame(fx, fy, steer)
+        r_y, r_mz = balance.balance_residuals(fx_v, fy_v, mz, self.x, y_cp, self.m, a, beta,
+                                              self.x_cg, self.y_cg)
+        R = np.empty(delta.shape + (STATE.size,))
+        R[..., STATE.lateral_force] = r_y
+        R[..., STATE.yaw_moment] = r_mz
+        df, dr_ = self._downforce(V)
+        # roll / load-transfer block (with springs & bars and chassis)
+        f_link = roll.link_forces(fy_v, self.m_u, ay_v)
+        unspr = self._unsprung_coef * ay_v[..., None]
+        if body_on:
+            dq = np.concatenate([self.elastic_forces(i, chs[i], travel[..., 2 * i:2 * i + 2])
+                                 for i in range(2)], -1)
+            jack = np.concatenate([roll.jacking_loads(chs[i], f_link[..., 2 * i:2 * i + 2])
+                                   for i in range(2)], -1)
+            vert, pitch = roll.heave_pitch_residuals(dq + jack, self.x, self.L, df, dr_)
+            R[..., STATE.vertical_force] = vert
+            R[..., STATE.pitch_moment] = pitch
+            torsion = chassis.torsion_moments(phi[..., 0], phi[..., 1], self.k_ch)
+            rr = []
+            for i in range(2):
+                sl = slice(2 * i, 2 * i + 2)
+                m_susp = roll.suspension_roll_moment(
+                    self.y0[..., sl], phi[..., i], self.Q_static[..., sl], dq[..., sl],
+                    y_cp[..., sl], jack[..., sl])
+                rr.append(roll.half_body_roll_residual(
+                    self.m_half[..., i], ay_v, self.h_s, chs[i].roll_centre_height_m,
+                    phi[..., i], m_susp, self.y_cg_half[..., i], torsion[i], G0))
+            R[..., STATE.roll_moment_front], R[..., STATE.roll_moment_rear] = \
+                chassis.roll_residuals(rr[0], rr[1], phi[..., 0], phi[..., 1], self.rigid,
+                                       self.W * self.L)
+            fz_model = roll.wheel_loads(self.Fz_static, dq, jack, unspr)
+        else:
+            (R[..., STATE.vertical_force], R[..., STATE.pitch_moment],
+             R[..., STATE.roll_moment_front], R[..., STATE.roll_moment_rear]) = \
+                roll.held_attitude_residuals(z, phi, self.W, self.L)
+            aero = roll.aero_corner_loads(df, dr_)
+            if o.loads == "rigid_split":
+                fz_model, dq = roll.rigid_split_loads(fy_v, self.cg_height, self.track,
+                                                      self.Fz_static, aero)
+            else:
+                fz_model, dq = roll.static_loads(self.Fz_static, aero, Fz.shape)
+            unspr = np.zeros_like(Fz)
+            jack = np.zeros_like(Fz)
+        R[..., STATE.wheel_loads] = Fz - fz_model
+        if not full:
+            return R
+        return R, dict(alpha=alpha, gamma=gamma, camber=camber, steer=steer, fy=fy, fy_v=fy_v,
+                       fx_v=fx_v, mz=mz, travel=travel, dq=dq, jack=jack, unsprung=unspr,
+                       y_cp=y_cp, Fz=Fz, f_link=f_link, downforce=(df, dr_), channels=chs,
+                       fx=np.broadcast_to(fx, fy.shape), kappa=kappa,
+                       ay_vehicle=ay_v)
+
+    def _combined_drive(self, alpha, gamma, fz, steer, fy, beta, a, V):
+        """Driven wheels' (Fx, combined Fy) and longitudinal slip for the drive that holds speed.
+
+        The drive force comes from the longitudinal balance with the free-rolling forces
+        (ΣFx = -m a sin β + drag, the lateral forces' x components included) and is split
+        equally between the driven wheels (open differential); each wheel's slip ratio is
+        found by a few Newton steps on the tyre's own Fx(κ) at its slip angle and load.
+        """
+        idx = self._drive_corners
+        n = idx.size
+        drag = self.aero.drag_N(V)
+        fx_lat = -(fy * np.sin(steer)).sum(-1)
+        f_req = -self.m * a * np.sin(beta) + drag - fx_lat
+        target = (f_req / n)[..., None] / np.cos(steer[..., idx])
+        a_i, g_i, fz_i = alpha[..., idx], gamma[..., idx], fz[..., idx]
+        kappa = np.zeros_like(target)
+        h = 1e-5
+        for _ in range(4):
+            f0 = self._corner_forces(idx, a_i, g_i, fz_i, kappa).fx
+            f1 = self._corner_forces(idx, a_i, g_i, fz_i, kappa + h).fx
+            slope = np.where(np.abs(f1 - f0) > 1e-9, (f1 - f0) / h, 1.0)
+            kappa = np.clip(kappa + (target - f0) / slope, -0.3, 0.3)
+        forces = self._corner_forces(idx, a_i, g_i, fz_i, kappa)
+        fx = np.zeros_like(fy)
+        fy = fy.copy()
+        fx[..., idx] = forces.fx
+        fy[..., idx] = forces.fy
+        k_all = np.zeros_like(fy)
+        k_all[..., idx] = kappa
+        return fx, fy, k_all
+
+    def lateral_forces(self, alpha, gamma, fz, kappa=None):
+        """Fy (..., 4) of the four tyres; with ``kappa`` the driven wheels' combined-slip Fy."""
+        fy, _mz = self.tire_forces(alpha, gamma, fz)
+        if kappa is not None and self._drive_corners is not None:
+            idx = self._drive_corners
+            fy = fy.copy()
+            fy[..., idx] = self._corner_forces(idx, alpha[..., idx], gamma[..., idx],
+                                               fz[..., idx], kappa[..., idx]).fy
+        return fy
+
+    def _corner_forces(self, idx, a, g, fz, kappa):
+        """Fx, Fy of the corners ``idx`` (vehicle-side ISO-W inputs; mirrored where mounted so)."""
+        fx = np.empty_like(a)
+        fy = np.empty_like(a)
+        for j, i in enumerate(idx.tolist()):
+            tire, sign, p = self._corner_tyres[i]
+            f = tire.forces(a[..., j] * sign, g[..., j] * sign, fz[..., j],
+                            longitudinal_slip=kappa[..., j], pressure=p)
+            fx[..., j] = f.fx
+            fy[..., j] = f.fy * sign
+        return TireForces(fx=fx, fy=fy, mz=np.zeros_like(fx))
+
+    def _downforce(self, V):
+        if np.ndim(V):
+            return self.aero.downforce_N(V)
+        hit = self._aero_cache.get(V)
+        if hit is None:
+            if len(self._aero_cache) > 64:
+                self._aero_cache.clear()
+            hit = self._aero_cache[V] = tuple(float(x) for x in self.aero.downforce_N(V))
+        return hit
+
+    def scaled(self, X, op):
+        return self.evaluate(X, op) / self.scale
+
+    # -- initial estimate -----------------------------------------------------------
+    def initial_state(self, op: OperatingPoint) -> np.ndarray:
+        """Start estimate: bicycle steer/slip, the roll block's linear closed form for roll and
+        load transfer (``roll.rigid_chassis_estimate``), then steer/slip from the real tyres."""
+        a = op.lateral_acceleration_m_s2
+        Fzs = self.Fz_static
+        df, dr_ = self.aero.downforce_N(op.speed_m_s)
+        Fz0 = Fzs + np.array([df / 2, df / 2, dr_ / 2, dr_ / 2])
+        # cornering stiffness at static load, scaled with the load: only a seed for the
+        # tyre-aware refinement below
+        C = np.maximum(self._static_cornering_stiffness * Fz0 / Fzs, 1e-3 * self.W)
+        m_f = (Fzs[0] + Fzs[1]) / G0
+        m_r = self.m - m_f
+        Cf, Cr = C[0] + C[1], C[2] + C[3]
+        alpha_r = -m_r * a / Cr
+        alpha_f = -m_f * a / Cf
+        beta = alpha_r + self.L / op.radius_m
+        delta = beta - alpha_f
+        X = np.zeros(STATE.size)
+        X[STATE.steer], X[STATE.body_slip] = delta, beta
+        X[STATE.loads] = Fz0
+        loads = X[STATE.loads]  # a view: the load-transfer updates below write into X
+        if self.options.loads == "full":
+            # the downforce compresses each axle's suspension and tyres in series
+            for i, D in enumerate((df, dr_)):
+                if D:
+                    X[STATE.heave][i] = -D / self._static_heave_rate[i]
+            K, rc = self._static_roll
+            phi, lts = roll.rigid_chassis_estimate(
+                accel=a, half_mass_kg=self.m_half, sprung_cg_height_m=self.h_s,
+                roll_stiffness_N_m_per_rad=K, roll_centre_height_m=rc,
+                tyre_roll_stiffness_N_m_per_rad=self._tyre_roll_stiffness,
+                unsprung_axle_kg=2 * self.m_u[0::2], unsprung_cg_height_m=self.h_u,
+                track_m=self.track, g=G0)
+            X[STATE.roll_front] = X[STATE.roll_rear] = phi
+            for i, lt in enumerate(lts):
+                loads[2 * i] -= lt
+                loads[2 * i + 1] += lt
+        elif self.options.loads == "rigid_split":
+            for i in range(2):
+                lt = (m_f if i == 0 else m_r) * a * self.cg_height / self.track[i]
+                loads[2 * i] -= lt
+                loads[2 * i + 1] += lt
+        self._refine_balance_estimate(X, op)
+        return X
+
+    def _refine_balance_estimate(self, X, op: OperatingPoint) -> None:
+        """Steer and slip of the start from the real tyres at the estimated loads.
+
+        Each axle's common slip angle is found (Newton on the tyre curve alone, a
+        few scalar tyre calls) so that it carries its yaw-balance share of m a; body
+        slip and steer follow from the bicycle kinematics. Left as the linear
+        estimate where an axle cannot carry its share (beyond the limit).
+        """
+        a = float(op.lateral_acceleration_m_s2)
+        share_f = float((self.x_cg - self.x[2]) / self.L)  # plain floats: the tyres' scalar path
+        st = self.static_kin
+        phi = ((float(X[STATE.roll_front]), float(X[STATE.roll_rear]))
+               if self.options.loads == "full" else (0.0, 0.0))
+        loads = X[STATE.loads]
+        corners = self._corner_tyres
+        alpha_ax = [float(X[STATE.body_slip] - X[STATE.steer]),
+                    float(X[STATE.body_slip] - self.L / op.radius_m)]
+        m = float(self.m)
+        h = 1e-6
+        for ax in range(2):
+            demand = m * a * (share_f if ax == 0 else 1.0 - share_f)
+            wheels = []
+            for j, cs in enumerate((st[ax].left, st[ax].right)):
+                i = 2 * ax + j
+                side = float(SIDE_SIGN[i])
+                gamma = -side * (float(cs.camber_rad) - side * phi[ax])
+                tire, sign, p = corners[i]
+                wheels.append((tire.lateral_force, sign, float(cs.steer_rad), sign * gamma,
+                               max(float(loads[i]), 0.0), p))
+            al = alpha_ax[ax]
+            for _ in range(8):
+                f0 = f1 = 0.0
+                for fl, sign, off, g, fz, p in wheels:
+                    a0 = sign * (al - off)
+                    f0 += sign * float(fl(a0, g, fz, pressure=p))
+                    f1 += sign * float(fl(a0 + sign * h, g, fz, pressure=p))
+                k = (f1 - f0) / h
+                if not (k < 0.0 and math.isfinite(k)):
+                    return  # past a peak: keep the linear estimate
+                step = min(max((demand - f0) / k, -0.02), 0.02)
+                al += step
+                if abs(step) < 1e-5:  # a start, not the answer
+                    break
+            else:
+                return
+            if abs(al) > 0.3:
+                return
+            alpha_ax[ax] = al
+        beta = alpha_ax[1] + self.L / op.radius_m
+        X[STATE.body_slip] = beta
+        X[STATE.steer] = beta - alpha_ax[0]
+
+
+def get_assembly(vehicle, options: SolveOptions) -> Assembly:
+    """The vehicle's assembly for these options, built once and kept in the vehicle's cache.
+
+    ``Vehicle.solver_cache`` is a per-instance dict that ``Vehicle.replace`` does not copy,
+    so a changed car never meets an assembly of the old one.
+    """
+    cache = vehicle.solver_cache
+    asm = cache.get(options)
+    if asm is None:
+        asm = cache[options] = Assembly(vehicle, options)
+    return asm
