@@ -8,7 +8,7 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
-__all__ = ["__version__", "load_vehicle", "solve"]
+__all__ = ["__version__", "load_vehicle", "solve", "solve_setups"]
 
 
 def __getattr__(name: str):
@@ -21,4 +21,8 @@ def __getattr__(name: str):
         from .solver import solve
 
         return solve
+    if name == "solve_setups":
+        from .setups import solve_setups
+
+        return solve_setups
     raise AttributeError(name)

@@ -1,0 +1,477 @@
+"""``solve_setups``: N setups of one car × M operating points, solved as one array problem.
+
+Each setup is the car rebuilt from its file with its own values of the
+overridden keys (``fourdof.vehicle.loader.with_overrides``, so every value is
+validated exactly as ``--set`` validates it). The setups' assemblies are
+stacked (``SetupStack``) and a vectorised Newton method solves all N × M
+problems together: every iteration is one residual call on an array of shape
+(N, M × (1 + STATE.size), STATE.size) that carries each problem's trial point
+and its forward-difference Jacobian perturbations. Each problem keeps its own
+line search, stall count and stop, so one member's failure leaves the others
+untouched; a member that fails carries the cause the single solve would give.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import FourDofError, InputError, KinematicsError
+from ..result import SolveResult, diagnose_limit
+from ..solver.assembly import Assembly
+from ..solver.options import ConvergenceRecord, OperatingPoint, SolveOptions
+from ..state import STATE
+from .stack import SetupStack
+
+# keys that can only change numbers the kinematics block does not see
+_NOT_KINEMATIC = re.compile(
+    r"^(mass|aero|chassis|steering)\."
+    r"|^(front|rear)\.(tire_pressure_kPa|tire_vertical_rate_N_per_m|ride_height_m)(\.|$)"
+    r"|^(front|rear)\.bump_stop\."
+    r"|^(front|rear)\.spring\.((left|right)\.)?rate_N_per_m$"
+    r"|^(front|rear)\.bar\.(bench_rate_N_per_m|torsional_rate_N_m_per_deg|diameter_m"
+    r"|inner_diameter_m|active_length_m|arm_length_m|shear_modulus_GPa)$")
+# keys that can change a tyre model
+_TYRE = re.compile(r"^(front|rear)\.tire\.")
+# keys that change the car's structure (which model, which file): refused
+_STRUCTURAL = re.compile(r"(^|\.)(type|file|hardpoints|steered|driven|mirror_right_tire|name"
+                         r"|description|extrapolate|table)$|_file$")
+
+
+@dataclass
+class SetupBatchResult:
+    """N setups × M points. Arrays are (N, M); ``overrides`` maps each key to its N values.
+
+    converged, iterations, max_scaled_residual : per problem
+    errors : (N, M) cause strings ("" where converged)
+    states : (N, M, STATE.size) final states (STATE layout)
+    speed_m_s, lateral_acceleration_m_s2, radius_m : (M,) the points
+    """
+
+    overrides: dict[str, np.ndarray]
+    speed_m_s: np.ndarray
+    lateral_acceleration_m_s2: np.ndarray
+    radius_m: np.ndarray
+    converged: np.ndarray
+    iterations: np.ndarray
+    max_scaled_residual: np.ndarray
+    errors: np.ndarray
+    states: np.ndarray
+    columns: dict[str, np.ndarray]
+    _members: list
+    _records: list
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.converged.shape
+
+    def result(self, i: int, j: int = 0) -> SolveResult:
+        """The full ``SolveResult`` of setup ``i`` at point ``j`` (flagged where it failed)."""
+        asm = self._members[i]
+        op = OperatingPoint(float(self.lateral_acceleration_m_s2[j]), float(self.speed_m_s[j]),
+                            float(self.radius_m[j]))
+        rec = self._records[i][j]
+        res = SolveResult.build(asm, op, self.states[i, j].copy(), _copy_record(rec))
+        causes = diagnose_limit(asm, op, res.state, res)
+        if causes:
+            res.limit_causes.extend(causes)
+            res.converged = False
+            if not res.convergence.message:
+                res.convergence.message = "; ".join(causes)
+        return res
+
+    def to_dict(self) -> dict:
+        """Plain lists: ``overrides``, the points, and every per-problem column (N x M)."""
+        out = {"overrides": {k: v.tolist() for k, v in self.overrides.items()},
+               "speed_m_s": self.speed_m_s.tolist(),
+               "lateral_acceleration_m_s2": self.lateral_acceleration_m_s2.tolist(),
+               "radius_m": self.radius_m.tolist()}
+        for k, v in self.columns.items():
+            out[k] = v.tolist()
+        return out
+
+    def to_pandas(self):
+        """One row per setup × point: setup index, point index, override values, outputs."""
+        import pandas as pd
+
+        n, m = self.shape
+        cols: dict[str, np.ndarray] = {"setup": np.repeat(np.arange(n), m),
+                                       "point": np.tile(np.arange(m), n)}
+        for k, v in self.overrides.items():
+            cols[k] = np.repeat(v, m)
+        cols["lateral_acceleration_m_s2"] = np.tile(self.lateral_acceleration_m_s2, n)
+        cols["speed_m_s"] = np.tile(self.speed_m_s, n)
+        cols["radius_m"] = np.tile(self.radius_m, n)
+        for k, v in self.columns.items():
+            cols[k] = np.asarray(v).reshape(-1)
+        return pd.DataFrame(cols)
+
+
+def _copy_record(rec: ConvergenceRecord) -> ConvergenceRecord:
+    return ConvergenceRecord(method=rec.method, tolerance=rec.tolerance,
+                             iterations=rec.iterations, converged=rec.converged,
+                             history=list(rec.history), message=rec.message,
+                             function_evaluations=rec.function_evaluations,
+                             jacobian_evaluations=rec.jacobian_evaluations,
+                             travel_limit=rec.travel_limit)
+
+
+# -- inputs ---------------------------------------------------------------------------------
+def _override_arrays(overrides: Mapping[str, object]) -> tuple[dict[str, np.ndarray], int]:
+    if not isinstance(overrides, Mapping) or not overrides:
+        raise InputError("overrides must map at least one dotted key to an array of values",
+                         key="overrides")
+    out, n = {}, None
+    for key, values in overrides.items():
+        if not isinstance(key, str):
+            raise InputError(f"override key {key!r} is not a dotted key", key="overrides")
+        if _STRUCTURAL.search(key):
+            raise InputError(f"'{key}' changes the car's structure (a model, a type or a file), "
+                             "which a batch of setups must share; vary it across separate "
+                             "solves instead", key=key)
+        try:
+            a = np.asarray(values, dtype=float)
+        except (TypeError, ValueError):
+            raise InputError(f"the values of '{key}' must be numbers in the unit the key names",
+                             key=key) from None
+        if a.ndim == 0:
+            a = a.reshape(1)
+        if a.ndim != 1 or a.size == 0:
+            raise InputError(f"the values of '{key}' must be a 1-D array, found shape {a.shape}",
+                             key=key)
+        if not np.all(np.isfinite(a)):
+            raise InputError(f"the values of '{key}' must be finite numbers", key=key)
+        if n is None:
+            n = a.size
+        elif a.size != n:
+            raise InputError(f"every override array must have the same length: '{key}' has "
+                             f"{a.size} values, the first key {n}", key=key)
+        out[key] = a
+    return out, int(n)
+
+
+def _points(ay, speed, radius) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    given = {k: v for k, v in (("ay", ay), ("speed", speed), ("radius", radius)) if v is not None}
+    if len(given) != 2:
+        raise InputError("give exactly two of ay, speed and radius", key="operating point")
+    arrs = np.broadcast_arrays(*[np.atleast_1d(np.asarray(v, float)) for v in given.values()])
+    if arrs[0].ndim != 1:
+        raise InputError("ay, speed and radius must be scalars or 1-D arrays",
+                         key="operating point")
+    kw = dict(zip(given, arrs, strict=True))
+    ops = [OperatingPoint.from_any(**{k: float(v[j]) for k, v in kw.items()})
+           for j in range(arrs[0].size)]
+    return (np.array([o.lateral_acceleration_m_s2 for o in ops]),
+            np.array([o.speed_m_s for o in ops]), np.array([o.radius_m for o in ops]))
+
+
+def _members(vehicle, arrays: dict[str, np.ndarray], n: int, options: SolveOptions):
+    from ..vehicle.loader import with_overrides
+
+    members = []
+    for i in range(n):
+        ov = {k: float(v[i]) for k, v in arrays.items()}
+        try:
+            vi = with_overrides(vehicle, ov)
+        except FourDofError as exc:
+            raise type(exc)(f"setup {i} ({', '.join(f'{k}={v:g}' for k, v in ov.items())}): "
+                            f"{exc}") from None
+        members.append(Assembly(vi, options))
+    ref = members[0]
+    for i, a in enumerate(members[1:], 1):
+        for ax in range(2):
+            if (type(a.kin[ax]) is not type(ref.kin[ax])
+                    or a.axles[ax].kinematics_type != ref.axles[ax].kinematics_type):
+                raise InputError(f"setup {i} changes the {a.axles[ax].name} kinematics type, "
+                                 "which a batch of setups must share", key="overrides")
+        if a.rigid != ref.rigid:
+            raise InputError(f"setup {i} makes the chassis {'rigid' if a.rigid else 'flexible'}; "
+                             "a batch of setups must share rigid or flexible chassis",
+                             key="chassis")
+        if [type(g.tire) for g in a.tire_groups] != [type(g.tire) for g in ref.tire_groups] or \
+                [(g.pressure is None) for g in a.tire_groups] != \
+                [(g.pressure is None) for g in ref.tire_groups]:
+            raise InputError(f"setup {i} changes the tyre models or which corners have a "
+                             "pressure; a batch of setups must share them", key="overrides")
+    return members
+
+
+def _groups(arrays: dict[str, np.ndarray], n: int, pattern, *, invert: bool) -> list[np.ndarray]:
+    """Setups that agree on every key that can change the block (match/no match of pattern)."""
+    keys = [k for k in arrays if bool(pattern.search(k)) != invert]
+    if not keys:
+        return [np.arange(n)]
+    table = np.stack([arrays[k] for k in keys], -1)
+    _, inverse = np.unique(table, axis=0, return_inverse=True)
+    inverse = np.asarray(inverse).reshape(-1)
+    return [np.nonzero(inverse == g)[0] for g in range(int(inverse.max()) + 1)]
+
+
+# -- the solve ------------------------------------------------------------------------------
+def solve_setups(vehicle, overrides: Mapping[str, object], *, ay=None, speed=None, radius=None,
+                 options: SolveOptions | None = None) -> SetupBatchResult:
+    """Solve N setups of ``vehicle`` at M operating points as one array problem.
+
+    ``overrides`` maps dotted ``--set`` keys (numbers in the unit each key names) to
+    arrays of N values; ``ay`` [m/s^2], ``speed`` [m/s], ``radius`` [m]: any two, each a
+    scalar or M values. Keys that change the car's structure (a model type or a file) are
+    refused. Returns a ``SetupBatchResult``; a member that does not converge is flagged
+    with its cause and the others are unaffected. Newton only.
+    """
+    options = options or SolveOptions()
+    if options.method != "newton":
+        raise InputError("solve_setups solves by Newton's method; method "
+                         f"'{options.method}' is for single solves", key="method")
+    if options.drive != "reported":
+        raise InputError("solve_setups does not batch drive = 'combined'; solve those setups "
+                         "one by one", key="drive")
+    arrays, n = _override_arrays(overrides)
+    A, V, Rad = _points(ay, speed, radius)
+    m = A.size
+    members = _members(vehicle, arrays, n, options)
+    kin_groups = _groups(arrays, n, _NOT_KINEMATIC, invert=True)
+    tyre_groups = _groups(arrays, n, _TYRE, invert=False)
+    stack = SetupStack(members, (kin_groups, kin_groups), tyre_groups)
+    X0 = np.empty((n, m, STATE.size))
+    for i, a in enumerate(members):
+        for j in range(m):
+            X0[i, j] = a.initial_state(OperatingPoint(float(A[j]), float(V[j]), float(Rad[j])))
+    X, norm, iters, msgs, travel = _newton(stack, members, A, V, X0, options)
+    conv = norm < options.tolerance
+    records = [[ConvergenceRecord(method="newton", tolerance=options.tolerance,
+                                  iterations=int(iters[i, j]), converged=bool(conv[i, j]),
+                                  message=msgs[i][j], travel_limit=travel[i][j])
+                for j in range(m)] for i in range(n)]
+    res = SetupBatchResult(overrides=arrays, speed_m_s=V, lateral_acceleration_m_s2=A,
+                           radius_m=Rad, converged=conv.copy(), iterations=iters,
+                           max_scaled_residual=norm, errors=np.full((n, m), "", dtype=object),
+                           states=X, columns={}, _members=members, _records=records)
+    # the limit diagnosis of each problem, as a single solve runs it
+    for i in range(n):
+        for j in range(m):
+            r = res.result(i, j)
+            if not r.converged:
+                res.converged[i, j] = False
+                res.errors[i, j] = ("; ".join(r.limit_causes) or r.convergence.message
+                                    or "did not converge")
+    res.columns = _columns(stack, res, A, V)
+    return res
+
+
+def _columns(stack: SetupStack, res: SetupBatchResult, A, V) -> dict[str, np.ndarray]:
+    n, m = res.shape
+    X = res.states
+    op = _ArrayPoint(np.broadcast_to(A, (n, m)), np.broadcast_to(V, (n, m)))
+    try:
+        _R, d = stack.evaluate(X, op, full=True)
+    except KinematicsError:
+        d = None
+    deg = 180.0 / math.pi
+    cols = {"converged": res.converged, "iterations": res.iterations,
+            "max_scaled_residual": res.max_scaled_residual, "error": res.errors,
+            "steer_deg": X[..., STATE.steer] * deg, "body_slip_deg": X[..., STATE.body_slip] * deg,
+            "roll_front_deg": X[..., STATE.roll_front] * deg,
+            "roll_rear_deg": X[..., STATE.roll_rear] * deg}
+    loads = X[..., STATE.loads]
+    for k, c in enumerate(("FL", "FR", "RL", "RR")):
+        cols[f"{c}_normal_load_N"] = loads[..., k]
+    if d is not None:
+        fzs = stack.Fz_static
+        lt = {}
+        for ax, name in enumerate(("front", "rear")):
+            sl = slice(2 * ax, 2 * ax + 2)
+            dz = d["Fz"][..., sl] - fzs[..., sl]
+            lt[name] = 0.5 * (dz[..., 1] - dz[..., 0])
+            for part, key in (("geometric", "jack"), ("elastic", "dq"), ("unsprung", "unsprung")):
+                p = np.broadcast_to(d[key], loads.shape)[..., sl]
+                cols[f"{name}_load_transfer_{part}_N"] = 0.5 * (p[..., 1] - p[..., 0])
+            cols[f"{name}_load_transfer_total_N"] = lt[name]
+        tf = lt["front"] * stack.track[..., 0]
+        tr = lt["rear"] * stack.track[..., 1]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cols["lateral_load_transfer_front_share"] = np.where(
+                np.abs(tf + tr) > 1e-9, tf / (tf + tr), np.nan)
+    return cols
+
+
+@dataclass(frozen=True)
+class _ArrayPoint:
+    """Operating points as (N, B) arrays (the stack's residual calls)."""
+
+    lateral_acceleration_m_s2: np.ndarray
+    speed_m_s: np.ndarray
+
+    @property
+    def yaw_rate_rad_s(self):
+        return self.lateral_acceleration_m_s2 / self.speed_m_s
+
+
+_MAX_STALLS = 3
+_NEAR_CONVERGED = 1e-4
+
+
+def _newton(stack: SetupStack, members, A, V, X0, options: SolveOptions):
+    """Newton over (N, M) problems, each following the single solve's steps.
+
+    The control flow is ``fourdof.solver.core.newton``'s, per problem and vectorised:
+    the same step limit, backtracking, Broyden update near the answer and stall stop, so
+    each member lands where its single solve lands. Returns (X, norm, iterations,
+    messages, travel-limit texts).
+    """
+    n, m, ns = X0.shape
+    tol = options.tolerance
+    max_it = options.max_iterations or 60
+    hs = np.broadcast_to(np.full(ns, 1e-7), (n, ns)).copy()
+    hs[:, STATE.loads] = 1e-7 * stack.W.reshape(n, 1)
+    eye = np.eye(ns)
+    msgs = [["" for _ in range(m)] for _ in range(n)]
+    travel: list[list[str | None]] = [[None for _ in range(m)] for _ in range(n)]
+    scale = stack.scale.reshape(n, 1, ns)
+    ops = {}
+
+    def point(k):
+        if k not in ops:
+            ops[k] = _ArrayPoint(np.repeat(A, k)[None, :].repeat(n, 0),
+                                 np.repeat(V, k)[None, :].repeat(n, 0))
+        return ops[k]
+
+    def resid(Xs, k, rows=None):
+        """Scaled residuals at Xs (n, m, k, ns); a problem outside its tables gets inf."""
+        try:
+            R = stack.evaluate(Xs.reshape(n, m * k, ns), point(k))
+            return (R / scale).reshape(n, m, k, ns), None
+        except KinematicsError:
+            pass
+        out = np.full((n, m, k, ns), np.inf)
+        err = {}
+        idx = zip(*np.nonzero(rows), strict=True) if rows is not None else np.ndindex(n, m)
+        for i, j in idx:
+            a = members[i]
+            opj = OperatingPoint(float(A[j]), float(V[j]), float(V[j] ** 2 / A[j]))
+            try:
+                out[i, j] = a.evaluate(Xs[i, j], opj) / a.scale
+            except KinematicsError as exc:
+                err[(i, j)] = str(exc)
+        return out, err
+
+    def with_jacobian(Xs, rows=None):
+        Xb = np.empty((n, m, ns + 1, ns))
+        Xb[:, :, 0] = Xs
+        Xb[:, :, 1:] = Xs[:, :, None, :] + (eye[None] * hs[:, None, :])[:, None]
+        Rb, err = resid(Xb, ns + 1, rows)
+        R0 = Rb[:, :, 0]
+        with np.errstate(invalid="ignore"):  # inf rows (outside the tables) stay non-finite
+            J = np.swapaxes(Rb[:, :, 1:] - R0[:, :, None, :], -1, -2) / hs[:, None, None, :]
+        return R0, J, err
+
+    X = X0.copy()
+    R, J, err = with_jacobian(X)
+    if err:  # the start put a wheel outside its tables: those start from static attitude
+        for (i, j), text in err.items():
+            msgs[i][j] = f"start moved to static attitude ({text})"
+            X[i, j, STATE.attitude] = 0.0
+            X[i, j, STATE.loads] = members[i].Fz_static
+        rows = np.zeros((n, m), bool)
+        for i, j in err:
+            rows[i, j] = True
+        R2, J2, _ = with_jacobian(X, rows)
+        R, J = np.where(rows[..., None], R2, R), np.where(rows[..., None, None], J2, J)
+    norm = np.max(np.abs(R), -1)
+    iters = np.zeros((n, m), int)
+    stalls = np.zeros((n, m), int)
+    active = np.isfinite(norm) & (norm >= tol)
+    for i, j in zip(*np.nonzero(~np.isfinite(norm)), strict=True):
+        msgs[i][j] = "residual became non-finite"
+    for it in range(max_it + 1):
+        if it == max_it:
+            for i, j in zip(*np.nonzero(active), strict=True):
+                msgs[i][j] = f"no convergence in {max_it} Newton iterations"
+            break
+        if not active.any():
+            break
+        Jr = np.where(active[..., None, None], J, eye)
+        Rr = np.where(active[..., None], R, 0.0)
+        try:
+            dx = np.linalg.solve(Jr, -Rr[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            dx = np.zeros_like(X)
+            for i, j in zip(*np.nonzero(active), strict=True):
+                try:
+                    dx[i, j] = np.linalg.solve(J[i, j], -R[i, j])
+                except np.linalg.LinAlgError:
+                    dx[i, j] = np.linalg.lstsq(J[i, j], -R[i, j], rcond=None)[0]
+        big = np.max(np.abs(dx[..., STATE.balance]), -1)
+        dx = np.where((big > 0.05)[..., None], dx * (0.05 / np.where(big > 0.05, big, 1.0))[..., None],
+                      dx)
+        final_guess = norm < _NEAR_CONVERGED
+        t = np.ones((n, m))
+        pending = active.copy()
+        Xn, Rn, Jn, nn = X.copy(), R.copy(), J.copy(), norm.copy()
+        has_j = np.zeros((n, m), bool)
+        terr: dict = {}
+        while pending.any():
+            Xt = np.where(pending[..., None], X + t[..., None] * dx, X)
+            Rt, e1 = resid(Xt[:, :, None, :], 1, pending)
+            Rt = Rt[:, :, 0]
+            nt = np.max(np.abs(Rt), -1)
+            Jt = J.copy()
+            jt = np.zeros((n, m), bool)
+            # which trials carry their Jacobian, as the single solve decides
+            broyden = pending & final_guess & (nt >= tol) & (nt < 0.1 * norm)
+            need = pending & ((final_guess & ~(nt < tol) & ~broyden) | (~final_guess & (t == 1.0)))
+            need &= np.isfinite(nt)
+            if broyden.any():
+                step = Xt - X
+                num = Rt - R - np.einsum("...ij,...j->...i", J, step)
+                den = np.einsum("...i,...i->...", step, step)
+                upd = J + num[..., :, None] * step[..., None, :] / np.where(den > 0, den, 1.0
+                                                                            )[..., None, None]
+                Jt = np.where(broyden[..., None, None], upd, Jt)
+                jt |= broyden
+            if need.any():
+                Rj, Jj, e2 = with_jacobian(Xt, need)
+                Rt = np.where(need[..., None], Rj, Rt)
+                nt = np.where(need, np.max(np.abs(Rj), -1), nt)
+                Jt = np.where(need[..., None, None], Jj, Jt)
+                jt |= need
+                for key, text in (e2 or {}).items():
+                    terr[key] = text
+            jt |= pending & final_guess & (nt < tol)
+            for key, text in (e1 or {}).items():
+                terr[key] = text
+            ok = np.isfinite(nt) & (nt < (1 - 1e-4 * t) * norm)
+            take = pending & (ok | (t < 1.0 / 64))
+            Xn[take], Rn[take], nn[take] = Xt[take], Rt[take], nt[take]
+            Jn[take] = Jt[take]
+            has_j[take] = jt[take]
+            pending &= ~take
+            t = np.where(pending, 0.5 * t, t)
+        iters[active] += 1
+        bad = active & ~np.isfinite(nn)
+        for i, j in zip(*np.nonzero(bad), strict=True):
+            text = terr.get((i, j))
+            msgs[i][j] = f"wheel travel limit: {text}" if text else "residual became non-finite"
+            travel[i][j] = text
+        no_descent = active & ~bad & (nn > 0.999 * norm)
+        stalls = np.where(no_descent, stalls + 1, np.where(active & ~bad, 0, stalls))
+        stop = no_descent & (stalls >= _MAX_STALLS)
+        for i, j in zip(*np.nonzero(stop), strict=True):
+            msgs[i][j] = (f"Newton stalled: {_MAX_STALLS} steps in a row cut the residual by "
+                          f"less than 0.1 % (largest scaled residual {norm[i, j]:.1e})")
+        move = active & ~bad & ~stop
+        late = move & ~has_j  # accepted after backtracking: the exact Jacobian at the new point
+        if late.any():
+            Rl, Jl, _ = with_jacobian(Xn, late)
+            Rn = np.where(late[..., None], Rl, Rn)
+            Jn = np.where(late[..., None, None], Jl, Jn)
+            nn = np.where(late, np.max(np.abs(Rl), -1), nn)
+        X[move], R[move], J[move], norm[move] = Xn[move], Rn[move], Jn[move], nn[move]
+        norm = np.where(bad, np.inf, norm)
+        active = move & (norm >= tol)
+        for i, j in zip(*np.nonzero(move & ~np.isfinite(norm)), strict=True):
+            msgs[i][j] = "residual became non-finite"
+    return X, norm, iters, msgs, travel

@@ -1,0 +1,144 @@
+"""A stack of setups of one car as one assembly with a leading setup axis.
+
+``SetupStack`` is an ``Assembly`` whose parameters carry a leading axis of N
+setups: a state array of shape (N, B, STATE.size) is evaluated by the same
+model chain (``Assembly.evaluate``) in one call, every parameter broadcasting
+as (N, 1) for a per-setup scalar, (N, 1, 2) per axle pair and (N, 1, 4) per
+corner. The kinematics and tyre blocks are called once per group of setups
+that share them (one group when only springs, bars, stops, masses, aero,
+chassis or pressures vary).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..kinematics.base import AxleChannels
+from ..solver.assembly import Assembly, TireGroup, group_tire_forces
+from ..springs import ElasticConstants
+from ..vehicle.model import Aero
+
+
+def _stack(values, trailing: int) -> np.ndarray:
+    """Per-setup values stacked to (N, 1) (scalars) or (N, 1, k) (vectors of k)."""
+    a = np.asarray([np.asarray(v, float) for v in values])
+    return a.reshape(a.shape[0], 1, *a.shape[1:]) if trailing else a.reshape(-1, 1)
+
+
+class _GroupedAxleKinematics:
+    """One axle's kinematics over a stack: each group of setups evaluated by its own object."""
+
+    def __init__(self, groups: list[tuple[object, np.ndarray]], n: int) -> None:
+        self.groups = groups
+        self.n = n
+
+    def evaluate_channels(self, travel_left, travel_right) -> AxleChannels:
+        if len(self.groups) == 1:
+            return self.groups[0][0].evaluate_channels(travel_left, travel_right)
+        parts = [(members, kin.evaluate_channels(travel_left[members], travel_right[members]))
+                 for kin, members in self.groups]
+        first = parts[0][1]
+        shape = travel_left.shape
+
+        def gather(name):
+            if getattr(first, name) is None:
+                return None
+            out = np.empty(shape + getattr(first, name).shape[len(shape) :])
+            for members, ch in parts:
+                out[members] = np.broadcast_to(getattr(ch, name),
+                                               (members.size,) + out.shape[1:])
+            return out
+
+        return AxleChannels(values=gather("values"), spring_jacobian=gather("spring_jacobian"),
+                            bar_jacobian=gather("bar_jacobian"),
+                            jacking_matrix=gather("jacking_matrix"),
+                            roll_centre_height_m=gather("roll_centre_height_m"),
+                            roll_centre_lateral_m=gather("roll_centre_lateral_m"))
+
+
+class SetupStack(Assembly):
+    """N setups' assemblies as one, for state arrays of shape (N, B, STATE.size).
+
+    members : the setups' own (single) assemblies, same options, same structure
+    kinematics_groups : per axle, a list of (member index array) that share kinematics
+    tyre_groups : a list of member index arrays that share tyre models
+    """
+
+    def __init__(self, members: list[Assembly], kinematics_groups, tyre_groups) -> None:
+        # deliberately not Assembly.__init__: every parameter is the members' own, stacked
+        m0 = members[0]
+        n = len(members)
+        self.members = members
+        self.n = n
+        self.vehicle = m0.vehicle
+        self.options = m0.options
+        self.rigid = m0.rigid
+        self.steered = m0.steered
+        self._drive_corners = None
+        self.axles = m0.axles
+
+        def per(name, trailing=False):
+            return _stack([getattr(a, name) for a in members], trailing)
+
+        for name in ("L", "W", "m", "h_s", "cg_height", "ackermann", "k_ch"):
+            setattr(self, name, per(name))
+        for name in ("x", "y0", "Fz_static", "m_u", "compliance", "Q_static", "_unsprung_coef",
+                     "m_half", "y_cg_half", "track", "scale"):
+            setattr(self, name, per(name, True))
+        self.x_cg = per("x_cg").reshape(n, 1, 1)
+        self.y_cg = per("y_cg").reshape(n, 1, 1)
+        aeros = [a.aero for a in members]
+        self.aero = Aero(**{f: _stack([getattr(x, f) for x in aeros], False) for f in
+                            ("downforce_area_m2", "front_share", "drag_area_m2",
+                             "air_density_kg_per_m3")})
+        self.elastic = [self._stack_elastic([a.elastic[i] for a in members]) for i in range(2)]
+        self.kin = tuple(_GroupedAxleKinematics(
+            [(members[int(g[0])].kin[i], g) for g in kinematics_groups[i]], n) for i in range(2))
+        self._tyre_member_groups = []
+        for g in tyre_groups:
+            rep = members[int(g[0])]
+            tg = []
+            for k, grp in enumerate(rep.tire_groups):
+                ps = [a.tire_groups[k].pressure for a in (members[int(i)] for i in g)]
+                p = None if grp.pressure is None else _stack(ps, True)
+                tg.append(TireGroup(grp.tire, grp.idx, grp.sign, p, grp.scalar))
+            self._tyre_member_groups.append((g, tg))
+        self.tire_groups = self._tyre_member_groups[0][1] if len(tyre_groups) == 1 else None
+
+    @staticmethod
+    def _stack_elastic(cs: list[ElasticConstants]) -> ElasticConstants:
+        has_stop = any(c.stop_rate_N_per_m is not None for c in cs)
+
+        def stop(c, name):
+            v = getattr(c, name)
+            return np.zeros(2) if v is None else v
+
+        return ElasticConstants(
+            spring_rate_N_per_m=_stack([c.spring_rate_N_per_m for c in cs], True),
+            bar_rate_N_per_m=_stack([c.bar_rate_N_per_m for c in cs], False),
+            stop_rate_N_per_m=(_stack([stop(c, "stop_rate_N_per_m") for c in cs], True)
+                               if has_stop else None),
+            stop_gap_m=(_stack([stop(c, "stop_gap_m") for c in cs], True) if has_stop else None),
+            stop_force_static_N=(_stack([stop(c, "stop_force_static_N") for c in cs], True)
+                                 if has_stop else None),
+            preload_N=_stack([c.preload_N for c in cs], True),
+            static_generalised_N=_stack([c.static_generalised_N for c in cs], True),
+            has_bar=any(c.has_bar for c in cs))
+
+    def tire_forces(self, alpha, gamma, fz):
+        """Fy and Mz (N, B, 4): each group of setups through its own tyre models."""
+        am = self.options.aligning_moment
+        if len(self._tyre_member_groups) == 1:
+            return group_tire_forces(self._tyre_member_groups[0][1], alpha, gamma, fz, am)
+        fy = np.empty(np.broadcast(alpha, gamma, fz).shape)
+        mz = np.zeros_like(fy)
+        for members, groups in self._tyre_member_groups:
+            fy[members], mz[members] = group_tire_forces(groups, alpha[members], gamma[members],
+                                                         fz[members], am)
+        return fy, mz
+
+    def _downforce(self, V):
+        return self.aero.downforce_N(V)
+
+    def initial_state(self, op):  # pragma: no cover - the members give their own
+        raise NotImplementedError("a stack's start is each member's own initial_state")

@@ -1,0 +1,112 @@
+"""Batched setups (``fourdof.solve_setups``) equal N single solves, member by member."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import fourdof
+from fourdof.errors import InputError
+from fourdof.vehicle.loader import with_overrides
+
+REPO = Path(__file__).resolve().parents[2]
+CARS = sorted((REPO / "examples").glob("*/vehicle.toml"))
+G = 9.80665
+
+
+def _setups(v):
+    """Three setups: front spring, chassis stiffness and (where there is one) front bar varied."""
+    k0 = v.front.springs[0].rate_N_per_m
+    ov = {"front.spring.rate_N_per_m": np.array([1.0, 0.7, 1.4]) * k0,
+          "chassis.torsional_stiffness_N_m_per_deg": np.array([3000.0, 8000.0, 20000.0])}
+    if v.front.bar is not None:
+        ov["front.bar.bench_rate_N_per_m"] = np.array([1.0, 0.3, 5.0]) * v.front.bar.bench_rate_N_per_m
+    if v.front.kinematics_type == "linear":  # a kinematic key: the setups' kinematics differ
+        ov["front.kinematics.roll_centre_height_m"] = np.array([0.03, 0.06, 0.03])
+    if v.front.pressure_Pa[0] is not None:
+        ov["front.tire_pressure_kPa"] = np.array([0.9, 1.0, 1.1]) * v.front.pressure_Pa[0] / 1e3
+    return ov
+
+
+def _cause(res):
+    return "" if res.converged else ("; ".join(res.limit_causes) or res.convergence.message)
+
+
+@pytest.mark.parametrize("car", CARS, ids=[p.parent.name for p in CARS])
+def test_batched_setups_equal_single_solves(car):
+    v = fourdof.load_vehicle(car)
+    ov = _setups(v)
+    # a low point, one near the limit and one far past it: some members must fail
+    g = np.array([0.5, 1.0, 3.2])
+    res = fourdof.solve_setups(v, ov, ay=g * G, radius=50.0)
+    assert res.shape == (3, 3)
+    assert not res.converged[:, 2].any()  # 3.2 g at R 50 m is beyond every shipped car
+    assert res.converged[:, 0].all()
+    df = res.to_pandas()
+    assert len(df) == 9
+    for k in ov:
+        assert k in df.columns
+    for i in range(3):
+        vi = with_overrides(v, {k: float(a[i]) for k, a in ov.items()})
+        for j in range(3):
+            single = fourdof.solve(vi, ay=g[j] * G, radius=50.0, raise_on_failure=False)
+            member = res.result(i, j)
+            row = df[(df.setup == i) & (df.point == j)].iloc[0]
+            assert single.converged == bool(res.converged[i, j]) == bool(row.converged)
+            assert _cause(single) == res.errors[i, j] == row.error
+            assert single.convergence.iterations == res.iterations[i, j]
+            if not single.converged:
+                assert res.errors[i, j]
+                continue
+            for key, val in single.body.items():
+                assert member.body[key] == pytest.approx(val, rel=1e-9, abs=1e-9), key
+            for c in single.corners:
+                s_c, m_c = single.corners[c], member.corners[c]
+                assert m_c["normal_load_N"] == pytest.approx(s_c["normal_load_N"], rel=1e-9)
+                assert m_c["pressure_Pa"] == s_c["pressure_Pa"]
+                assert row[f"{c}_normal_load_N"] == pytest.approx(s_c["normal_load_N"], rel=1e-9)
+            for a in ("front", "rear"):
+                lt = single.axles[a]["load_transfer_N"]
+                for part in ("geometric", "elastic", "unsprung"):
+                    assert row[f"{a}_load_transfer_{part}_N"] == pytest.approx(
+                        lt[part], rel=1e-9, abs=1e-6)
+            assert row.lateral_load_transfer_front_share == pytest.approx(
+                single.balance["lateral_load_transfer_front_share"], rel=1e-9)
+            assert row.steer_deg == pytest.approx(single.body["steer_deg"], rel=1e-9)
+            assert row.body_slip_deg == pytest.approx(single.body["body_slip_deg"], rel=1e-9,
+                                                      abs=1e-12)
+
+
+def test_setups_to_dict_and_shapes():
+    v = fourdof.load_vehicle(REPO / "examples/minimal/vehicle.toml")
+    res = fourdof.solve_setups(v, {"front.spring.rate_N_per_m": [50000.0, 70000.0]},
+                               speed=[15.0, 20.0], radius=40.0)
+    d = res.to_dict()
+    assert d["overrides"]["front.spring.rate_N_per_m"] == [50000.0, 70000.0]
+    assert np.shape(d["steer_deg"]) == (2, 2)
+    assert d["radius_m"] == [40.0, 40.0]
+    assert res.converged.all()
+    # a stiffer front spring takes more of the elastic load transfer at the front
+    el = np.array(d["front_load_transfer_elastic_N"])
+    assert np.all(el[1] > el[0])
+
+
+@pytest.mark.parametrize("overrides, words", [
+    ({"front.tire.file": [1.0, 2.0]}, "structure"),
+    ({"front.kinematics.type": [1.0]}, "structure"),
+    ({"front.spring.rate_N_per_m": [1.0, 2.0], "rear.spring.rate_N_per_m": [1.0]}, "same length"),
+    ({"front.spring.rate_N_per_m": [[1.0, 2.0]]}, "1-D"),
+    ({"front.spring.rate_N_per_m": [np.nan]}, "finite"),
+    ({}, "at least one"),
+])
+def test_setups_refuse_bad_overrides(overrides, words):
+    v = fourdof.load_vehicle(REPO / "examples/minimal/vehicle.toml")
+    with pytest.raises(InputError, match=words):
+        fourdof.solve_setups(v, overrides, ay=5.0, radius=40.0)
+
+
+def test_setups_name_the_member_with_a_bad_value():
+    v = fourdof.load_vehicle(REPO / "examples/minimal/vehicle.toml")
+    with pytest.raises(InputError, match="setup 1"):
+        fourdof.solve_setups(v, {"front.spring.rate_N_per_m": [50000.0, -1.0]}, ay=5.0,
+                             radius=40.0)
