@@ -20,16 +20,25 @@ class Registry:
         self.role = role
         self._builders: dict[str, Callable[..., Any]] = {}
         self._docs: dict[str, str] = {}
+        self._traits: dict[str, dict[str, Any]] = {}
 
-    def register(self, name: str, doc: str = "") -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+    def register(self, name: str, doc: str = "", **traits: Any
+                 ) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+        """Register a builder for ``type = name``; ``traits`` are the type's hooks for the
+        loader (for kinematics: ``ir_from_file``, ``solid``, see ``KINEMATICS_TRAITS``)."""
         def deco(fn: Callable[..., Any]) -> Callable[..., Any]:
             if name in self._builders:
                 raise RuntimeError(f"{self.role} type '{name}' registered twice")
             self._builders[name] = fn
             self._docs[name] = doc or (fn.__doc__ or "").strip().split("\n")[0]
+            self._traits[name] = dict(traits)
             return fn
 
         return deco
+
+    def trait(self, name: str, trait: str, default: Any = None) -> Any:
+        """One hook of a registered type (``default`` where the entry does not set it)."""
+        return self._traits.get(name, {}).get(trait, default)
 
     def names(self) -> list[str]:
         return sorted(self._builders)
@@ -52,3 +61,10 @@ TIRE_TYPES = Registry("tire")
 
 KINEMATICS_TYPES = Registry("kinematics")
 """Builders ``(section, *, context: fourdof.kinematics.base.AxleContext) -> AxleKinematics``."""
+
+KINEMATICS_TRAITS = {
+    "ir_from_file": "the installation ratios come only from the [axle.spring]/[axle.bar] "
+                    "tables (the geometry gives none), so the loader requires them there",
+    "solid": "the two wheels are on one beam (Axle.solid)",
+}
+"""The hooks a kinematics registry entry may set (default False)."""

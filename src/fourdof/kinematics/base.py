@@ -169,6 +169,8 @@ class AxleKinematics(ABC):
     """Kinematics of an axle: left and right evaluated together."""
 
     roll_centre_method: str = "fixed"
+    #: capability: the two wheels are on one beam (a solid axle)
+    solid: bool = False
 
     @abstractmethod
     def evaluate(self, travel_left: ArrayLike, travel_right: ArrayLike,

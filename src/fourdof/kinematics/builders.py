@@ -30,7 +30,8 @@ def _or(v: float | None, default: float) -> float:
 
 
 @KINEMATICS_TYPES.register(
-    "linear", "constant roll centre, camber gain, bump steer and installation ratios")
+    "linear", "constant roll centre, camber gain, bump steer and installation ratios",
+    ir_from_file=True)
 def build_linear(section: Section, *, context: AxleContext) -> AxleKinematics:
     """Linear kinematics from constant coefficients (see module docstring for the keys)."""
     section.string("type", None)
@@ -338,7 +339,8 @@ def _with_spring_ir(c, ir: float):
 
 
 # -- solid axle ------------------------------------------------------------------------------
-@KINEMATICS_TYPES.register("solid_axle", "beam axle with Panhard bar or Watt's link")
+@KINEMATICS_TYPES.register("solid_axle", "beam axle with Panhard bar or Watt's link",
+                           ir_from_file=True, solid=True)
 def build_solid_axle(section: Section, *, context: AxleContext) -> AxleKinematics:
     """Solid axle: ``spring_base_m``, ``locating``, Panhard or Watt's keys, ``roll_steer``."""
     from .solid_axle import SolidAxle

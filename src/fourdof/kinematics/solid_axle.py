@@ -67,6 +67,7 @@ class SolidAxle(AxleKinematics):
     """
 
     roll_centre_method = "solid_axle"
+    solid = True
 
     def __init__(self, *, track_m: float, spring_base_m: float, locating: str = "panhard",
                  panhard_body_end_height_m: float = 0.25, panhard_axle_end_height_m: float = 0.25,

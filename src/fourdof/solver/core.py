@@ -219,6 +219,18 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
     return X, (Rp, det.row if isinstance(det, _BatchRow) else _row0(det, N_STATES + 1))
 
 
+FP_INNER_STEPS = 20
+"""Most Newton steps of the balance block (steer, slip) inside one fixed-point iteration."""
+
+FP_STALL_WINDOW = 100
+FP_STALL_GAIN = 0.01
+"""The fixed-point loop stops, flagged, when ``FP_STALL_WINDOW`` iterations in a row cut the
+best residual so far by less than ``FP_STALL_GAIN`` (a point past the limit, where the loop
+circles instead of converging). With the iteration cap this bounds every fixed-point solve to
+``max_iterations * (2 + 2 * FP_INNER_STEPS)`` residual evaluations, and in practice to about
+``FP_STALL_WINDOW`` iterations when it cannot converge."""
+
+
 def fixed_point(asm: Assembly, op, X0, rec: ConvergenceRecord):
     """The lesson's loop: balance block -> roll/load-transfer block (chord step), relaxed."""
     o = asm.options
@@ -247,6 +259,7 @@ def fixed_point(asm: Assembly, op, X0, rec: ConvergenceRecord):
         X[STATE.loads] = asm.Fz_static
     X_ok = X.copy()
     bal = STATE.balance
+    best: list[float] = []  # the best residual so far, per iteration (the stall test)
     for it in range(max_it + 1):
         try:
             R = asm.scaled(X, op)
@@ -255,12 +268,24 @@ def fixed_point(asm: Assembly, op, X0, rec: ConvergenceRecord):
             norm = float(np.max(np.abs(R)))
             if _record(rec, it, norm, o.tolerance, max_it, "fixed-point"):
                 break
+            best.append(min(norm, best[-1]) if best else norm)
+            if it >= FP_STALL_WINDOW and best[-1] > (1.0 - FP_STALL_GAIN) * best[-1 - FP_STALL_WINDOW]:
+                rec.iterations = it
+                rec.message = (f"fixed-point stalled: {FP_STALL_WINDOW} iterations cut the "
+                               f"residual by less than {FP_STALL_GAIN:.0%} (largest scaled "
+                               f"residual {norm:.1e})")
+                break
             # 1. balance block: steer and body slip at frozen loads and attitude (inner Newton)
-            for _ in range(20):
-                Rb = asm.scaled(X, op)
-                nfev += 1
-                if np.max(np.abs(Rb[bal])) < 0.1 * o.tolerance:
+            Rb = R  # at X: the residuals just evaluated
+            prev = math.inf
+            for k in range(FP_INNER_STEPS):
+                if k:
+                    Rb = asm.scaled(X, op)
+                    nfev += 1
+                nb = float(np.max(np.abs(Rb[bal])))
+                if nb < 0.1 * o.tolerance or nb >= prev:  # balanced, or no longer improving
                     break
+                prev = nb
                 h = 1e-7
                 Xb = X[None, :] + h * np.eye(STATE.size)[bal]
                 Rp = asm.scaled(Xb, op)
@@ -274,10 +299,12 @@ def fixed_point(asm: Assembly, op, X0, rec: ConvergenceRecord):
                 if big > 0.05:
                     d *= 0.05 / big
                 X[bal] += d
+                Rb = None
             # 2. roll / load-transfer block: attitude and wheel loads from the forces, one chord
             #    step with the static stiffness (tyre compliance and jacking included)
-            Rb = asm.scaled(X, op)
-            nfev += 1
+            if Rb is None:  # the last balance step moved X after its residuals were taken
+                Rb = asm.scaled(X, op)
+                nfev += 1
             if body_on:
                 X[body] -= w * (Kb_inv @ Rb[body])
             else:

@@ -51,8 +51,6 @@ _TOP_KEYS = ("name", "description", "mass", "geometry", "chassis", "front", "rea
 _AXLE_KEYS = ("track_m", "loaded_radius_m", "static_camber_deg", "static_toe_in_deg",
               "tire_vertical_rate_N_per_m", "tire_pressure_kPa", "ride_height_m", "steered",
               "driven", "mirror_right_tire", "tire", "kinematics", "spring", "bar", "bump_stop")
-#: kinematics types whose installation ratios come only from the [axle.spring]/[axle.bar] tables
-_IR_FROM_FILE = frozenset({"linear", "solid_axle"})
 
 
 # -- entry points -------------------------------------------------------------------------------
@@ -389,7 +387,8 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
     ksec = sec.section("kinematics")
     assert ksec is not None
     ktype, kbuild = _builder(KINEMATICS_TYPES, ksec)
-    ir_required = ktype in _IR_FROM_FILE
+    # the type's registry entry says whether the file must give the installation ratios
+    ir_required = bool(KINEMATICS_TYPES.trait(ktype, "ir_from_file", False))
 
     sl, sr = side_tables(sec, "spring", required=True)  # type: ignore[misc]
     spring_l, ir_l = _spring(sl, ir_required=ir_required)
@@ -417,8 +416,8 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
         name=name, track_m=track, x_m=ctx.x_m, kinematics=kin, tires=tires,
         springs=(spring_l, spring_r), bar=bar, bump_stops=bump,
         tire_vertical_rate_N_per_m=(kz[0], kz[1]), loaded_radius_m=(radius[0], radius[1]),
-        steered=steered, driven=driven, solid=ktype == "solid_axle" or bool(
-            getattr(kin, "solid", False)),
+        steered=steered, driven=driven,
+        solid=bool(KINEMATICS_TYPES.trait(ktype, "solid", False)) or kin.solid,
         pressure_Pa=pressure, ride_height_m=ride, kinematics_type=ktype)
 
 
