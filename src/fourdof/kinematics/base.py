@@ -140,6 +140,9 @@ class CornerKinematics(ABC):
     roll_centre_method: str = "fixed"
     #: a frozen-motion-ratio variant exists and this flag says whether it is frozen
     motion_ratio_frozen: bool = False
+    #: capability: the corner is a tabulated curve set that ``table.pair_raw`` can evaluate
+    #: together with the other corner of its axle in one polynomial evaluation
+    pairable_table: bool = False
 
     @abstractmethod
     def evaluate(self, travel_m: ArrayLike, rack_m: ArrayLike = 0.0) -> CornerState:
@@ -166,6 +169,8 @@ class AxleKinematics(ABC):
     """Kinematics of an axle: left and right evaluated together."""
 
     roll_centre_method: str = "fixed"
+    #: capability: the two wheels are on one beam (a solid axle)
+    solid: bool = False
 
     @abstractmethod
     def evaluate(self, travel_left: ArrayLike, travel_right: ArrayLike,

@@ -126,6 +126,8 @@ class TableCorner(CornerKinematics):
     roll_centre_method : recorded for reports ("table", "velocity", "wishbone_planes")
     """
 
+    pairable_table = True
+
     def __init__(self, curves: CornerCurves, *, side: float, half_track_m: float,
                  name: str = "corner", extrapolate: str = "error",
                  default_spring_ir: float = 1.0, default_bar_ir: float = 1.0,
@@ -447,9 +449,7 @@ def pair_coefficients(left, right) -> np.ndarray | None:
     channels then come from one search and one gather (:func:`pair_raw`). The axle computes
     this once, when it is built.
     """
-    ok = (isinstance(left, TableCorner) and isinstance(right, TableCorner)
-          and type(left).evaluate is TableCorner.evaluate
-          and type(right).evaluate is TableCorner.evaluate
+    ok = (left.pairable_table and right.pairable_table
           and left._pp.x.shape == right._pp.x.shape and np.array_equal(left._pp.x, right._pp.x)
           and left._pp.order == right._pp.order)
     return np.stack([left._pp.c[..., :8], right._pp.c[..., :8]]) if ok else None
