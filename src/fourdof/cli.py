@@ -51,6 +51,9 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return 2
     try:
+        from .commands._common import check_outputs
+
+        check_outputs(args)  # an unwritable output path is refused before any computation
         return int(args.func(args) or 0)
     except FourDofError as exc:
         print(f"fourdof {args.command}: {exc}", file=sys.stderr)

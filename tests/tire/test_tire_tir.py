@@ -18,6 +18,11 @@ EXPECTED_VERSION = {"MagicFormula61_Parameters.tir": "6.1", "MagicFormula62_Para
 
 GOOD = EXAMPLE_TIRES / "gt_slick.tir"
 
+# the coefficient keys a usable file must give (docs/tire.md), with plausible values
+REQUIRED_COEFFS = ("[LATERAL_COEFFICIENTS]\nPCY1 = 1.3\nPDY1 = 1.2\nPKY1 = -20\nPKY2 = 1.5\n"
+                   "[LONGITUDINAL_COEFFICIENTS]\nPCX1 = 1.6\nPDX1 = 1.3\nPKX1 = 25\n"
+                   "[ALIGNING_COEFFICIENTS]\nQBZ1 = 10\nQCZ1 = 1.2\nQDZ1 = 0.1\n")
+
 
 @pytest.mark.parametrize("name", DATA_NAMES)
 def test_reference_files_parse(name):
@@ -64,7 +69,7 @@ def test_quoted_strings_and_comments():
     text = ("[MDI_HEADER]\nFILE_TYPE = 'tir'  $ description\n! comment line\n"
             "$ description line\n[MODEL]\nFITTYP = 61 ! trailing comment\n"
             "TYRESIDE = \"LEFT\"\nNOTE = 'a $ inside quotes'\n[VERTICAL]\nFNOMIN = 4000\n"
-            "[LATERAL_COEFFICIENTS]\nPCY1 = 1.3\n")
+            "[DIMENSION]\nUNLOADED_RADIUS = 0.3\n" + REQUIRED_COEFFS)
     tf = parse_tir_text(text, "q.tir")
     assert tf.params["FILE_TYPE"] == "tir"
     assert tf.params["TYRESIDE"] == "LEFT"

@@ -60,6 +60,27 @@ def load(args: argparse.Namespace, path: str | None = None):
     return load_vehicle(p, overrides=overrides)
 
 
+#: argument names (``dest``) that hold an output file path; ``--json`` without a file ("-")
+#: and the boolean ``--json`` of some commands are not paths
+OUTPUT_ARGS = ("json", "csv", "plot", "output")
+
+
+def check_outputs(args: argparse.Namespace) -> None:
+    """Refuse, right after argument parsing and before any computation, an output path that
+    cannot be written (``fourdof.io.check_output_path``: one sentence naming the path, exit
+    code 2, nothing left behind)."""
+    from ..io import check_output_path
+
+    for name in OUTPUT_ARGS:
+        target = getattr(args, name, None)
+        if isinstance(target, str) and target != "-":
+            flag = "-o/--output" if name == "output" else f"--{name}"
+            try:
+                check_output_path(target)
+            except InputError as exc:
+                raise InputError(f"{flag}: {exc}") from None
+
+
 def emit_json(target: str | None, obj) -> None:
     if target is None:
         return
@@ -84,18 +105,30 @@ def g_to_si(ay_g: float | None) -> float | None:
 
 
 def emit_result(args: argparse.Namespace, res) -> int:
-    """Write an analysis result as the arguments ask (--json, --csv, --plot), then its table."""
-    if args.json:
-        emit_json(args.json, res.to_dict())
-    emit_csv(getattr(args, "csv", None), res.to_pandas())
+    """Write an analysis result as the arguments ask (--json, --csv, --plot), then its table.
+
+    The files are written as one set (``fourdof.io.write_outputs``): all are rendered and
+    written to temporaries first, then renamed, so an interrupted run never leaves a new
+    JSON beside the previous run's plot."""
+    from ..io import figure_bytes, write_outputs
+
+    files: dict[str, str | bytes] = {}
+    if args.json == "-":
+        sys.stdout.write(dumps_json(res.to_dict()) + "\n")
+    elif args.json:
+        files[args.json] = dumps_json(res.to_dict()) + "\n"
+    if getattr(args, "csv", None):
+        files[args.csv] = res.to_pandas().to_csv(index=False)
     if getattr(args, "plot", None):
         import matplotlib.pyplot as plt
 
         fig = res.plot()
         try:
-            emit_plot(args.plot, fig)
+            files[args.plot] = figure_bytes(fig, args.plot)
         finally:
             plt.close(fig)
+    if files:
+        write_outputs(files)
     if args.json != "-":
         print(res.table())
         for what, target in (("JSON", args.json), ("CSV", getattr(args, "csv", None)),

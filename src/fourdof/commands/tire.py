@@ -32,15 +32,46 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
+#: accepted ranges of the point arguments: (low, high, unit for the message)
+_ARG_RANGES = {"load": (0.0, 1e7, "N"), "slip": (-89.0, 89.0, "deg"),
+               "camber": (-89.0, 89.0, "deg"), "kappa": (-100.0, 100.0, ""),
+               "pressure": (1e3, 1e8, "Pa")}
+
+
+def _check_args(args: argparse.Namespace) -> None:
+    for name, (lo, hi, unit) in _ARG_RANGES.items():
+        v = getattr(args, name)
+        if v is None:
+            continue
+        if not math.isfinite(v):
+            raise InputError(f"--{name}: found {v}, expected a finite number")
+        if not lo <= v <= hi:
+            raise InputError(f"--{name}: found {v:g}, expected a value from {lo:g} to {hi:g}"
+                             + (f" {unit}" if unit else ""))
+
+
+def _finite_point(tire, file: str, fz: float, a: float, g: float, kappa: float,
+                  pressure: float | None):
+    """Forces and dFy/dalpha at one point; an InputError naming the file if not finite."""
+    try:
+        with np.errstate(all="ignore"):
+            f = tire.forces(a, g, fz, longitudinal_slip=kappa, pressure=pressure)
+            cs = tire.cornering_stiffness(fz, g, pressure=pressure)
+    except ArithmeticError as exc:  # ZeroDivisionError, OverflowError in the scalar path
+        raise InputError(f"the coefficients give no finite forces at this point "
+                         f"({type(exc).__name__}), expected finite ones", file=file) from None
+    for name, v in (("Fy", f.fy), ("Fx", f.fx), ("Mz", f.mz), ("dFy/dalpha", cs)):
+        if not np.all(np.isfinite(v)):
+            raise InputError(f"the coefficients give a non-finite {name} at Fz = {fz:g} N, "
+                             f"alpha = {math.degrees(a):g} deg, gamma = {math.degrees(g):g} "
+                             f"deg, kappa = {kappa:g}, expected a finite value", file=file)
+    return f, cs
+
+
 def run(args: argparse.Namespace) -> int:
     from ..tire.magic_formula import MagicFormula
 
-    for name in ("load", "slip", "camber", "kappa", "pressure"):
-        v = getattr(args, name)
-        if v is not None and not math.isfinite(v):
-            raise InputError(f"--{name}: found {v}, expected a finite number")
-    if args.pressure is not None and args.pressure <= 0:
-        raise InputError(f"--pressure: found {args.pressure:g}, expected a positive value in Pa")
+    _check_args(args)
     tire = MagicFormula.from_tir(args.file, limits=args.limits)
     if args.plot:
         _plot(tire, args.plot, args.pressure)
@@ -48,13 +79,13 @@ def run(args: argparse.Namespace) -> int:
         return 0
     fz = tire.nominal_load_N if args.load is None else args.load
     a, g = math.radians(args.slip), math.radians(args.camber)
-    f = tire.forces(a, g, fz, longitudinal_slip=args.kappa, pressure=args.pressure)
+    f, cs = _finite_point(tire, str(args.file), fz, a, g, args.kappa, args.pressure)
     res = {
         "file": str(args.file), "mf_version": tire.mf_version, "limits": tire.limits,
         "load_N": fz, "slip_deg": args.slip, "camber_deg": args.camber, "kappa": args.kappa,
         "pressure_Pa": tire.inflation_pressure_Pa if args.pressure is None else args.pressure,
         "Fy_N": float(f.fy), "Fx_N": float(f.fx), "Mz_Nm": float(f.mz),
-        "cornering_stiffness_N_per_deg": float(tire.cornering_stiffness(fz, g)) * math.pi / 180,
+        "cornering_stiffness_N_per_deg": float(cs) * math.pi / 180,
         "out_of_range": tire.out_of_range(a, g, fz, args.kappa, args.pressure),
     }
     if args.json:

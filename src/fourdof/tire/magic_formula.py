@@ -110,6 +110,10 @@ class _MathOps:
 
 _SCALAR_TYPES = (float, int)
 
+#: coefficient sets already found finite by ``MagicFormula.check_finite`` (the check costs
+#: a few ms; a vehicle loads the same file for several corners and many times in a sweep)
+_FINITE_SETS: set = set()
+
 
 class MagicFormula(TireModel):
     """A Magic Formula tyre from a .tir file (see the module docstring).
@@ -164,17 +168,65 @@ class MagicFormula(TireModel):
         """Read a .tir file (``fourdof.tire.tir``) and build the tyre."""
         tf = path if isinstance(path, TirFile) else read_tir(path)
         nums = {k: v for k, v in tf.params.items() if isinstance(v, float)}
-        return cls(nums, tf.mf_version, limits=limits, alpha_star=alpha_star,
+        tire = cls(nums, tf.mf_version, limits=limits, alpha_star=alpha_star,
                    name=f"MF {tf.mf_version} ({tf.path.name})", source=str(tf.path),
                    tyreside=str(tf.params.get("TYRESIDE", "LEFT")).upper())
+        tire.check_finite(str(tf.path))
+        return tire
+
+    def check_finite(self, file: str | None = None) -> None:
+        """Refuse (``InputError`` naming ``file``) a coefficient set that gives a non-finite
+        Fy, Fx, Mz or dFy/dalpha anywhere on a grid over the file's own ranges: loads 0 to
+        1.5 x max(FZMAX, 2 FNOMIN), ALPMIN..ALPMAX, CAMMIN..CAMMAX, KPUMIN..KPUMAX and, for
+        MF 6.x, PRESMIN..PRESMAX. The load-time check of degenerate sets that the bounds of
+        ``fourdof.tire.tir`` do not catch alone (an exponent or a product that overflows)."""
+        from ..errors import InputError
+
+        key = (self.mf_version, self.limits, self.alpha_star, tuple(sorted(self.params.items())))
+        if key in _FINITE_SETS:
+            return
+        c = self.c
+        fz = np.linspace(0.0, 1.5 * max(c.FZMAX, 2.0 * c.FNOMIN), 7)
+        a = np.unique(np.r_[np.linspace(c.ALPMIN, c.ALPMAX, 9), 0.0])
+        g = np.unique([c.CAMMIN, 0.0, c.CAMMAX])
+        k = np.unique([c.KPUMIN, 0.0, c.KPUMAX])
+        p = (np.array([c.INFLPRES]) if self.is_mf52
+             else np.unique([max(c.PRESMIN, 1e3), c.INFLPRES, c.PRESMAX]))
+        A, G, F, K, P = np.meshgrid(a, g, fz, k, p, indexing="ij")
+        with np.errstate(all="ignore"):
+            f = self.forces(A, G, F, longitudinal_slip=K, pressure=P)
+            cs = self.cornering_stiffness(F[0, :, :, 0, :], G[0, :, :, 0, :],
+                                          pressure=P[0, :, :, 0, :])
+        where = {"Fy": ("LATERAL", f.fy), "Fx": ("LONGITUDINAL", f.fx),
+                 "Mz": ("ALIGNING", f.mz)}
+        for name, (family, v) in where.items():
+            bad = ~np.isfinite(v)
+            if np.any(bad):
+                i = tuple(int(j[0]) for j in np.nonzero(bad))
+                raise InputError(
+                    f"the coefficients give a non-finite {name} at Fz = {F[i]:.0f} N, "
+                    f"alpha = {math.degrees(A[i]):.2f} deg, gamma = {math.degrees(G[i]):.2f} "
+                    f"deg, kappa = {K[i]:g}, p = {P[i] / 1e3:.0f} kPa (inside the file's "
+                    f"ranges), expected finite forces: check the [{family}_COEFFICIENTS]",
+                    file=file)
+        if not np.all(np.isfinite(cs)):
+            raise InputError("the coefficients give a non-finite cornering stiffness inside "
+                             "the file's load, camber and pressure ranges, expected a finite "
+                             "one: check the [LATERAL_COEFFICIENTS]", file=file)
+        if len(_FINITE_SETS) >= 256:
+            _FINITE_SETS.clear()
+        _FINITE_SETS.add(key)
 
     def with_pressure(self, pressure_Pa: float) -> MagicFormula:
         """A copy whose default pressure (used when ``pressure=None``) is ``pressure_Pa`` [Pa]."""
         params = dict(self.params)
         params["INFLPRES"] = float(pressure_Pa)
-        return MagicFormula(params, self.mf_version, limits=self.limits,
+        tire = MagicFormula(params, self.mf_version, limits=self.limits,
                             alpha_star=self.alpha_star, name=self.name, source=self.source,
                             tyreside=self.tyreside)
+        if self.source is not None:
+            tire.check_finite(self.source)  # the new pressure gives finite forces
+        return tire
 
     @property
     def range_limits(self) -> dict[str, float]:
@@ -182,8 +234,9 @@ class MagicFormula(TireModel):
         return {k: self.params[k] for k in _LIMIT_KEYS}
 
     # -- input handling --------------------------------------------------------------
-    def _prep(self, a, g, fz, k, p, ops):
-        """Apply Fz >= 0, clipping (limits='clip'), alpha*/gamma*; return inputs and dpi."""
+    def _prep(self, a, g, fz, k, p, ops, *, star: bool = True):
+        """Apply Fz >= 0, clipping (limits='clip'), alpha*/gamma* (unless ``star`` is False);
+        return inputs and dpi."""
         c = self.c
         if ops is _MathOps:
             fz = fz if fz > 0.0 else 0.0
@@ -209,10 +262,15 @@ class MagicFormula(TireModel):
             if p is None:
                 p = c.INFLPRES
             dpi = (p - c.NOMPRES) / c.NOMPRES
-        if self.alpha_star:
-            a = ops.tan(a)  # sign(Vx) = +1: the car goes forward
-            g = ops.sin(g)
+        if star:
+            a, g = self._star(a, g, ops)
         return a, g, fz, k, dpi
+
+    def _star(self, a, g, ops):
+        """alpha* = tan(alpha) sign(Vx), gamma* = sin(gamma) when ``alpha_star`` (4.E3, 4.E4)."""
+        if self.alpha_star:
+            return ops.tan(a), ops.sin(g)  # sign(Vx) = +1: the car goes forward
+        return a, g
 
     @staticmethod
     def _is_scalar(*xs) -> bool:
@@ -277,15 +335,20 @@ class MagicFormula(TireModel):
         Gyk, SVyk = self._gyk(ops, a, gy, k, fz, dfz, muy)
         return Gyk * Fy0 + SVyk
 
-    def _fx(self, ops, a, g, fz, k, dpi):
-        """Combined longitudinal force Fx = Gxa * Fx0 (4.E9-4.E18, 4.E50-4.E57)."""
+    def _fx(self, ops, a, g, fz, k, dpi, g_raw=None):
+        """Combined longitudinal force Fx = Gxa * Fx0 (4.E9-4.E18, 4.E50-4.E57).
+
+        ``g`` is gamma* (the combined-slip Bxa), ``g_raw`` the inclination itself, which
+        MFeval uses in the friction's camber term PDX3 (equal unless ``alpha_star``)."""
         c = self.c
         dfz = (fz - c.Fz0p) / c.Fz0p
+        gr = g if g_raw is None else g_raw
         if self.is_mf52:
             g = g * c.LGAX
+            gr = gr * c.LGAX
         Cx = c.PCX1 * c.LCX
         mux = ((c.PDX1 + c.PDX2 * dfz) * (1.0 + c.PPX3 * dpi + c.PPX4 * dpi * dpi)
-               * (1.0 - c.PDX3 * g * g) * c.LMUX)
+               * (1.0 - c.PDX3 * gr * gr) * c.LMUX)
         Dx = mux * fz
         Kxk = (fz * (c.PKX1 + c.PKX2 * dfz) * ops.exp(c.PKX3 * dfz)
                * (1.0 + c.PPX1 * dpi + c.PPX2 * dpi * dpi) * c.LKX)
@@ -308,24 +371,32 @@ class MagicFormula(TireModel):
         Gxa = ops.cos(c.RCX1 * ops.atan(b1 - Exa * (b1 - ops.atan(b1)))) / Gxa0
         return Gxa * Fx0, Kxk
 
-    def _mz(self, a, g, fz, k, dpi, fz_mz):
-        """Combined-slip aligning moment (4.E31-4.E49, 4.E71-4.E78 as in MFeval). numpy."""
+    def _mz(self, a, g, fz, k, dpi, fz_mz, a_raw, g_raw):
+        """Combined-slip aligning moment (4.E31-4.E49, 4.E71-4.E78 as in MFeval). numpy.
+
+        ``a``, ``g`` are alpha*, gamma*; ``a_raw``, ``g_raw`` the slip angle and inclination
+        themselves (equal unless ``alpha_star``). As MFeval's Solver (calculateBasic,
+        calculateFx0, calculateMz0, calculateMz), the raw values enter alpha' (the contact
+        speed's Vsy = tan(alpha) Vx), the trail's Bt (QBZ4, QBZ5: the paper's A58) and Dt
+        (QDZ3, QDZ4: A60), the Fx arm s (SSZ3, SSZ4: A56) and Fx's PDX3 term; everything
+        else takes the starred values (SHt, Et, Dr with cos(alpha*), Br, Fy, Gyk)."""
         c = self.c
         ops = _NpOps
         dfz = (fz - c.Fz0p) / c.Fz0p
         Fy0, muy, Kya, SHy, SVy, By, Cy, _Dy, _Ey, gy = self._fy0(ops, a, g, fz, dfz, dpi)
         Gyk, SVyk = self._gyk(ops, a, gy, k, fz, dfz, muy)
         Fy = Gyk * Fy0 + SVyk
-        Fx, Kxk = self._fx(ops, a, g, fz, k, dpi)
+        Fx, Kxk = self._fx(ops, a, g, fz, k, dpi, g_raw)
         R0 = c.UNLOADED_RADIUS
         Kyap = Kya + EPS * _sgn_np(Kya)
         ar = a + SHy + SVy / Kyap
         SHt = c.QHZ1 + c.QHZ2 * dfz + (c.QHZ3 + c.QHZ4 * dfz) * g
         at = a + SHt
         Bt = ((c.QBZ1 + c.QBZ2 * dfz + c.QBZ3 * dfz**2)
-              * (1.0 + c.QBZ4 * g + c.QBZ5 * np.abs(g)) * c.LKY / c.LMUY)
+              * (1.0 + c.QBZ4 * g_raw + c.QBZ5 * np.abs(g_raw)) * c.LKY / c.LMUY)
         Ct = c.QCZ1
-        Dt = ((c.QDZ1 + c.QDZ2 * dfz) * (1.0 - c.PPZ1 * dpi) * (1.0 + c.QDZ3 * g + c.QDZ4 * g**2)
+        Dt = ((c.QDZ1 + c.QDZ2 * dfz) * (1.0 - c.PPZ1 * dpi)
+              * (1.0 + c.QDZ3 * g_raw + c.QDZ4 * g_raw**2)
               * fz_mz * (R0 / c.Fz0p) * c.LTR)
         Et = ((c.QEZ1 + c.QEZ2 * dfz + c.QEZ3 * dfz**2)
               * (1.0 + (c.QEZ4 + c.QEZ5 * g) * (2.0 / np.pi) * np.arctan(Bt * Ct * at)))
@@ -337,12 +408,12 @@ class MagicFormula(TireModel):
               * c.LMUY * np.cos(a))
         # alpha' from the contact-centre speed at LONGVL (4.E6, with epsilon_v)
         vx = c.LONGVL
-        vc = np.sqrt(vx**2 + (np.tan(a) * vx) ** 2)
+        vc = np.sqrt(vx**2 + (np.tan(a_raw) * vx) ** 2)
         cos_ap = np.clip(vx / (vc + EPS), -1.0, 1.0)
         r2 = (Kxk / Kyap) ** 2 * k**2
         ar_eq = np.arctan(np.sqrt(np.tan(ar) ** 2 + r2)) * _sgn_np(ar)
         at_eq = np.arctan(np.sqrt(np.tan(at) ** 2 + r2)) * _sgn_np(at)
-        s = R0 * (c.SSZ1 + c.SSZ2 * (Fy / c.FNOMIN) + (c.SSZ3 + c.SSZ4 * dfz) * g) * c.LS
+        s = R0 * (c.SSZ1 + c.SSZ2 * (Fy / c.FNOMIN) + (c.SSZ3 + c.SSZ4 * dfz) * g_raw) * c.LS
         Mzr = Dr * np.cos(np.arctan(Br * ar_eq))
         bt = Bt * at_eq
         t = Dt * np.cos(Ct * np.arctan(bt - Et * (bt - np.arctan(bt)))) * cos_ap * c.LFZO
@@ -389,8 +460,10 @@ class MagicFormula(TireModel):
         a, g, fz, k, p = (np.asarray(x, float) for x in (
             slip_angle, inclination, normal_load, longitudinal_slip,
             np.nan if pressure is None else pressure))
-        a, g, fz, k, dpi = self._prep(a, g, fz, k, None if pressure is None else p, _NpOps)
-        fx, _ = self._fx(_NpOps, a, g, fz, k, dpi)
+        a0, g0, fz, k, dpi = self._prep(a, g, fz, k, None if pressure is None else p, _NpOps,
+                                        star=False)
+        a, g = self._star(a0, g0, _NpOps)
+        fx, _ = self._fx(_NpOps, a, g, fz, k, dpi, g0)
         shape = np.broadcast_shapes(a.shape, g.shape, fz.shape, k.shape, np.shape(dpi))
         return np.broadcast_to(np.asarray(fx, float), shape).copy()
 
@@ -402,12 +475,14 @@ class MagicFormula(TireModel):
             slip_angle, inclination, normal_load, longitudinal_slip,
             np.nan if pressure is None else pressure))
         raw_fz = fz
-        a, g, fz, k, dpi = self._prep(a, g, fz, k, None if pressure is None else p, _NpOps)
+        a0, g0, fz, k, dpi = self._prep(a, g, fz, k, None if pressure is None else p, _NpOps,
+                                        star=False)
+        a, g = self._star(a0, g0, _NpOps)
         fz_mz = fz
         if self.limits == "clip":
             fz_mz = np.where(raw_fz <= 0.0, 0.0, np.maximum(fz, self.c.FZMIN))
         fz_mz = np.where(fz <= 0.0, 0.0, fz_mz)
-        mz = self._mz(a, g, fz, k, dpi, fz_mz)
+        mz = self._mz(a, g, fz, k, dpi, fz_mz, a0, g0)
         shape = np.broadcast_shapes(a.shape, g.shape, fz.shape, k.shape, np.shape(dpi))
         return np.broadcast_to(np.asarray(mz, float), shape).copy()
 

@@ -15,12 +15,19 @@ not given, is FORCE/LENGTH^2). Magic Formula coefficients are dimensionless
 and are never converted; only dimensional keys (radius, loads, stiffnesses,
 ranges, pressures...) are.
 
-Missing optional keys take the defaults MFeval's ``readTIR`` uses
-(``MF_DEFAULTS``; from a TNO example tyre). The MF version comes from
+A usable file must give the keys in ``REQUIRED_KEYS`` (the load and radius, and
+the shape, peak and stiffness coefficients of Fy, Fx and Mz); the other keys may
+be left out and then take the defaults MFeval's ``readTIR`` uses
+(``MF_DEFAULTS``; from a TNO example tyre). A key given twice, in one section or
+in two, and a section given twice are errors. Every number must be finite and
+inside the bounds of ``_BOUNDS`` / ``_COEFF_LIMIT``; the divisors of the formula
+(LMUY, LMUX, LFZO, FNOMIN, PKY2, NOMPRES, ...) must be non-zero with the sign the
+formula assumes (see docs/tire.md, "What a .tir file must give"). The MF version comes from
 ``FITTYP``: 61 -> MF 6.1, 62 -> MF 6.2, 6 or 21 -> MF 5.2; with no FITTYP,
 ``PROPERTY_FILE_FORMAT = 'PAC2002'`` -> MF 5.2. Anything else is an error.
 
 Errors are ``fourdof.errors.InputError`` naming the file, the line and the key.
+``read_tir`` reads only regular files of at most ``MAX_TIR_BYTES``.
 """
 
 from __future__ import annotations
@@ -30,9 +37,67 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import InputError
+from ..io import read_input_bytes
 
 #: sections a usable Magic Formula lateral model needs
 REQUIRED_SECTIONS = ("MODEL", "VERTICAL", "LATERAL_COEFFICIENTS")
+
+#: largest .tir file read [bytes] (real files are 10-40 kB)
+MAX_TIR_BYTES = 4 * 1024 * 1024
+
+#: keys a usable Magic Formula file must give, by the section they belong to; everything
+#: else may take its MFeval default. Without these the forces would be those of the default
+#: example tyre, not of the file's.
+REQUIRED_KEYS: dict[str, tuple[str, ...]] = {
+    "VERTICAL": ("FNOMIN",),
+    "DIMENSION": ("UNLOADED_RADIUS",),
+    "LATERAL_COEFFICIENTS": ("PCY1", "PDY1", "PKY1", "PKY2"),
+    "LONGITUDINAL_COEFFICIENTS": ("PCX1", "PDX1", "PKX1"),
+    "ALIGNING_COEFFICIENTS": ("QBZ1", "QCZ1", "QDZ1"),
+}
+
+#: pressure coefficients of MF 6.1/6.2: when any is non-zero, NOMPRES and INFLPRES are needed
+PRESSURE_COEFFS = ("PPX1", "PPX2", "PPX3", "PPX4", "PPY1", "PPY2", "PPY3", "PPY4", "PPY5",
+                   "PPZ1", "PPZ2")
+
+#: largest magnitude accepted for any number in a .tir file (SI after conversion)
+_VALUE_LIMIT = 1e15
+#: largest magnitude accepted for a dimensionless Magic Formula coefficient or scaling factor
+_COEFF_LIMIT = 1e4
+
+# (low, high, low_open, what) for keys the formula divides by, exponentiates or needs signed;
+# SI units after conversion. low_open: the low bound itself is refused.
+_BOUNDS: dict[str, tuple[float, float, bool, str]] = {
+    "FNOMIN": (0.0, _VALUE_LIMIT, True, "a positive load in N"),
+    "UNLOADED_RADIUS": (0.0, 10.0, True, "a positive radius in m"),
+    "LFZO": (0.0, 100.0, True, "a positive scaling factor"),
+    "LMUY": (0.0, 100.0, True, "a positive friction scaling factor (Br and Bt divide by it)"),
+    "LMUX": (0.0, 100.0, True, "a positive friction scaling factor"),
+    "PKY2": (0.0, _COEFF_LIMIT, True,
+             "a positive load ratio (the cornering stiffness divides by it)"),
+    "PCY1": (0.0, _COEFF_LIMIT, True, "a positive shape factor"),
+    "PCX1": (0.0, _COEFF_LIMIT, True, "a positive shape factor"),
+    "QCZ1": (0.0, _COEFF_LIMIT, True, "a positive shape factor"),
+    "LONGVL": (0.0, 1000.0, True, "a positive reference speed up to 1000 m/s"),
+    "VXLOW": (0.0, 1000.0, False, "a speed of 0 to 1000 m/s"),
+    "VERTICAL_STIFFNESS": (0.0, 1e15, True, "a positive stiffness in N/m"),
+    "FZMAX": (0.0, _VALUE_LIMIT, True, "a positive load in N"),
+    "PRESMIN": (0.0, _VALUE_LIMIT, False, "a pressure of at least 0"),
+    "PRESMAX": (0.0, _VALUE_LIMIT, True, "a positive pressure"),
+    "ALPMIN": (-math.pi, math.pi, False, "an angle within +-pi rad"),
+    "ALPMAX": (-math.pi, math.pi, False, "an angle within +-pi rad"),
+    "CAMMIN": (-math.pi, math.pi, False, "an angle within +-pi rad"),
+    "CAMMAX": (-math.pi, math.pi, False, "an angle within +-pi rad"),
+    "KPUMIN": (-100.0, 100.0, False, "a slip ratio within +-100"),
+    "KPUMAX": (-100.0, 100.0, False, "a slip ratio within +-100"),
+}
+#: MF 6.1/6.2 pressures: dpi = (p - NOMPRES) / NOMPRES must stay a modest number
+_PRESSURE_BOUNDS = (1e3, _VALUE_LIMIT, "a pressure of at least 1 kPa")
+#: (min key, max key): min <= max
+_RANGE_PAIRS = (("FZMIN", "FZMAX"), ("ALPMIN", "ALPMAX"), ("CAMMIN", "CAMMAX"),
+                ("KPUMIN", "KPUMAX"), ("PRESMIN", "PRESMAX"))
+#: which .tir keys are dimensionless Magic Formula coefficients or scaling factors
+_COEFF_PREFIXES = ("P", "Q", "R", "S", "L")
 
 #: MFeval readTIR defaults for keys a file may leave out (SI units)
 MF_DEFAULTS: dict[str, float] = {
@@ -132,8 +197,8 @@ class TirFile:
     path : the file
     sections : ``{section: {key: raw value (float or str)}}`` as written (not converted)
     lines : ``{(section, key): line number}`` (1-based)
-    params : flat parameter view in SI (every section but [UNITS]); a key that appears in
-        two parameter sections keeps the later one
+    params : flat parameter view in SI (every section but [UNITS]); a key may appear in
+        only one parameter section
     units : SI factor for LENGTH, FORCE, ANGLE, MASS, TIME, PRESSURE
     mf_version : "6.1", "6.2" or "5.2"
     n_lines : number of lines in the file
@@ -196,6 +261,8 @@ def parse_tir_text(text: str, path: str | Path = "<string>") -> TirFile:
     lines = text.splitlines()
     tf.n_lines = len(lines)
     section: str | None = None
+    section_lines: dict[str, int] = {}
+    key_lines: dict[str, tuple[str, int]] = {}  # key -> (section, line), parameter sections
     for n, raw in enumerate(lines, start=1):
         line = raw.strip().lstrip("\ufeff")
         if not line or line[0] in "$!":
@@ -206,6 +273,11 @@ def parse_tir_text(text: str, path: str | Path = "<string>") -> TirFile:
                 raise InputError(f"section header '{line}' has no closing ']'", file=str(path),
                                  line=n, key=line)
             section = line[1:end].strip().upper()
+            if section in section_lines:
+                raise InputError(f"section [{section}] appears twice (first at line "
+                                 f"{section_lines[section]}), expected each section once",
+                                 file=str(path), line=n, key=f"[{section}]")
+            section_lines[section] = n
             tf.sections.setdefault(section, {})
             continue
         if section == "SHAPE":
@@ -241,8 +313,15 @@ def parse_tir_text(text: str, path: str | Path = "<string>") -> TirFile:
             if not math.isfinite(value):
                 raise InputError(f"found '{value_text}', expected a finite number",
                                  file=str(path), line=n, key=key)
+        if key in tf.sections[section] or (section != "UNITS" and key in key_lines):
+            sec0, n0 = (section, tf.lines[(section, key)]) if key in tf.sections[section] \
+                else key_lines[key]
+            raise InputError(f"appears twice (first at line {n0} in [{sec0}]), expected each "
+                             "key once", file=str(path), line=n, key=key)
         tf.sections[section][key] = value
         tf.lines[(section, key)] = n
+        if section != "UNITS":
+            key_lines[key] = (section, n)
     _finish(tf)
     return tf
 
@@ -250,14 +329,9 @@ def parse_tir_text(text: str, path: str | Path = "<string>") -> TirFile:
 def read_tir(path: str | Path) -> TirFile:
     """Read and check a .tir file; raises InputError naming the file, line and key."""
     p = Path(path)
+    data = read_input_bytes(p, what="tyre property file", max_bytes=MAX_TIR_BYTES)
     try:
-        data = p.read_bytes()
-    except FileNotFoundError:
-        raise InputError("tyre property file not found", file=str(p)) from None
-    except OSError as exc:
-        raise InputError(f"cannot read tyre property file: {exc.strerror}", file=str(p)) from None
-    try:
-        text = data.decode("utf-8")
+        text = data.decode("utf-8-sig")
     except UnicodeDecodeError:
         text = data.decode("latin-1")
     return parse_tir_text(text, p)
@@ -312,13 +386,62 @@ def _finish(tf: TirFile) -> None:
             raise tf.error(f"found {fittyp!r}, expected 61 (MF 6.1), 62 (MF 6.2) or 6 or 21 "
                            "(MF 5.2)", key="FITTYP", section="MODEL")
         tf.mf_version = versions[int(fittyp)]
-    for key in ("FNOMIN", "UNLOADED_RADIUS", "LFZO"):
-        if key in tf.params and (isinstance(tf.params[key], str) or not tf.params[key] > 0):
-            raise tf.error(f"found {tf.params[key]!r}, expected a positive number", key=key)
-    if tf.mf_version != "5.2" and "NOMPRES" in tf.params:
-        v = tf.params["NOMPRES"]
-        if isinstance(v, str) or not v > 0:
-            raise tf.error(f"found {v!r}, expected a positive pressure", key="NOMPRES")
     for key, v in tf.params.items():
         if key in MF_DEFAULTS and isinstance(v, str):
             raise tf.error(f"found '{v}', expected a number", key=key)
+    _check_required(tf)
+    _check_bounds(tf)
+
+
+def _check_required(tf: TirFile) -> None:
+    """The keys a usable file must give (REQUIRED_KEYS; NOMPRES/INFLPRES with pressure terms)."""
+    for sec, keys in REQUIRED_KEYS.items():
+        for key in keys:
+            if key not in tf.params:
+                raise tf.error(f"is missing, expected it in [{sec}] (a usable Magic Formula "
+                               "file gives it; see docs/tire.md)", key=key)
+    if tf.mf_version != "5.2":
+        used = [k for k in PRESSURE_COEFFS if tf.params.get(k, 0.0) != 0.0]
+        for key in ("NOMPRES", "INFLPRES"):
+            if used and key not in tf.params:
+                raise tf.error(f"is missing, expected it in [OPERATING_CONDITIONS] because the "
+                               f"pressure coefficient {used[0]} is non-zero", key=key,
+                               line=tf.line_of(used[0]))
+
+
+def _fmt(v: float) -> str:
+    return f"{v:.6g}"
+
+
+def _check_bounds(tf: TirFile) -> None:
+    """Every number finite and bounded; the formula's divisors non-zero with their sign."""
+    for key, (lo, hi, lo_open, what) in _BOUNDS.items():
+        v = tf.params.get(key)
+        if not isinstance(v, float):
+            continue
+        if (v <= lo if lo_open else v < lo) or v > hi:
+            raise tf.error(f"found {_fmt(v)}, expected {what}", key=key)
+    for key, v in tf.params.items():
+        if not isinstance(v, float):
+            continue
+        limit = _COEFF_LIMIT if (key not in _DIMS and key.startswith(_COEFF_PREFIXES)
+                                 and key[1:2].isalpha()) else _VALUE_LIMIT
+        if not abs(v) <= limit:
+            raise tf.error(f"found {_fmt(v)}, expected a magnitude of at most {limit:g}",
+                           key=key)
+    if tf.mf_version != "5.2":
+        lo, hi, what = _PRESSURE_BOUNDS
+        for key in ("NOMPRES", "INFLPRES"):
+            v = tf.params.get(key)
+            if isinstance(v, float) and not lo <= v <= hi:
+                raise tf.error(f"found {_fmt(v)} Pa, expected {what}", key=key)
+    for kmin, kmax in _RANGE_PAIRS:
+        vmin = tf.params.get(kmin, MF_DEFAULTS.get(kmin))
+        vmax = tf.params.get(kmax, MF_DEFAULTS.get(kmax))
+        if isinstance(vmin, float) and isinstance(vmax, float) and vmin > vmax:
+            key = kmin if kmin in tf.params else kmax
+            raise tf.error(f"found {kmin} = {_fmt(vmin)} above {kmax} = {_fmt(vmax)}, "
+                           f"expected {kmin} <= {kmax}", key=key)
+    for key in ("PDY1", "PDX1"):
+        if tf.params.get(key) == 0.0:
+            raise tf.error("found 0, expected a non-zero peak friction coefficient", key=key)
