@@ -192,3 +192,28 @@ def test_sweep_writes_its_outputs_as_a_set(tmp_path, capsys):
     assert js.stat().st_size > 0 and cs.read_text().count("\n") > 2
     assert f"wrote JSON {js}" in out and f"wrote CSV {cs}" in out
     assert _leftovers(tmp_path) == []
+
+
+@pytest.mark.parametrize("argv", [
+    ["sweep", CAR, "--radius", "60"],
+    ["kinematics", CAR, "--axle", "front"],
+], ids=["sweep", "kinematics"])
+def test_interrupted_command_leaves_the_previous_set(tmp_path, capsys, monkeypatch, argv):
+    outs = {"--json": tmp_path / "r.json", "--csv": tmp_path / "r.csv",
+            "--plot": tmp_path / "r.png"}
+    for p in outs.values():
+        p.write_text("previous run")
+    flags = [x for k, p in outs.items() for x in (k, str(p))]
+
+    def interrupted(fig, path):  # Ctrl-C while the plot, the last output, is rendered
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(fio, "figure_bytes", interrupted)
+    assert main([*argv, *flags]) == 130
+    assert all(p.read_text() == "previous run" for p in outs.values())
+    assert _leftovers(tmp_path) == []
+    monkeypatch.undo()
+    assert main([*argv, *flags]) == 0
+    capsys.readouterr()
+    assert all(p.read_bytes() != b"previous run" for p in outs.values())
+    assert outs["--plot"].read_bytes()[:4] == b"\x89PNG"

@@ -104,31 +104,40 @@ def g_to_si(ay_g: float | None) -> float | None:
     return None if ay_g is None else ay_g * G0
 
 
-def emit_result(args: argparse.Namespace, res) -> int:
-    """Write an analysis result as the arguments ask (--json, --csv, --plot), then its table.
-
-    The files are written as one set (``fourdof.io.write_outputs``): all are rendered and
-    written to temporaries first, then renamed, so an interrupted run never leaves a new
-    JSON beside the previous run's plot."""
+def emit_set(*, json_target: str | None = None, obj=None, csv_target: str | None = None,
+             frame=None, plot_target: str | None = None, figure=None) -> None:
+    """Write a command's outputs as one set (``fourdof.io.write_outputs``): JSON (``"-"``:
+    to stdout) of ``obj``, the CSV of ``frame()`` and the plot of ``figure()`` (callables,
+    run only when their output is asked for) are all rendered and written to temporaries
+    first, then renamed, so an interrupted run never leaves a new JSON beside the previous
+    run's plot."""
     from ..io import figure_bytes, write_outputs
 
     files: dict[str, str | bytes] = {}
-    if args.json == "-":
-        sys.stdout.write(dumps_json(res.to_dict()) + "\n")
-    elif args.json:
-        files[args.json] = dumps_json(res.to_dict()) + "\n"
-    if getattr(args, "csv", None):
-        files[args.csv] = res.to_pandas().to_csv(index=False)
-    if getattr(args, "plot", None):
+    if json_target == "-":
+        sys.stdout.write(dumps_json(obj) + "\n")
+    elif json_target:
+        files[json_target] = dumps_json(obj) + "\n"
+    if csv_target:
+        files[csv_target] = frame().to_csv(index=False)
+    if plot_target:
         import matplotlib.pyplot as plt
 
-        fig = res.plot()
+        fig = figure()
         try:
-            files[args.plot] = figure_bytes(fig, args.plot)
+            files[plot_target] = figure_bytes(fig, plot_target)
         finally:
             plt.close(fig)
     if files:
         write_outputs(files)
+
+
+def emit_result(args: argparse.Namespace, res) -> int:
+    """Write an analysis result as the arguments ask (--json, --csv, --plot) as one set
+    (``emit_set``), then print its table."""
+    emit_set(json_target=args.json, obj=res.to_dict() if args.json else None,
+             csv_target=getattr(args, "csv", None), frame=res.to_pandas,
+             plot_target=getattr(args, "plot", None), figure=res.plot)
     if args.json != "-":
         print(res.table())
         for what, target in (("JSON", args.json), ("CSV", getattr(args, "csv", None)),

@@ -163,7 +163,7 @@ def report_figure(rep: dict):
 
 
 def run(args: argparse.Namespace) -> int:
-    from ._common import emit_csv, emit_json, emit_plot, load
+    from ._common import emit_set, load
 
     v = load(args)
     axle = v.front if args.axle == "front" else v.rear
@@ -171,12 +171,6 @@ def run(args: argparse.Namespace) -> int:
                             travel_mm=args.travel_mm, roll_deg=args.roll_deg)
     if args.json is None and not args.csv:
         print(format_report(rep))
-    emit_json(args.json, rep)
-    emit_csv(args.csv, report_frame(rep) if args.csv else None)
-    if args.plot:
-        import matplotlib.pyplot as plt
-
-        fig = report_figure(rep)
-        emit_plot(args.plot, fig)
-        plt.close(fig)
+    emit_set(json_target=args.json, obj=rep, csv_target=args.csv, frame=lambda: report_frame(rep),
+             plot_target=args.plot, figure=lambda: report_figure(rep))
     return 0
