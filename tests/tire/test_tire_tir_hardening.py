@@ -249,3 +249,13 @@ def test_cli_cornering_stiffness_uses_the_pressure(capsys):
     lo = _cli_cornering_stiffness(capsys, "--pressure", "75000")
     hi = _cli_cornering_stiffness(capsys, "--pressure", "300000")
     assert abs(lo - hi) > 50.0
+
+
+def test_long_or_binary_lines_give_a_short_message(tmp_path):
+    for junk in ("X" * 5000, "\x00\x01" * 300, "K" * 200 + " = 1", "[" + "S" * 3000):
+        p = tmp_path / "junk.tir"
+        p.write_text(_text().replace("[MODEL]", junk + "\n[MODEL]", 1), encoding="utf-8")
+        with pytest.raises(InputError) as ei:
+            read_tir(p)
+        msg = str(ei.value)
+        assert len(msg) < len(str(p)) + 200 and msg.isprintable(), msg

@@ -241,6 +241,12 @@ class TirFile:
         return None if v is None else str(v)
 
 
+def _show(text: str, limit: int = 60) -> str:
+    """``text`` for a message: printable, at most ``limit`` characters."""
+    text = "".join(ch if ch.isprintable() else "?" for ch in text[: limit + 1])
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
 def _strip_comment(text: str) -> tuple[str, bool]:
     """Value text before a ``$`` or ``!`` outside quotes; flag True if a quote is unclosed."""
     quote = None
@@ -270,45 +276,48 @@ def parse_tir_text(text: str, path: str | Path = "<string>") -> TirFile:
         if line.startswith("["):
             end = line.find("]")
             if end < 0:
-                raise InputError(f"section header '{line}' has no closing ']'", file=str(path),
-                                 line=n, key=line)
+                raise InputError(f"section header '{_show(line)}' has no closing ']'",
+                                 file=str(path), line=n, key=_show(line))
             section = line[1:end].strip().upper()
             if section in section_lines:
-                raise InputError(f"section [{section}] appears twice (first at line "
+                raise InputError(f"section [{_show(section)}] appears twice (first at line "
                                  f"{section_lines[section]}), expected each section once",
-                                 file=str(path), line=n, key=f"[{section}]")
+                                 file=str(path), line=n, key=f"[{_show(section)}]")
             section_lines[section] = n
             tf.sections.setdefault(section, {})
             continue
         if section == "SHAPE":
             continue  # obsolete table of radial/width pairs
         if "=" not in line:
-            raise InputError(f"found '{line}', expected KEY = value", file=str(path), line=n,
-                             key=line.split()[0])
+            raise InputError(f"found '{_show(line)}', expected KEY = value", file=str(path),
+                             line=n, key=_show(line.split()[0]))
         key, _, rest = line.partition("=")
         key = key.strip()
         if not key or " " in key:
-            raise InputError(f"found '{line}', expected KEY = value", file=str(path), line=n,
-                             key=key or None)
+            raise InputError(f"found '{_show(line)}', expected KEY = value", file=str(path),
+                             line=n, key=_show(key) or None)
+        if len(key) > 80 or not key.isprintable():
+            raise InputError(f"found a key name of {len(key)} characters, expected at most 80 "
+                             "printable ones", file=str(path), line=n, key=_show(key, 40))
         if section is None:
             raise InputError("key before any [SECTION] header", file=str(path), line=n, key=key)
         value_text, unclosed = _strip_comment(rest)
         if unclosed:
-            raise InputError(f"string {value_text} has no closing quote (file truncated?)",
+            raise InputError(f"string {_show(value_text)} has no closing quote (file truncated?)",
                              file=str(path), line=n, key=key)
         if not value_text:
             raise InputError("has no value (file truncated?)", file=str(path), line=n, key=key)
         value: float | str
         if value_text[0] in "'\"":
             if len(value_text) < 2 or value_text[-1] != value_text[0]:
-                raise InputError(f"found {value_text}, expected a quoted string",
+                raise InputError(f"found {_show(value_text)}, expected a quoted string",
                                  file=str(path), line=n, key=key)
             value = value_text[1:-1].strip()
         else:
             try:
                 value = float(value_text.replace("D", "E").replace("d", "e"))
             except ValueError:
-                raise InputError(f"found '{value_text}', expected a number (or a quoted string)",
+                raise InputError(f"found '{_show(value_text)}', expected a number (or a quoted string)",
                                  file=str(path), line=n, key=key) from None
             if not math.isfinite(value):
                 raise InputError(f"found '{value_text}', expected a finite number",
