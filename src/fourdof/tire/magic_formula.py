@@ -262,7 +262,7 @@ class MagicFormula(TireModel):
             if p is None:
                 p = c.INFLPRES
             dpi = (p - c.NOMPRES) / c.NOMPRES
-        if star:
+        if star and self.alpha_star:
             a, g = self._star(a, g, ops)
         return a, g, fz, k, dpi
 
