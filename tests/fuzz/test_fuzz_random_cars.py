@@ -1,0 +1,179 @@
+"""Random plausible linear cars at random operating points: the balance invariants hold.
+
+Cars are built in code (``tests/solver/carfactory.py``: linear tyres, linear
+kinematics) with masses, CG, tracks, rates, roll centres, bars, aero and
+chassis stiffness drawn from plausible ranges; operating points are
+0.1-3 g on radii of 30-300 m, turning left or right. On every converged
+point, with the sums formed here from the corner outputs (not the
+solver's balance report):
+
+* ΣFz = m g + ½ ρ V² C_L A (weight plus downforce);
+* ΣFy (vehicle frame) = m a cos β;
+* ΣMz about the CG = 0;
+* each axle's load transfer, ½[(F_z,out − F_z,out,static) − (F_z,in − …)], equals
+  the sum of its geometric, elastic and unsprung parts;
+* converged means the scaled residuals are below the stated tolerance.
+
+Each of these holds to the solver's tolerance (residuals scaled by the weight,
+moments by weight × wheelbase) plus a rounding allowance of 1e-12 of the
+forces involved. A point that does not converge must say why. A car that is
+symmetric gives, in a right turn, the mirror image of its left turn.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from carfactory import LinearFixtureTire, make_car
+from fuzzhelpers import FAST, LARGE
+from hypothesis import event, given, settings
+from hypothesis import strategies as st
+
+from fourdof.solver import solve
+
+G_STANDARD = 9.80665  # m/s^2 (CGPM 1901)
+RHO_AIR = 1.225  # kg/m^3, the Aero default (ISA sea level)
+TOLERANCE = 1e-9  # the solver's default, on scaled residuals
+ROUNDING = 1e-12  # relative rounding allowance on sums of four corner forces
+CORNERS = ("FL", "FR", "RL", "RR")
+
+
+def _f(lo: float, hi: float):
+    return st.floats(lo, hi, allow_nan=False, allow_infinity=False)
+
+
+@st.composite
+def cars(draw, symmetric: bool = False):
+    """(make_car keyword arguments) of a plausible linear car."""
+    kw = dict(
+        mass=draw(_f(300.0, 1600.0)), front_frac=draw(_f(0.35, 0.6)), h=draw(_f(0.2, 0.55)),
+        L=draw(_f(2.0, 3.2)), tf=draw(_f(1.2, 1.8)), tr=draw(_f(1.2, 1.8)),
+        muf=draw(_f(20.0, 80.0)), mur=draw(_f(20.0, 90.0)), huf=draw(_f(0.25, 0.35)),
+        hur=draw(_f(0.25, 0.35)), kf=draw(_f(2e4, 2.5e5)), kr=draw(_f(2e4, 2.5e5)),
+        irf=draw(_f(0.5, 1.1)), irr=draw(_f(0.5, 1.1)),
+        barf=draw(st.one_of(st.just(0.0), _f(2e3, 6e4))),
+        barr=draw(st.one_of(st.just(0.0), _f(2e3, 4e4))),
+        bar_irf=draw(_f(0.3, 1.0)), bar_irr=draw(_f(0.3, 1.0)),
+        rcf=draw(_f(-0.05, 0.15)), rcr=draw(_f(-0.03, 0.2)),
+        camber_gain_f=draw(_f(-1.0, 0.0)), camber_gain_r=draw(_f(-1.0, 0.0)),
+        bump_steer_f=draw(_f(-0.02, 0.02)), bump_steer_r=draw(_f(-0.02, 0.02)),
+        kch=draw(st.one_of(st.just(math.inf), _f(1e4, 1e6))),
+        ktyre=draw(st.one_of(st.just(math.inf), _f(1.2e5, 4e5))),
+        clA=draw(st.one_of(st.just(0.0), _f(0.1, 4.0))), front_share=draw(_f(0.3, 0.6)),
+        cf=draw(_f(2e4, 9e4)), cr=draw(_f(2e4, 1e5)),
+        cgf=draw(st.one_of(st.just(0.0), _f(500.0, 5000.0))),
+        cgr=draw(st.one_of(st.just(0.0), _f(500.0, 5000.0))),
+    )
+    if not symmetric:
+        kw["rcf_lat"] = draw(_f(-0.02, 0.02))
+        kw["rcr_lat"] = draw(_f(-0.02, 0.02))
+    return kw
+
+
+def build(kw: dict):
+    kw = dict(kw)
+    tire_f = LinearFixtureTire(kw.pop("cf"), kw.pop("cgf"))
+    tire_r = LinearFixtureTire(kw.pop("cr"), kw.pop("cgr"))
+    return make_car(**kw, tire_f=tire_f, tire_r=tire_r, name="random car")
+
+
+@st.composite
+def operating_points(draw):
+    """(ay [m/s^2], radius [m]) with the same sign: left turn +, right turn -."""
+    ay_g = draw(_f(0.1, 3.0))
+    radius = draw(_f(30.0, 300.0))
+    sign = draw(st.sampled_from([1.0, -1.0]))
+    return sign * ay_g * G_STANDARD, sign * radius
+
+
+def check_invariants(kw: dict, point) -> None:
+    ay, radius = point
+    car = build(kw)
+    res = solve(car, ay=ay, radius=radius, raise_on_failure=False)
+    event("converged" if res.converged else "not converged")
+    if not res.converged:
+        assert res.limit_causes or res.convergence.message, "not converged and no cause given"
+        return
+    m, L = kw["mass"], kw["L"]
+    W = m * G_STANDARD
+    V = math.sqrt(ay * radius)
+    beta = math.radians(res.body["body_slip_deg"])
+    c = res.corners
+    x = {"FL": 0.0, "FR": 0.0, "RL": -L, "RR": -L}
+    x_cg = -(1.0 - kw["front_frac"]) * L  # the factory's static loads put the CG here
+    fz = [c[n]["normal_load_N"] for n in CORNERS]
+    fx_v, fy_v = {}, {}
+    for n in CORNERS:
+        d = math.radians(c[n]["steer_deg"])
+        fx, fy = c[n]["longitudinal_force_N"], c[n]["lateral_force_N"]
+        fx_v[n] = fx * math.cos(d) - fy * math.sin(d)
+        fy_v[n] = fx * math.sin(d) + fy * math.cos(d)
+    scale = sum(abs(v) for v in fy_v.values()) + W
+
+    downforce = 0.5 * RHO_AIR * V * V * kw["clA"]
+    assert abs(sum(fz) - (W + downforce)) <= 4 * TOLERANCE * W + ROUNDING * (W + downforce)
+    assert abs(sum(fy_v.values()) - m * ay * math.cos(beta)) <= TOLERANCE * W + ROUNDING * scale
+    mz = sum((x[n] - x_cg) * fy_v[n] - c[n]["contact_patch_y_m"] * fx_v[n] for n in CORNERS)
+    assert abs(mz) <= TOLERANCE * W * L + ROUNDING * scale * L
+
+    f = kw["front_frac"]
+    static = {"FL": W * f / 2, "FR": W * f / 2, "RL": W * (1 - f) / 2, "RR": W * (1 - f) / 2}
+    for axle, (left, right) in (("front", ("FL", "FR")), ("rear", ("RL", "RR"))):
+        total = 0.5 * ((c[right]["normal_load_N"] - static[right])
+                       - (c[left]["normal_load_N"] - static[left]))
+        lt = res.axles[axle]["load_transfer_N"]
+        assert total == pytest.approx(lt["total"], abs=ROUNDING * W)
+        parts = lt["geometric"] + lt["elastic"] + lt["unsprung"]
+        assert abs(total - parts) <= 2 * TOLERANCE * W + ROUNDING * W
+        # in a left turn load goes to the right (outside) wheels
+        assert math.copysign(1.0, total) == math.copysign(1.0, ay) or abs(total) < 1e-6 * W
+
+    assert res.convergence.max_scaled_residual < res.convergence.tolerance == TOLERANCE
+
+
+def check_mirror(kw: dict, point) -> None:
+    ay, radius = abs(point[0]), abs(point[1])
+    car = build(kw)
+    left = solve(car, ay=ay, radius=radius, raise_on_failure=False)
+    right = solve(car, ay=-ay, radius=-radius, raise_on_failure=False)
+    assert left.converged == right.converged
+    if not left.converged:
+        return
+    W = kw["mass"] * G_STANDARD
+    for a, b in (("FL", "FR"), ("FR", "FL"), ("RL", "RR"), ("RR", "RL")):
+        ca, cb = left.corners[a], right.corners[b]
+        assert ca["normal_load_N"] == pytest.approx(cb["normal_load_N"], rel=1e-9, abs=1e-9 * W)
+        assert ca["lateral_force_N"] == pytest.approx(-cb["lateral_force_N"], rel=1e-9,
+                                                      abs=1e-9 * W)
+        assert ca["slip_angle_deg"] == pytest.approx(-cb["slip_angle_deg"], rel=1e-9, abs=1e-12)
+        assert ca["camber_deg"] == pytest.approx(cb["camber_deg"], rel=1e-9, abs=1e-12)
+        assert ca["wheel_travel_m"] == pytest.approx(cb["wheel_travel_m"], rel=1e-9, abs=1e-14)
+    for k in ("steer_deg", "body_slip_deg", "roll_front_deg", "roll_rear_deg"):
+        assert left.body[k] == pytest.approx(-right.body[k], rel=1e-9, abs=1e-12), k
+
+
+@settings(parent=FAST, max_examples=120)
+@given(cars(), operating_points())
+def test_random_cars_keep_the_balance_invariants(kw, point):
+    check_invariants(kw, point)
+
+
+@settings(parent=FAST, max_examples=60)
+@given(cars(symmetric=True), operating_points())
+def test_a_symmetric_random_car_mirrors_in_a_right_turn(kw, point):
+    check_mirror(kw, point)
+
+
+@pytest.mark.fuzz
+@settings(parent=LARGE, max_examples=4000)
+@given(cars(), operating_points())
+def test_fuzz_random_cars_invariants(kw, point):
+    check_invariants(kw, point)
+
+
+@pytest.mark.fuzz
+@LARGE
+@given(cars(symmetric=True), operating_points())
+def test_fuzz_symmetric_cars_mirror(kw, point):
+    check_mirror(kw, point)
