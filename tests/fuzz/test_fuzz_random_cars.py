@@ -12,7 +12,12 @@ solver's balance report):
 * ΣMz about the CG = 0;
 * each axle's load transfer, ½[(F_z,out − F_z,out,static) − (F_z,in − …)], equals
   the sum of its geometric, elastic and unsprung parts;
-* converged means the scaled residuals are below the stated tolerance.
+* converged means the scaled residuals are below the stated tolerance;
+* where Newton converges, the fixed-point method (capped at a few hundred
+  iterations) converges too, to the same answer: wheel loads within 10 times
+  the tolerance of the weight, steer and body slip within 10 times the
+  tolerance in rad (two answers each inside the tolerance differ by the
+  conditioning of the equations; 10 is that allowance).
 
 Each of these holds to the solver's tolerance (residuals scaled by the weight,
 moments by weight × wheelbase) plus a rounding allowance of 1e-12 of the
@@ -37,6 +42,7 @@ RHO_AIR = 1.225  # kg/m^3, the Aero default (ISA sea level)
 TOLERANCE = 1e-9  # the solver's default, on scaled residuals
 ROUNDING = 1e-12  # relative rounding allowance on sums of four corner forces
 CORNERS = ("FL", "FR", "RL", "RR")
+FP_ITERATIONS = 300  # bounds the fixed-point solve (the test's time limit, by design)
 
 
 def _f(lo: float, hi: float):
@@ -130,6 +136,25 @@ def check_invariants(kw: dict, point) -> None:
         assert math.copysign(1.0, total) == math.copysign(1.0, ay) or abs(total) < 1e-6 * W
 
     assert res.convergence.max_scaled_residual < res.convergence.tolerance == TOLERANCE
+    return res
+
+
+def check_methods_agree(kw: dict, point) -> None:
+    ay, radius = point
+    car = build(kw)
+    newton = solve(car, ay=ay, radius=radius, raise_on_failure=False)
+    if not newton.converged:
+        return
+    fp = solve(car, ay=ay, radius=radius, method="fixed-point", max_iterations=FP_ITERATIONS,
+               raise_on_failure=False)
+    assert fp.converged, f"Newton converged, fixed point did not: {fp.convergence.message}"
+    assert fp.convergence.max_scaled_residual < TOLERANCE
+    W = kw["mass"] * G_STANDARD
+    for n in CORNERS:
+        assert abs(newton.corners[n]["normal_load_N"] - fp.corners[n]["normal_load_N"]) <= (
+            10 * TOLERANCE * W), n
+    for k in ("steer_deg", "body_slip_deg"):
+        assert abs(math.radians(newton.body[k] - fp.body[k])) <= 10 * TOLERANCE, k
 
 
 def check_mirror(kw: dict, point) -> None:
@@ -163,6 +188,19 @@ def test_random_cars_keep_the_balance_invariants(kw, point):
 @given(cars(symmetric=True), operating_points())
 def test_a_symmetric_random_car_mirrors_in_a_right_turn(kw, point):
     check_mirror(kw, point)
+
+
+@settings(parent=FAST, max_examples=60)
+@given(cars(), operating_points())
+def test_newton_and_fixed_point_agree_below_the_limit(kw, point):
+    check_methods_agree(kw, point)
+
+
+@pytest.mark.fuzz
+@LARGE
+@given(cars(), operating_points())
+def test_fuzz_methods_agree(kw, point):
+    check_methods_agree(kw, point)
 
 
 @pytest.mark.fuzz

@@ -22,7 +22,17 @@ import tomllib
 from pathlib import Path
 
 import pytest
-from fuzzhelpers import FAST, LARGE, all_floats, dump_toml, get_parent, leaf_paths, table_paths
+from fuzzhelpers import (
+    CAR_FILE_RANGES,
+    FAST,
+    LARGE,
+    all_floats,
+    car_file_data,
+    dump_toml,
+    get_parent,
+    leaf_paths,
+    table_paths,
+)
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
@@ -176,3 +186,76 @@ def test_the_writer_round_trips_every_example(car_files, name):
     rc, out, err = _run_check(str(car_file))
     assert rc == 0, err
     assert not _NON_FINITE.search(out)
+
+
+# -- --set: the same values through the command line --------------------------------------------
+SET_TEXTS = ["1e300", "-1e300", "nan", "inf", "-inf", "0", "-1", "1e-300", "10000000000000000000",
+             "1" + "0" * 5000, '"1 km^400/km^399"', "1 km^400/km^399", "5 lbf/in", "12 furlongs",
+             "true", "[1, 2]", "{left = 1}", "{left = nan, right = 1}", '""', "abc", "1e999",
+             "'3 m/s'", "{}", "0x1F", "1_000", "+1.5e3", "-0.0"]
+
+
+@st.composite
+def set_options(draw):
+    """(example name, [--set KEY=VALUE, ...]) with keys of the file (or near them)."""
+    name = draw(st.sampled_from(sorted(SOURCES)))
+    keys = [".".join(p) for p in leaf_paths(SOURCES[name])]
+    items = []
+    for _ in range(draw(st.integers(1, 2))):
+        key = draw(st.one_of(st.sampled_from(keys),
+                             st.sampled_from(keys).map(lambda k: k.rsplit(".", 1)[0] + ".left"),
+                             st.sampled_from(["front.spring.left.rate_N_per_m",
+                                              "mass.driver.mass_kg", "aero.front_share",
+                                              "front.bar.arm_length_m",
+                                              "rear.static_camber_deg.right"])))
+        value = draw(st.one_of(st.sampled_from(SET_TEXTS),
+                               st.floats().map(repr),
+                               st.integers(-(10**30), 10**30).map(str)))
+        items += ["--set", f"{key}={value}"]
+    return name, items
+
+
+def check_set(case) -> None:
+    name, items = case
+    path = REPO / "examples" / name / "vehicle.toml"
+    rc, out, err = _run_check(str(path), *items)
+    what = " ".join(items)
+    if rc != 0:
+        assert rc == 2 and "Traceback" not in err, f"{what}: exit {rc}: {err}"
+        assert len(err.strip("\n").split("\n")) == 1, f"{what}: not one line: {err}"
+        return
+    assert not _NON_FINITE.search(out.split("\n", 2)[-1]), f"{what}: accepted, and shows {out}"
+
+
+@settings(parent=FAST, max_examples=80)
+@given(set_options())
+def test_set_options_are_refused_cleanly_or_load_finite(case):
+    check_set(case)
+
+
+@pytest.mark.fuzz
+@LARGE
+@given(set_options())
+def test_fuzz_set_options(case):
+    check_set(case)
+
+
+# -- plausible cars are accepted -------------------------------------------------------------------
+@st.composite
+def plausible_car_files(draw):
+    p = {k: draw(st.floats(lo, hi)) for k, (lo, hi) in CAR_FILE_RANGES.items()}
+    return car_file_data(p)
+
+
+@settings(parent=FAST, max_examples=40)
+@given(plausible_car_files())
+def test_plausible_cars_are_inside_the_bounds(car_files, data):
+    """A random plausible car written as a file loads, and its summary is finite."""
+    car = car_files["minimal"]
+    car.write_text(dump_toml(data), encoding="utf-8")
+    rc, out, err = _run_check(str(car))
+    assert rc == 0, err
+    assert not _NON_FINITE.search(out)
+    bad = [(k, v) for k, v in all_floats(vehicle_summary(load_vehicle(car)))
+           if not math.isfinite(v)]
+    assert not bad
