@@ -78,6 +78,14 @@ def test_bar_arm_length_out_of_range(capsys, arm):
     assert "from 0.02 to 2 m" in err
 
 
+def test_a_bar_rate_worked_out_from_its_dimensions_is_bounded_too(capsys):
+    # G pi d^4 / (32 L) / arm^2 = 79.3e9 * pi * 0.2^4 / (32 * 0.05) / 0.02^2 = 6.2e11 N/m
+    err = _refused(capsys, [MINIMAL, "--set", "front.bar.diameter_m=0.2", "--set",
+                            "front.bar.active_length_m=0.05", "--set",
+                            "front.bar.arm_length_m=0.02"], "front.bar.diameter_m")
+    assert "6.228e+11 N/m" in err and "from 0 to 1e+07 N/m" in err
+
+
 def test_an_integer_too_long_for_python_in_the_file(capsys, tmp_path):
     p = tmp_path / "car.toml"
     p.write_text(MINIMAL.read_text().replace("total_kg = 600", "total_kg = 1" + "0" * 5000))

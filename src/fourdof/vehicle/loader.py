@@ -323,10 +323,24 @@ def _bar(sec: Section, *, ir_required: bool) -> tuple[AntiRollBar, float | None]
                     raise sec.error(k, f"only used with diameter_m, not with {form}; remove it")
             kt = sec.number(form, min=0.0)
         bench = kt / arm**2
+        _check_derived(sec, form, "bench_rate_N_per_m", bench,
+                       f"the bar's rate at its arm end, K_t / arm^2, works out at {bench:.4g} N/m")
     ir = _installation_ratio(sec, "motion_ratio_wheel_per_arm", required=ir_required)
     sec.finish()
     return AntiRollBar(bench_rate_N_per_m=bench, torsional_rate_N_m_per_rad=kt,
                        arm_length_m=arm, **dims), ir
+
+
+def _check_derived(sec: Section, given: str, as_key: str, value: float, what: str) -> None:
+    """Refuse a value worked out from ``given`` that is outside the range of key ``as_key``."""
+    if sec.bounds is None:
+        return
+    b, _ = sec.bounds.lookup(sec.key(as_key), unit_of_key(as_key) or "1")
+    if not b.lo <= value <= b.hi:
+        inputs = ("diameter_m, active_length_m and arm_length_m" if given == "diameter_m"
+                  else f"{given} and arm_length_m")
+        raise sec.error(given, f"{what}, expected a value from {b.lo:g} to {b.hi:g} N/m "
+                        f"({b.what}); check {inputs}")
 
 
 def _bump_stop(sec: Section) -> BumpStop:
