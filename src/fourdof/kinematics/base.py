@@ -126,6 +126,8 @@ class AxleContext:
     spring_installation_ratio: tuple[float | None, float | None] = (None, None)
     bar_installation_ratio: float | None = None
     steered: bool = False
+    has_bar: bool | None = None
+    """Whether the axle has an anti-roll bar (None: the caller does not say)."""
 
 
 class CornerKinematics(ABC):
@@ -166,6 +168,10 @@ class AxleKinematics(ABC):
     """Kinematics of an axle: left and right evaluated together."""
 
     roll_centre_method: str = "fixed"
+    #: True where each wheel steers through its own tie rod from one rack travel
+    #: (``fourdof.kinematics.steer.SteeredAxle``: ``evaluate_channels_at_rack`` and
+    #: ``rack_for_road_wheel_angle``); False where steer is the parametric Ackermann form
+    steers_through_linkage: bool = False
 
     @abstractmethod
     def evaluate(self, travel_left: ArrayLike, travel_right: ArrayLike,

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..config import Section
-from ..errors import InputError
+from ..errors import InputError, KinematicsError
 from ..registry import KINEMATICS_TYPES
 from .base import AxleContext, AxleKinematics, IndependentAxle
 from .linear import LinearCorner
@@ -77,6 +77,28 @@ def _two_sources_check(section: Section, context: AxleContext, has_spring: tuple
                             f"the {what} and by [{context.axle}.bar] installation_ratio; remove one")
 
 
+class HardpointInputError(InputError, KinematicsError):
+    """A linkage that cannot be built from the user's hardpoints: bad input (exit code 2)."""
+
+
+def _ratio_source_check(section: Section, context: AxleContext, i: int, geometry_spring: bool,
+                        geometry_bar: bool, what: str) -> None:
+    """Refuse a spring or bar whose installation ratio neither the geometry nor the car gives.
+
+    ``context.has_bar`` is None when the caller does not say whether the axle has a bar
+    (then only the spring is checked).
+    """
+    name = _axle_name(context, i)
+    if not geometry_spring and context.spring_installation_ratio[i] is None:
+        raise section.error(None, f"the {name} spring's installation ratio is given by neither "
+                            f"the geometry ({what} has no spring) nor [{context.axle}.spring] "
+                            "installation_ratio; give one of them")
+    if context.has_bar and not geometry_bar and context.bar_installation_ratio is None:
+        raise section.error(None, f"the {context.axle} bar's installation ratio is given by "
+                            f"neither the geometry ({what} has no bar drop link, [left.bar]) nor "
+                            f"[{context.axle}.bar] installation_ratio; give one of them")
+
+
 def _mirror_choice(section: Section) -> bool:
     m = section.string("mirror_from", None, choices=("left",))
     return m == "left"
@@ -118,6 +140,9 @@ def build_table(section: Section, *, context: AxleContext) -> AxleKinematics:
     has_sp = tuple(c.spring_ir is not None or c.spring_travel_m is not None for c in curves)
     has_bar = tuple(c.bar_ir is not None or c.bar_travel_m is not None for c in curves)
     _two_sources_check(section, context, has_sp, has_bar, "kinematic table")
+    for i in range(2):
+        _ratio_source_check(section, context, i, has_sp[i], any(has_bar),
+                            f"the kinematic table {files[i].name}")
     corners = []
     for i, side in enumerate((1.0, -1.0)):
         try:
@@ -135,7 +160,6 @@ def build_table(section: Section, *, context: AxleContext) -> AxleKinematics:
 
 # -- double wishbone -------------------------------------------------------------------------
 def _point(sec: Section, name: str, required: bool = True):
-    import numpy as np
 
     given = [k for k in (f"{name}_mm", f"{name}_m") if sec.has(k)]
     for k in (f"{name}_mm", f"{name}_m"):
@@ -147,7 +171,27 @@ def _point(sec: Section, name: str, required: bool = True):
             raise sec.error(f"{name}_mm", "missing; give the point as [x, y, z] "
                             f"({name}_mm or {name}_m)")
         return None
-    return np.asarray(sec.number_list(given[0], 3), float)
+    return _coordinates(sec, given[0])
+
+
+#: the largest hardpoint coordinate accepted [m]: no road vehicle's point is 10 m from the origin
+COORD_LIMIT_M = 10.0
+
+
+def _coordinates(sec: Section, key: str):
+    """A point [x, y, z] [m], each coordinate finite and within ``COORD_LIMIT_M``."""
+    import math
+
+    import numpy as np
+
+    p = sec.number_list(key, 3)
+    for axis, v in zip("xyz", p):
+        if not math.isfinite(v) or abs(v) > COORD_LIMIT_M:
+            raw = sec.raw(key)
+            raise sec.error(key, f"found {raw!r}: its {axis} coordinate is "
+                            f"{'not finite' if not math.isfinite(v) else 'beyond 10 m'}; "
+                            "expected finite coordinates within 10 m (10000 mm) of the origin")
+    return np.asarray(p, float)
 
 
 def _length(sec: Section, name: str, default=None):
@@ -191,6 +235,9 @@ def hardpoints_from_section(sec: Section, *, loaded_radius_m: float):
     rocker = None
     if rk is not None:
         axis = np.asarray(rk.number_list("axis", 3), float)
+        if not (np.all(np.isfinite(axis)) and 0 < np.linalg.norm(axis) < 1e6):
+            raise rk.error("axis", f"found {rk.raw('axis')!r}, expected a finite, non-zero "
+                           "direction [x, y, z]")
         rocker = Rocker(pivot=_point(rk, "pivot"), axis=axis,
                         pushrod_pickup=_point(rk, "pushrod_pickup"),
                         spring_pickup=_point(rk, "spring_pickup", required=False),
@@ -225,6 +272,7 @@ def build_double_wishbone(section: Section, *, context: AxleContext) -> AxleKine
     if not rng[0] < 0 < rng[1]:
         raise section.error("travel_range_mm", "expected [droop, bump] with droop < 0 < bump")
     step = _length(section, "travel_step", 0.002)
+    steer_kw = _steer_keys(section, context)
     hp_file = section.path_value("hardpoints", None)
     if hp_file is not None:
         try:
@@ -265,12 +313,14 @@ def build_double_wishbone(section: Section, *, context: AxleContext) -> AxleKine
     where = str(hp_file) if hp_file else section.file
     for i, hp in enumerate((hp_l, hp_r)):
         name = _axle_name(context, i)
+        _ratio_source_check(section, context, i, has_sp[i], any(has_bar), where)
         try:
             c = _hardpoint_corner(hp, name=name, travel_range_m=rng, step_m=step,
                                   roll_centre_method=method, extrapolate=extrap,
                                   default_bar_ir=_or(context.bar_installation_ratio, 1.0))
-        except KinematicsError as exc:
-            raise KinematicsError(f"{where}: {exc}") from None
+        except KinematicsError as exc:  # the file's geometry: bad input, exit 2
+            raise HardpointInputError(f"{hp_file}: {exc}" if hp_file else str(exc),
+                                      file=section.file, key=section.path) from None
         if not has_sp[i]:
             c = _with_spring_ir(c, _or(context.spring_installation_ratio[i], 1.0))
         cp = c.alignment["contact_patch_m"]
@@ -283,8 +333,41 @@ def build_double_wishbone(section: Section, *, context: AxleContext) -> AxleKine
                              f"{cp[1] * 1e3:.1f} mm (track {2e3 * abs(cp[1]):.0f} mm) but the "
                              f"axle's track is {context.track_m * 1e3:.0f} mm", file=where)
         corners.append(c)
+    if context.steered:
+        from .steer import SteeredAxle
+
+        return SteeredAxle(corners[0], corners[1], context.static_camber_rad,
+                           context.static_toe_in_rad, **steer_kw)
     return IndependentAxle(corners[0], corners[1], context.static_camber_rad,
                            context.static_toe_in_rad)
+
+
+def _steer_keys(section: Section, context: AxleContext) -> dict:
+    """``rack_range_mm``, ``rack_step_mm`` and ``rack_travel_per_rev_mm`` of a steered axle."""
+    keys = [k for k in ("rack_range_mm", "rack_range_m", "rack_step_mm", "rack_step_m",
+                        "rack_travel_per_rev_mm", "rack_travel_per_rev_m") if section.has(k)]
+    if not context.steered:
+        if keys:
+            raise section.error(keys[0], f"the {context.axle} axle is not steered; rack keys "
+                                "belong on a steered axle")
+        return {}
+    rng = (-0.03, 0.03)
+    for k in ("rack_range_mm", "rack_range_m"):
+        if section.has(k):
+            rng = tuple(section.number_list(k, 2))
+        section.raw(k, None)
+    if not (rng[0] < 0 < rng[1]) or max(-rng[0], rng[1]) > 0.2:
+        raise section.error("rack_range_mm", f"found [{rng[0] * 1e3:g}, {rng[1] * 1e3:g}] mm, "
+                            "expected [left, right] rack travel with lo < 0 < hi, within 200 mm")
+    rstep = _length(section, "rack_step", 0.0025)
+    if not rstep <= 0.25 * min(-rng[0], rng[1]):
+        raise section.error("rack_step_mm", f"found {rstep * 1e3:g} mm, expected at most a "
+                            "quarter of each side of rack_range_mm")
+    per_rev = _length(section, "rack_travel_per_rev", None)
+    if per_rev is not None and per_rev > 1.0:
+        raise section.error("rack_travel_per_rev_mm", f"found {per_rev * 1e3:g} mm, expected at "
+                            "most 1000 mm of rack travel per steering-wheel revolution")
+    return {"rack_range_m": rng, "rack_step_m": rstep, "rack_travel_per_rev_m": per_rev}
 
 
 _CORNER_CACHE: dict[bytes, object] = {}

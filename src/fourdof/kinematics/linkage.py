@@ -87,6 +87,17 @@ def upright_point(q: np.ndarray, coef: np.ndarray, direction: bool, n: int):
     return p, dp
 
 
+def _frame_coordinates(link, member: str, axes, d: np.ndarray) -> np.ndarray:
+    """Coordinates of ``d`` in a member's frame; a degenerate frame is a KinematicsError."""
+    M = np.column_stack(axes)
+    with np.errstate(all="ignore"):
+        cond = np.linalg.cond(M)
+        if not (np.isfinite(cond) and cond < 1e10):
+            raise KinematicsError(f"{link.name}: the {member}'s points do not span a frame "
+                                  "(they are collinear or coincide)")
+        return np.linalg.solve(M, d)
+
+
 class _Point:
     """A point fixed in a moving member: ``(position (N, 3), d(position)/dq (N, 3, n))``."""
 
@@ -97,10 +108,10 @@ class _Point:
         if member == "upright":
             lo, e1, e2, nrm = upright_frame(q0)
             ref = np.zeros(3) if direction else lo
-            self.coef = np.linalg.solve(np.column_stack([e1, e2, nrm]), p0 - ref)
+            self.coef = _frame_coordinates(link, "upright", (e1, e2, nrm), p0 - ref)
         elif member in ("lower", "upper"):
             fi, f, g, m = link.wishbone_frame(q0, member)
-            self.coef = np.linalg.solve(np.column_stack([f, g, m]), p0 - fi)
+            self.coef = _frame_coordinates(link, f"{member} wishbone", (f, g, m), p0 - fi)
             j = 0 if member == "lower" else 3
             # d(point)/d(outer joint) is constant: b I + c skew(f)
             self.djac = self.coef[1] * _EYE + self.coef[2] * skew(f)
@@ -438,7 +449,8 @@ class Linkage:
     def sweep(self, travel_m, rack_m=0.0) -> dict:
         """Poses (a dict of arrays, see :meth:`pose`) at every (travel, rack) [m] pair."""
         q, J, s, r = self.solve(travel_m, rack_m)
-        return self.pose(q, s, r, J)
+        with np.errstate(all="ignore"):  # a non-finite channel is named by the table's check
+            return self.pose(q, s, r, J)
 
     def static_alignment(self, poses: dict | None = None) -> dict:
         """Kingpin inclination, caster, scrub radius, mechanical trail, camber, toe at static.

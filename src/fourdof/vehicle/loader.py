@@ -405,7 +405,7 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
         axle=name, track_m=track, x_m=0.0 if front else -wheelbase_m,
         loaded_radius_m=(radius[0], radius[1]), static_camber_rad=camber,
         static_toe_in_rad=toe, spring_installation_ratio=(ir_l, ir_r),
-        bar_installation_ratio=bar_ir, steered=steered)
+        bar_installation_ratio=bar_ir, steered=steered, has_bar=bsec is not None)
     kin: AxleKinematics = _call(kbuild, ksec, context=ctx)
     if not ir_required:
         if ir_l is None or ir_r is None:
