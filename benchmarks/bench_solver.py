@@ -1,7 +1,9 @@
 """Solver benchmark: one steady-state point of each example car, Newton and fixed-point.
 
 Each figure is a ratio to the overhead unit (``calibration.py``: 1,000 small numpy calls on
-4-element arrays, timed in this process) with the absolute time beside it. The vehicle's
+4-element arrays, timed in this process, best of several repeats) with the absolute time
+beside it; the best of the repeated solves is comparable with the unit, the median is given
+too (on a busy machine it is the one that moves). The vehicle's
 kinematics tables and assembly are built once beforehand, as in a sweep; the point is solved
 from the closed-form start. Run: ``python benchmarks/bench_solver.py``; ``main()`` returns
 the figures (seconds and units).
@@ -51,10 +53,12 @@ def main() -> dict:
         fixed = _time_point(v2, ay, radius, "fixed-point", 20)
         for d in (newton, fixed):
             d["median_units"] = cal.ratio(d["median_s"])
+            d["best_units"] = cal.ratio(d["min_s"])
         out[car] = {"newton": newton, "fixed_point": fixed}
-        print(f"solve  {car:15s} {ay:.1f} g R {radius:.0f} m: Newton median "
-              f"{cal.figure(newton['median_s'])} ({newton['iterations']} it); fixed-point median "
-              f"{cal.figure(fixed['median_s'])} ({fixed['iterations']} it)")
+        print(f"solve  {car:15s} {ay:.1f} g R {radius:.0f} m: Newton best "
+              f"{cal.figure(newton['min_s'])}, median {cal.figure(newton['median_s'])} "
+              f"({newton['iterations']} it); fixed-point best {cal.figure(fixed['min_s'])}, "
+              f"median {cal.figure(fixed['median_s'])} ({fixed['iterations']} it)")
     return out
 
 

@@ -317,7 +317,8 @@ def build_double_wishbone(section: Section, *, context: AxleContext) -> AxleKine
         try:
             c = _hardpoint_corner(hp, name=name, travel_range_m=rng, step_m=step,
                                   roll_centre_method=method, extrapolate=extrap,
-                                  default_bar_ir=_or(context.bar_installation_ratio, 1.0))
+                                  default_bar_ir=_or(context.bar_installation_ratio, 1.0),
+                                  mirror_of=corners[0] if mirror and i == 1 else None)
         except KinematicsError as exc:  # the file's geometry: bad input, exit 2
             raise HardpointInputError(f"{hp_file}: {exc}" if hp_file else str(exc),
                                       file=section.file, key=section.path) from None
@@ -390,12 +391,13 @@ def _hardpoint_corner(hp, **kw):
 
     from .hardpoints import HardpointCorner
 
+    mirror_of = kw.pop("mirror_of", None)  # a start for the solve only: not part of the key
     key = pickle.dumps((hp, sorted(kw.items())))
     c = _CORNER_CACHE.get(key)
     if c is None:
         if len(_CORNER_CACHE) >= 64:
             _CORNER_CACHE.pop(next(iter(_CORNER_CACHE)))
-        c = _CORNER_CACHE[key] = HardpointCorner(hp, **kw)
+        c = _CORNER_CACHE[key] = HardpointCorner(hp, mirror_of=mirror_of, **kw)
     return c
 
 

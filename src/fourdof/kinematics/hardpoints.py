@@ -123,13 +123,16 @@ class HardpointCorner(TableCorner):
     """A double-wishbone corner: its linkage solved over the travel range into smooth tables.
 
     ``evaluate`` is a spline evaluation (rack ignored: tables are at rack = 0);
-    :meth:`corner_at` solves the linkage at any (travel, rack).
+    :meth:`corner_at` solves the linkage at any (travel, rack). ``mirror_of``, the other
+    side's corner when these hardpoints are its mirror image, gives the linkage its poses
+    reflected as a start (checked by Newton, so the tables are the same either way).
     """
 
     def __init__(self, hp: Hardpoints, *, name: str = "corner",
                  travel_range_m: tuple[float, float] = (-0.06, 0.06), step_m: float = 0.002,
                  roll_centre_method: str = "velocity", extrapolate: str = "error",
-                 default_bar_ir: float | None = None) -> None:
+                 default_bar_ir: float | None = None,
+                 mirror_of: HardpointCorner | None = None) -> None:
         if roll_centre_method not in ("velocity", "wishbone_planes"):
             raise ValueError(f"roll_centre_method must be 'velocity' or 'wishbone_planes', "
                              f"got {roll_centre_method!r}")
@@ -140,7 +143,11 @@ class HardpointCorner(TableCorner):
         link = self.linkage
         n_lo, n_hi = round(-lo / step_m), round(hi / step_m)
         s = np.concatenate([np.linspace(lo, 0.0, n_lo + 1)[:-1], np.linspace(0.0, hi, n_hi + 1)])
-        poses = link.sweep(s)
+        seed = None
+        if (mirror_of is not None and mirror_of.linkage.n == link.n
+                and np.array_equal(mirror_of.poses["travel_m"], s)):
+            seed = mirror_of.linkage.mirrored_poses(mirror_of.poses["q"])
+        poses = link.sweep(s, q_start=seed)
         i0 = int(np.argmin(np.abs(s)))
         if link.bar is not None and poses["bar_ir"][i0] < 0:  # bar travel positive in bump
             link.bar_sign = -1.0

@@ -11,10 +11,13 @@ with an analytic Jacobian.
 A batch of N poses (wheel travel ``s`` and rack travel ``r`` per pose) is solved together:
 q has shape (N, n), the Jacobians (N, n, n), and every Newton iteration is one batched
 linear solve. All poses are reached by the same continuation from the static pose, in
-stages of at most ``stage_m`` of travel or rack: at each stage every pose's target is moved
-the same fraction of the way, the tangent ``J dq = -(dc/ds ds + dc/dr dr)`` predicts the new
-pose and Newton corrects it to 1e-13 m. No Python loop runs per pose or per travel step, so
-tabulating a corner costs about the same as solving one pose point by point did.
+stages of at most 60 mm of travel or rack (20 mm, then 5 mm, where a longer stage fails):
+at each stage every pose's target is moved the same fraction of the way, the tangent
+``J dq = -(dc/ds ds + dc/dr dr)`` predicts the new pose and Newton corrects it until the
+constraint residual is below 1e-14 m^2 (per m^2 of geometry); a pose that lands more than
+half a stage from its prediction has jumped to another assembly and the stage is refused.
+No Python loop runs per pose or per travel step. The other side of a mirrored axle starts
+from this side's poses reflected (:meth:`Linkage.mirrored_poses`), which Newton only checks.
 
 Derivatives (installation ratios, camber gain, bump steer, contact-patch velocity) come from
 the linearised constraints ``J dq/ds = -dc/ds``, not from differences. Rack travel moves the
@@ -290,7 +293,7 @@ class Linkage:
                check_condition: bool = True):
         """Batched Newton from ``q`` (N, n); returns (q, J at q). Raises KinematicsError.
 
-        With ``check_condition`` a pose whose constraint Jacobian is near-singular (condition
+        With ``check_condition`` a pose whose constraint Jacobian is near-singular (1-norm condition
         above 1e9: a toggle point or a locked linkage) is an error too.
         """
         q = q.copy()
@@ -317,7 +320,7 @@ class Linkage:
                 i = int(np.argmax(np.where(np.isfinite(res), res, np.inf)))
                 raise self._first(~(res <= 1e-12), s, rack,
                                   f"the linkage cannot assemble (residual {res[i]:.2e} m^2)")
-            cond = np.linalg.cond(J) if check_condition else np.ones(1)
+            cond = np.linalg.cond(J, 1) if check_condition else np.ones(1)
             bad = ~(cond <= 1e9)
             if bad.any():
                 i = int(np.nonzero(bad)[0][0])
@@ -325,16 +328,39 @@ class Linkage:
                                   f"(condition {cond[i]:.1e}): a toggle point or locked linkage")
         return q, J
 
-    def solve(self, travel_m, rack_m=0.0, *, stage_m: float = 0.03):
+    #: continuation stages tried in turn [m]: the first that reaches every pose wins
+    STAGES_M = (0.06, 0.02, 0.005)
+
+    def solve(self, travel_m, rack_m=0.0, *, q_start: np.ndarray | None = None):
         """Poses at every (travel [m], rack [m]) pair (broadcast, flattened to N).
 
-        One continuation from the static pose for the whole batch (see module docstring).
+        One continuation from the static pose for the whole batch (see module docstring),
+        in stages of ``STAGES_M[0]``; where a stage's Newton fails, or moves a pose further
+        from its tangent prediction than half a stage (another branch of the linkage), the
+        continuation starts again with the next, shorter stage. ``q_start`` (N, n), an exact
+        solution known otherwise (the mirror image of the other side), is only checked.
         Returns ``(q (N, n), J (N, n, n), s (N,), rack (N,))``.
         """
         s, r = (np.ravel(a).astype(float) for a in np.broadcast_arrays(
             np.asarray(travel_m, float), np.asarray(rack_m, float)))
         if not (np.all(np.isfinite(s)) and np.all(np.isfinite(r))):
             raise KinematicsError(f"{self.name}: wheel travel and rack travel must be finite")
+        if q_start is not None:
+            try:
+                q, J = self.newton(np.asarray(q_start, float).reshape(s.size, self.n), s, r)
+                return q, J, s, r
+            except KinematicsError:
+                pass  # not a solution after all: continue from static
+        for k, stage in enumerate(self.STAGES_M):
+            try:
+                q, J = self._continuation(s, r, stage)
+                return q, J, s, r
+            except KinematicsError:
+                if k == len(self.STAGES_M) - 1:
+                    raise
+        raise AssertionError("unreachable")
+
+    def _continuation(self, s: np.ndarray, r: np.ndarray, stage_m: float):
         N = s.size
         q = np.repeat(self.q0[None, :], N, 0)
         zero = np.zeros(N)
@@ -350,10 +376,25 @@ class Linkage:
             rhs[:, 8] = ds
             rhs[:, 4] = (q[:, 7] - self.P["tie_rod_inner"][1] - r_prev) * dr
             with np.errstate(all="ignore"):
-                q = q + _solve_vec(J, rhs)
-            q, J = self.newton(q, s_k, r_k, check_condition=k == k_n)
+                q_pred = q + _solve_vec(J, rhs)
+            q, J = self.newton(q_pred, s_k, r_k, check_condition=k == k_n)
+            jump = np.max(np.abs(q[:, :9] - q_pred[:, :9]), axis=1)
+            if np.any(jump > 0.5 * stage_m):
+                raise self._first(jump > 0.5 * stage_m, s_k, r_k,
+                                  "the linkage cannot assemble smoothly here (it folds, or jumps to "
+                                  "another branch of its assembly)")
             s_prev, r_prev = s_k, r_k
-        return q, J, s, r
+        return q, J
+
+    def mirrored_poses(self, q: np.ndarray) -> np.ndarray:
+        """The mirror image (y -> -y) of poses ``q`` (N, n): the other side's solution when its
+        hardpoints are this side's mirrored (a rocker angle changes sign: reflection reverses
+        the sense of rotation about the mirrored axis)."""
+        out = np.array(q, float, copy=True)
+        out[:, 1:9:3] *= -1.0
+        if self.n == 10:
+            out[:, 9] *= -1.0
+        return out
 
     # -- outputs ------------------------------------------------------------------------
     def pose(self, q: np.ndarray, s: np.ndarray, rack: np.ndarray,
@@ -446,9 +487,9 @@ class Linkage:
         ic_yz = np.where(par[:, None], np.inf, ic[:, 1:3])
         return tan, ic_yz
 
-    def sweep(self, travel_m, rack_m=0.0) -> dict:
+    def sweep(self, travel_m, rack_m=0.0, *, q_start: np.ndarray | None = None) -> dict:
         """Poses (a dict of arrays, see :meth:`pose`) at every (travel, rack) [m] pair."""
-        q, J, s, r = self.solve(travel_m, rack_m)
+        q, J, s, r = self.solve(travel_m, rack_m, q_start=q_start)
         with np.errstate(all="ignore"):  # a non-finite channel is named by the table's check
             return self.pose(q, s, r, J)
 

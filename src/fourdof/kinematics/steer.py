@@ -100,16 +100,18 @@ def rack_grid(rack_range_m: tuple[float, float], step_m: float) -> np.ndarray:
     return np.concatenate([np.linspace(lo, 0.0, n_lo + 1)[:-1], np.linspace(0.0, hi, n_hi + 1)])
 
 
-def build_corner_grid(corner, rack_m: np.ndarray) -> GridSpline:
+def build_corner_grid(corner, rack_m: np.ndarray, q_start: np.ndarray | None = None):
     """Solve ``corner``'s linkage on its table's travel nodes x ``rack_m`` (one batch), spline it.
 
     The travel nodes are the travel-only table's, so at rack 0 the grid is that table.
+    ``q_start`` (poses known otherwise, checked by Newton) skips the continuation. Returns
+    the :class:`GridSpline` and the solved poses q (n_s * n_r, n).
     """
     from .hardpoints import _state_from_pose
 
     s = np.asarray(corner.curves.travel_m, float)
     S, R = np.meshgrid(s, rack_m, indexing="ij")
-    poses = corner.linkage.sweep(S, R)  # bar travel signed as in the corner's own table
+    poses = corner.linkage.sweep(S, R, q_start=q_start)  # bar signed as in the corner's table
     st = _state_from_pose(poses, corner.roll_centre_method)
     cols = []
     for name in GRID_CHANNELS:
@@ -122,7 +124,17 @@ def build_corner_grid(corner, rack_m: np.ndarray) -> GridSpline:
             a = np.zeros_like(a)  # parallel wishbones: the instant centre is at infinity
         cols.append(a)
     values = np.stack(cols, -1).reshape(s.size, rack_m.size, len(GRID_CHANNELS))
-    return GridSpline(s, rack_m, values, name=corner.name)
+    return GridSpline(s, rack_m, values, name=corner.name), poses["q"]
+
+
+def _is_mirror(left, right) -> bool:
+    """Whether the right corner's hardpoints are the left's mirrored (loaded radius aside)."""
+    import pickle
+    from dataclasses import replace
+
+    a = replace(left.linkage.hp.mirrored(), loaded_radius_m=0.0)
+    b = replace(right.linkage.hp, loaded_radius_m=0.0)
+    return pickle.dumps(a) == pickle.dumps(b)
 
 
 class SteeredAxle(IndependentAxle):
@@ -154,8 +166,14 @@ class SteeredAxle(IndependentAxle):
         """Solve both linkages on the travel x rack grid now (otherwise done on first use)."""
         if "left" not in self._grids:
             r = rack_grid(self.rack_range_m, self.rack_step_m)
-            self._grids["left"] = build_corner_grid(self.left, r)
-            self._grids["right"] = build_corner_grid(self.right, r)
+            self._grids["left"], q_l = build_corner_grid(self.left, r)
+            seed = None
+            if np.allclose(r, -r[::-1], rtol=0, atol=1e-12) and _is_mirror(self.left, self.right):
+                # mirrored hardpoints: the right side at (s, r) is the left at (s, -r) reflected
+                ns = self.left.curves.travel_m.size
+                q_flip = q_l.reshape(ns, r.size, -1)[:, ::-1].reshape(ns * r.size, -1)
+                seed = self.left.linkage.mirrored_poses(q_flip)
+            self._grids["right"], _q = build_corner_grid(self.right, r, q_start=seed)
             self._grids["map"] = self._road_wheel_map(r)
             gl, gr = self._grids["left"], self._grids["right"]
             same = (np.array_equal(gl.s, gr.s) and np.array_equal(gl.r, gr.r))
