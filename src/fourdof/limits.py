@@ -201,9 +201,11 @@ def diagnose(asm, ay_m_s2: float, result, converged: bool | None = None) -> list
         remaining = axle_slope / np.where(axle_k0 == 0, -1.0, axle_k0)
         worst = int(np.argmin(remaining))
         name = AXLES[worst]
+        gives = (f"its tyres give at most {cap[worst]:.0f} N" if cap[worst] > 0 else
+                 "its tyres give no force toward the turn")
         causes.append(LimitCause(
-            SATURATION[name], f"{name} axle saturated: needs {demand[worst]:.0f} N, its tyres "
-            f"give at most {cap[worst]:.0f} N at these loads and slip-angle split", axle=name,
+            SATURATION[name], f"{name} axle saturated: needs {demand[worst]:.0f} N, {gives} at "
+            "these loads and slip-angle split", axle=name,
             margin=1.0 - float(ratio[worst]), load_N=float(demand[worst]),
             capacity_N=float(cap[worst])))
     return causes
@@ -406,6 +408,10 @@ def search_limit(vehicle, point: Callable, *, sign: float = 1.0, options=None,
     ``analyses.progress.Progress`` to update. Raises ``ConvergenceError`` when even the first
     point fails.
     """
+    if not (0 < start_m_s2 <= cap_g * G0 and 0 < step_m_s2 and 0 < tolerance_g):
+        raise InputError(f"the limit search needs 0 < start ({start_m_s2:g} m/s^2) <= cap "
+                         f"({cap_g:g} g) and a positive step ({step_m_s2:g} m/s^2) and tolerance "
+                         f"({tolerance_g:g} g)")
     options = search_options(options)
     cap = cap_g * G0
     points: list = []

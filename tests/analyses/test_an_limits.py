@@ -105,9 +105,7 @@ def test_one_limit_from_sweep_ladder_and_compare(name):
 
     v = load_vehicle(REPO / "examples" / name / "vehicle.toml")
     sw = sweep(v, radius_m=50.0)
-    found = limits.find_limit(v, radius_m=50.0)
-    assert found.lateral_acceleration_g == sw.limit["lateral_acceleration_g"]
-    assert find_limit(v, 50.0) == abs(sw.limit["lateral_acceleration_g"])
+    assert find_limit(v, 50.0) == abs(sw.limit["lateral_acceleration_g"])  # ladder and audit
     cmp = compare(v, v)
     assert cmp.base.limit["lateral_acceleration_g"] == sw.limit["lateral_acceleration_g"]
     assert cmp.to_dict()["limit"]["base"]["cause"] == sw.limit["cause"]
@@ -200,3 +198,44 @@ def test_nothing_below_the_cli_imports_the_cli_layer():
         if pattern.search(text) or "from ..commands" in text or "from ..cli" in text:
             offenders.append(str(rel))
     assert not offenders, f"modules below the CLI importing it: {offenders}"
+
+
+def test_a_one_point_sweep_says_n_a_not_nan(capsys):
+    """Gradients of a sweep with one point do not exist: every output says so without a NaN."""
+    from fourdof.analyses.compare import compare
+    from fourdof.io import dumps_json
+    from fourdof.report.html import sweep_section
+
+    cap = limits.START_M_S2 / G0  # the first point is the cap: one point
+    sw = sweep(minimal(), radius_m=50.0, cap_g=cap)
+    assert len(sw.points) == 1 and not math.isfinite(sw.gradients["understeer_deg_per_g"])
+    _no_bad_numbers(sw.table(), "one-point sweep table")
+    d = _strict_json(dumps_json(sw.to_dict()))
+    assert d["gradients"]["understeer_deg_per_g"] is None
+    cmp = compare(minimal(), minimal(), cap_g=cap)
+    _no_bad_numbers(cmp.table(), "one-point compare table")
+    _strict_json(dumps_json(cmp.to_dict()))
+    html = sweep_section(sw)
+    _no_bad_numbers(re.sub(r"base64,[A-Za-z0-9+/=]+", "", html), "report sweep section")
+    assert "n/a deg/g" in html
+
+
+def test_a_cap_below_the_first_point_is_bad_input(capsys):
+    from fourdof.errors import InputError
+
+    with pytest.raises(InputError, match="cap"):
+        sweep(minimal(), radius_m=50.0, cap_g=0.005)
+    assert main(["sweep", str(REPO / "examples" / "minimal" / "vehicle.toml"), "--cap",
+                 "0.005"]) == 2
+    err = capsys.readouterr().err
+    assert "cap" in err and "Traceback" not in err
+
+
+def test_negative_speed_on_the_command_line_is_a_right_turn(capsys):
+    car = str(REPO / "examples" / "minimal" / "vehicle.toml")
+    assert main(["sweep", car, "--speed", "-25", "--cap", "0.5", "--json"]) == 0
+    d = _strict_json(capsys.readouterr().out)
+    assert d["held_value"] == -25.0 and "right turn" in d["description"]
+    ay = [p["operating_point"]["lateral_acceleration_g"] for p in d["points"]]
+    assert all(a < 0 for a in ay)
+    assert all(p["operating_point"]["speed_m_s"] == pytest.approx(25.0) for p in d["points"])

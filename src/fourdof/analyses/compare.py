@@ -27,7 +27,7 @@ from typing import Any
 from ..conventions import AXLES, CORNERS, G0
 from ..errors import InputError
 from ..result import SolveResult
-from .sweep import SweepResult, SweepSpec, solve_point, sweep
+from .sweep import SweepResult, SweepSpec, _finite_dict, _num, num, solve_point, sweep
 
 PARTS = ("geometric", "elastic", "unsprung", "total")
 #: understeer-angle changes smaller than this [deg] are "no measurable change"
@@ -101,9 +101,9 @@ class CompareResult:
             "reference_note": self.reference_note,
             "direction": self.direction, "verdict": self.verdict,
             "at_reference": {k: dict(v) for k, v in self.metrics.items()},
-            "gradients": {"base": dict(gb), "changed": dict(gc),
-                          "understeer_change_deg_per_g": gc["understeer_deg_per_g"]
-                          - gb["understeer_deg_per_g"]},
+            "gradients": {"base": _finite_dict(gb), "changed": _finite_dict(gc),
+                          "understeer_change_deg_per_g": _num(gc["understeer_deg_per_g"]
+                                                              - gb["understeer_deg_per_g"])},
             "limit": {"base": dict(self.base.limit), "changed": dict(self.changed.limit),
                       "change_g": self.changed.limit["lateral_acceleration_g"]
                       - self.base.limit["lateral_acceleration_g"]},
@@ -159,7 +159,8 @@ class CompareResult:
         row("body slip [deg]", "body_slip_deg", ".3f")
         gb, gc = self.base.gradients, self.changed.gradients
         b, c = gb["understeer_deg_per_g"], gc["understeer_deg_per_g"]
-        lines.append(f"  {'understeer gradient [deg/g]':38s}{b:>12.4f}{c:>12.4f}{c - b:>+12.4f}")
+        lines.append(f"  {'understeer gradient [deg/g]':38s}{num(b, '.4f'):>12s}{num(c, '.4f'):>12s}"
+                     f"{num(c - b, '+.4f'):>12s}")
         b, c = self.base.limit["lateral_acceleration_g"], self.changed.limit["lateral_acceleration_g"]
         lines.append(f"  {'limit lateral acceleration [g]':38s}{b:>12.4f}{c:>12.4f}{c - b:>+12.4f}")
         lines.append(f"  limit cause: base {self.base.limit['cause']}, changed "
@@ -199,7 +200,7 @@ def _verdict(mb: dict, mc: dict, dK: float, ay_g: float) -> tuple[str, str]:
     sb, sc = mb["lateral_load_transfer_front_share"], mc["lateral_load_transfer_front_share"]
     bits.append(f"front share of lateral load transfer {100 * sb:.1f} -> {100 * sc:.1f} %")
     bits.append(f"understeer angle {du:+.3f} deg at {ay_g:.2f} g")
-    bits.append(f"understeer gradient {dK:+.3f} deg/g")
+    bits.append(f"understeer gradient {num(dK, '+.3f')} deg/g")
     text = f"{direction}: " + ", ".join(bits)
     ds = sc - sb
     if direction != "no measurable change" and abs(ds) > 1e-5:
@@ -228,10 +229,10 @@ def compare(base, changed, spec: SweepSpec | None = None, *, ay_ref_g: float | N
     want = 1.0 if ay_ref_g is None else ay_ref_g
     note = ""
     if want > lim:
-        new = math.floor(0.8 * lim * 100) / 100
+        new = max(math.floor(0.8 * lim * 100) / 100, 0.01)
         note = (f"{want:g} g is beyond the lower limit ({lim:.3f} g): compared at {new:g} g, 80 % "
-                "of it")
-        want = max(new, 0.01)
+                "of it" + (" or the lowest reference, 0.01 g" if new == 0.01 else ""))
+        want = new
     ay = spec.sign * want * G0
     pb = _point_at(base, sb, ay, _options(sb, options))
     pc = _point_at(changed, sc, ay, _options(sc, options))

@@ -214,7 +214,7 @@ class SweepResult:
             "points": [p.to_dict(history=False) for p in self.points],
             "point_kinds": list(self.kinds),
             "limit": dict(self.limit),
-            "gradients": dict(self.gradients),
+            "gradients": _finite_dict(self.gradients),
             "local_gradients": {k: [_num(x) for x in v] for k, v in self.local.items()},
             "events": list(self.events),
             "solves": self.solves,
@@ -260,23 +260,25 @@ class SweepResult:
     def headline_lines(self) -> list[str]:
         lim = self.limit
         g = self.gradients
-        lines = [f"limit: {lim['lateral_acceleration_g']:.4f} g ({lim['cause']}; bracket "
-                 f"{lim['bracket_g'][0]:.4f}-{lim['bracket_g'][1]:.4f} g)"]
+        lines = [f"limit: {num(lim['lateral_acceleration_g'], '.4f')} g ({lim['cause']}; bracket "
+                 f"{num(lim['bracket_g'][0], '.4f')}-{num(lim['bracket_g'][1], '.4f')} g)"]
         if lim.get("detail"):
             lines.append(f"  {lim['detail']}")
-        lines.append(f"understeer gradient {g['understeer_deg_per_g']:+.3f} deg/g (road wheel)"
-                     + (f", {g['understeer_steering_wheel_deg_per_g']:+.2f} deg/g at the steering "
-                        "wheel" if g.get("understeer_steering_wheel_deg_per_g") is not None else "")
-                     + f"; linear range up to {g['linear_range_g']:.3f} g ({g['linear_points']} points)")
-        lines.append(f"roll gradient front {g['roll_front_deg_per_g']:.3f}, rear "
-                     f"{g['roll_rear_deg_per_g']:.3f} deg/g; body slip gradient "
-                     f"{g['body_slip_deg_per_g']:+.3f} deg/g")
+        sw_k = g.get("understeer_steering_wheel_deg_per_g")
+        lines.append(f"understeer gradient {num(g['understeer_deg_per_g'], '+.3f')} deg/g (road "
+                     "wheel)" + (f", {num(sw_k, '+.2f')} deg/g at the steering wheel"
+                                 if sw_k is not None else "")
+                     + f"; linear range up to {num(g['linear_range_g'], '.3f')} g "
+                     f"({g['linear_points']} points)")
+        lines.append(f"roll gradient front {num(g['roll_front_deg_per_g'], '.3f')}, rear "
+                     f"{num(g['roll_rear_deg_per_g'], '.3f')} deg/g; body slip gradient "
+                     f"{num(g['body_slip_deg_per_g'], '+.3f')} deg/g")
         if g.get("characteristic_speed_m_s") is not None:
-            lines.append(f"characteristic speed {g['characteristic_speed_m_s']:.1f} m/s")
+            lines.append(f"characteristic speed {num(g['characteristic_speed_m_s'], '.1f')} m/s")
         if g.get("critical_speed_m_s") is not None:
-            lines.append(f"critical speed {g['critical_speed_m_s']:.1f} m/s (oversteer)")
+            lines.append(f"critical speed {num(g['critical_speed_m_s'], '.1f')} m/s (oversteer)")
         lines.append(f"front share of lateral load transfer (linear range) "
-                     f"{100 * g['lateral_load_transfer_front_share']:.1f} %")
+                     f"{num(100 * g['lateral_load_transfer_front_share'], '.1f')} %")
         for e in self.events:
             lines.append(f"event from {e['lateral_acceleration_g']:.3f} g: {e['event']}")
         return lines
@@ -286,6 +288,19 @@ class SweepResult:
         from .plots import sweep_figure
 
         return sweep_figure([self])
+
+
+def num(x: float | None, spec: str) -> str:
+    """``format(x, spec)``, or "n/a" for a value that does not exist (None, NaN: e.g. a gradient
+    from fewer than two points), so no message prints a NaN."""
+    if x is None or not math.isfinite(float(x)):
+        return "n/a"
+    return format(float(x), spec)
+
+
+def _finite_dict(d: dict[str, Any]) -> dict[str, Any]:
+    """A copy with non-finite float values as None (JSON null)."""
+    return {k: (_num(v) if isinstance(v, float) else v) for k, v in d.items()}
 
 
 def _fmt_radius(r: float) -> str:
@@ -321,8 +336,9 @@ def sweep(vehicle, spec: SweepSpec | None = None, *, radius_m: float | None = No
     if not 0 < start_m_s2 <= step_m_s2 * 4:
         raise InputError(f"sweep start {start_m_s2} m/s^2 must be positive and near zero",
                          key="start")
-    if not cap_g > 0:
-        raise InputError(f"cap {cap_g} g must be positive", key="cap")
+    if not cap_g * G0 >= start_m_s2:
+        raise InputError(f"cap {cap_g:g} g must be positive and at least the first point's "
+                         f"{start_m_s2 / G0:.4f} g", key="cap")
     if not 0 < limit_tolerance_g <= 1e-3:
         raise InputError(f"limit tolerance {limit_tolerance_g} g must be in (0, 0.001]",
                          key="limit_tolerance")

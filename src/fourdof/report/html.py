@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from html import escape
 from typing import Any
 
+from ..analyses.sweep import num
 from ..conventions import AXLES, CORNERS, G0
 from ..errors import InputError
 from ..result import SolveResult
@@ -40,7 +41,7 @@ def fmt(x: Any, spec: str = ".3g") -> str:
         return "yes" if x else "no"
     if isinstance(x, int | float):
         if isinstance(x, float) and not math.isfinite(x):
-            return "∞" if x > 0 else ("−∞" if x < 0 else "NaN")
+            return "n/a"  # a value that does not exist (no NaN or inf in a message)
         out = format(x, spec)
         if out[:1] in "-+" and not out.strip("-+0.e"):
             out = out[1:]  # no "-0" for a value that rounds to zero
@@ -258,18 +259,20 @@ def sweep_section(sw) -> str:
     lim = sw.limit
     items = [("limit lateral acceleration", f"{lim['lateral_acceleration_g']:.3f} g"),
              ("limit cause", lim["cause"]),
-             ("understeer gradient (road wheel)", f"{g['understeer_deg_per_g']:+.3f} deg/g"),
-             ("roll gradient front / rear", f"{g['roll_front_deg_per_g']:.2f} / "
-                                            f"{g['roll_rear_deg_per_g']:.2f} deg/g"),
-             ("body-slip gradient", f"{g['body_slip_deg_per_g']:+.2f} deg/g"),
-             ("front share of lateral LT", f"{100 * g['lateral_load_transfer_front_share']:.1f} %")]
+             ("understeer gradient (road wheel)",
+              f"{num(g['understeer_deg_per_g'], '+.3f')} deg/g"),
+             ("roll gradient front / rear", f"{num(g['roll_front_deg_per_g'], '.2f')} / "
+                                            f"{num(g['roll_rear_deg_per_g'], '.2f')} deg/g"),
+             ("body-slip gradient", f"{num(g['body_slip_deg_per_g'], '+.2f')} deg/g"),
+             ("front share of lateral LT",
+              f"{num(100 * g['lateral_load_transfer_front_share'], '.1f')} %")]
     if g.get("understeer_steering_wheel_deg_per_g") is not None:
         items.insert(3, ("understeer gradient (steering wheel)",
-                         f"{g['understeer_steering_wheel_deg_per_g']:+.2f} deg/g"))
+                         f"{num(g['understeer_steering_wheel_deg_per_g'], '+.2f')} deg/g"))
     if g.get("characteristic_speed_m_s") is not None:
-        items.append(("characteristic speed", f"{g['characteristic_speed_m_s']:.1f} m/s"))
+        items.append(("characteristic speed", f"{num(g['characteristic_speed_m_s'], '.1f')} m/s"))
     if g.get("critical_speed_m_s") is not None:
-        items.append(("critical speed (oversteer)", f"{g['critical_speed_m_s']:.1f} m/s"))
+        items.append(("critical speed (oversteer)", f"{num(g['critical_speed_m_s'], '.1f')} m/s"))
     parts = [para(f"{sw.spec.describe()}: lateral acceleration stepped by "
                   f"{sw.settings['step_m_s2']:g} m/s² from {sw.settings['start_m_s2']:g} m/s², "
                   f"each point continued from the last; the limit bisected to "
@@ -407,9 +410,9 @@ def build_report(vehicle, *, ay_g: float | None = None, spec=None, options=None,
         section("summary", "Summary", cards([
             ("test", spec.describe()),
             ("limit", f"{sw.limit['lateral_acceleration_g']:.3f} g ({sw.limit['cause']})"),
-            ("understeer gradient", f"{sw.gradients['understeer_deg_per_g']:+.3f} deg/g"),
+            ("understeer gradient", f"{num(sw.gradients['understeer_deg_per_g'], '+.3f')} deg/g"),
             ("front share of lateral LT",
-             f"{100 * sw.gradients['lateral_load_transfer_front_share']:.1f} %"),
+             f"{num(100 * sw.gradients['lateral_load_transfer_front_share'], '.1f')} %"),
             ("chosen point", f"{want:.3f} g at {point.operating_point['speed_m_s']:.1f} m/s"),
         ] + ([("change", cmp.direction)] if cmp is not None else []))),
         car_section(vehicle),
