@@ -7,7 +7,9 @@ be held. The limit is then bracketed between the last converged point and the
 first failing one and bisected on ay to ``limit_tolerance_g`` (default
 2.5e-4 g); the last converged point of the bisection is the limit point and
 its cause is the failing neighbour's diagnosis (front/rear axle saturation,
-inside-wheel lift, solver failure at a bump stop or travel limit). Bump-stop
+inside-wheel lift, solver failure at a bump stop or travel limit). The search
+and its structured causes are ``fourdof.limits`` (the one limit finder the
+ladder, the audit and the comparison use too). Bump-stop
 contact and wheel travel outside the kinematics' ``travel_range_m`` are
 reported as *events* with the ay where they start, without stopping the sweep.
 A car that never fails (linear tyres with a wheel that never lifts) stops at
@@ -21,6 +23,9 @@ The three tests (road-wheel steer delta [rad] is the solver's steer state):
   secant iteration on delta(1/R) = delta0 (a few solves per point). The speed
   is capped at ``max_speed_m_s``; an understeering car whose required radius
   becomes infinite has no steady state there (reported as the limit).
+
+The sign of the held radius, speed or steer gives the turn: negative is a right
+turn (ay < 0), positive a left turn.
 
 Gradients (``gradients`` and the per-point ``local`` arrays; ay in g):
 
