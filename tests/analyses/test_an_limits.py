@@ -239,3 +239,32 @@ def test_negative_speed_on_the_command_line_is_a_right_turn(capsys):
     ay = [p["operating_point"]["lateral_acceleration_g"] for p in d["points"]]
     assert all(a < 0 for a in ay)
     assert all(p["operating_point"]["speed_m_s"] == pytest.approx(25.0) for p in d["points"])
+
+
+def test_bump_stop_contact_is_an_event_and_turns_a_solver_failure_into_a_travel_limit():
+    from an_cars import LOAD_SENSITIVE
+
+    from fourdof.vehicle.loader import load_vehicle
+
+    v = load_vehicle(REPO / "examples" / "minimal" / "vehicle.toml",
+                     overrides={**LOAD_SENSITIVE, "front.bump_stop.gap_m": 0.008,
+                                "front.bump_stop.rate_N_per_m": 2e5})
+    sw = sweep(v, radius_m=50.0)
+    ev = [e for e in sw.events if e["event"].startswith("bump stop at FR")]
+    assert ev, sw.events
+    # the event starts at the first point whose FR stop carries force
+    first = next(p for p in sw.points if p.corners["FR"]["bump_stop_force_N"] > 1e-3)
+    assert ev[0]["lateral_acceleration_g"] == first.operating_point["lateral_acceleration_g"]
+    # the classification: a failing neighbour that only failed to converge, next to a held point
+    # with a bump stop in contact, is a travel limit whose text names the event
+    failure = limits.PointFailedError([limits.LimitCause(limits.NO_CONVERGENCE, "stalled")],
+                                      "stalled")
+    cause, extra = limits.limit_cause(v, limits.search_options(), failure, sw.points[-1],
+                                      sw.points[0])
+    assert sw.points[-1].corners["FR"]["bump_stop_force_N"] > 0
+    assert cause.kind == limits.TRAVEL_LIMIT and "bump stop at FR" in cause.text
+    assert "stalled" in cause.text and extra == {}
+    # the same failure next to a point without an event is checked for a saturated axle instead
+    quiet = sw.points[0]
+    cause, extra = limits.limit_cause(v, limits.search_options(), failure, quiet, quiet)
+    assert cause.kind == limits.NO_CONVERGENCE and set(extra["axles"]) == {"front", "rear"}
