@@ -92,3 +92,22 @@ def test_bad_arguments_one_line_exit_2(argv, capsys, tmp_path, monkeypatch):
     lines = [ln for ln in err.splitlines() if ln.strip()]
     assert len(lines) == 1, err
     assert "Traceback" not in err
+
+
+@pytest.mark.parametrize("argv", [
+    ["solve", MINIMAL, "--ay", "0.5", "--radius", "50", "--max-iterations", "0"],
+    ["solve", MINIMAL, "--ay", "0.5", "--radius", "50", "--tolerance", "1e10"],
+    ["solve", MINIMAL, "--ay", "0.5", "--radius", "50", "--tolerance", "0"],
+    ["sweep", MINIMAL, "--relaxation", "0"],
+    ["sweep", MINIMAL, "--max-iterations", "-3"],
+    ["ymd", MINIMAL, "--speed", "30", "--tolerance", "nan"],
+    ["ladder", MINIMAL, "--tolerance", "1e10"],
+    ["ladder", MINIMAL, "--radius", "nan"],
+])
+def test_solver_arguments_that_cannot_mean_what_they_say_are_refused(argv, capsys):
+    rc = main([str(a) for a in argv])
+    err = capsys.readouterr().err
+    assert rc == 2, err
+    flag = argv[-2]  # the argument under test is the last one given
+    assert flag in err and "expected" in err and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1

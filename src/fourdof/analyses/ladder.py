@@ -555,7 +555,7 @@ _SHOW = (("normal_load_N", "load [N]", "{:9.0f}", 1.0), ("lateral_force_N", "Fy 
 def format_ladder(res: LadderResult) -> str:
     """The ladder as a readable text report."""
     L: list[str] = []
-    lim = f", limit {res.limit_g:.3f} g (full model, bisection)" if res.limit_g else ""
+    lim = f", limit {res.limit_g:.4f} g (full model, the sweep's limit search)" if res.limit_g else ""
     L.append(f"{res.vehicle}: convergence ladder at R {res.radius_m:.1f} m{lim}; points "
              + ", ".join(f"{a:.3f} g" for a in res.ay_points_g))
     for p in PASSES:

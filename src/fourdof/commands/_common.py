@@ -10,6 +10,10 @@ from ..conventions import G0
 from ..errors import InputError
 from ..io import dumps_json, save_figure, write_atomic, write_json
 
+#: largest --tolerance accepted: a looser one would call a point converged with residuals of
+#: more than 0.1 % of the weight (the default is 1e-9)
+MAX_TOLERANCE = 1e-3
+
 
 def add_vehicle(p: argparse.ArgumentParser) -> None:
     p.add_argument("vehicle", help="vehicle TOML file")
@@ -43,7 +47,24 @@ def add_solver(p: argparse.ArgumentParser) -> None:
                         "with combined slip (default: the drive force is only reported)")
 
 
+def check_solver_args(args: argparse.Namespace) -> None:
+    """Refuse solver arguments that cannot mean what they say (one sentence, exit 2)."""
+    import math
+
+    its = getattr(args, "max_iterations", None)
+    if its is not None and its < 1:
+        raise InputError(f"--max-iterations: found {its}, expected a positive "
+                         "integer (leave it out for the default)")
+    if not (math.isfinite(args.tolerance) and 0 < args.tolerance <= MAX_TOLERANCE):
+        raise InputError(f"--tolerance: found {args.tolerance:g}, expected a value in "
+                         f"(0, {MAX_TOLERANCE:g}] (scaled residuals: forces / weight, moments / "
+                         "(weight x wheelbase))")
+    if not (math.isfinite(args.relaxation) and 0 < args.relaxation <= 1):
+        raise InputError(f"--relaxation: found {args.relaxation:g}, expected a value in (0, 1]")
+
+
 def solver_kwargs(args: argparse.Namespace) -> dict:
+    check_solver_args(args)
     return {"method": args.method, "relaxation": args.relaxation, "tolerance": args.tolerance,
             "max_iterations": args.max_iterations,
             "freeze_motion_ratio": args.freeze_motion_ratio,

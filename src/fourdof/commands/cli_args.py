@@ -48,6 +48,9 @@ def solve_options(args: argparse.Namespace):
     """SolveOptions from the shared solver arguments (``_common.add_solver``)."""
     from ..analyses.sweep import SWEEP_MAX_ITERATIONS
     from ..solver import SolveOptions
+    from ._common import check_solver_args
+
+    check_solver_args(args)
 
     return SolveOptions(method=args.method, relaxation=args.relaxation, tolerance=args.tolerance,
                         max_iterations=args.max_iterations or (

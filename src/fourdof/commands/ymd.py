@@ -38,6 +38,7 @@ def run(args: argparse.Namespace) -> int:
     if args.method != "newton":
         raise InputError("the yaw moment diagram is solved by the batched Newton method only "
                          "(--method newton)")
+    _common.check_solver_args(args)
     options = SolveOptions(tolerance=args.tolerance, freeze_motion_ratio=args.freeze_motion_ratio)
     vehicle = _common.load(args)
     res = ymd(vehicle, args.speed, slip_range_deg=args.slip_range,
