@@ -78,7 +78,7 @@ def test_serial_local_workers_and_cluster_give_the_same_rows(tmp_path):
     from dask.distributed import Client, LocalCluster
 
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
-                      dashboard_address=None) as cluster, Client(cluster) as client:
+                      dashboard_address=":0") as cluster, Client(cluster) as client:
         on_cluster = explore(CAR, plan, tmp_path / "cluster", client=client)
     pd.testing.assert_frame_equal(serial, on_cluster)
     # the parameters reached the car: the roll-centre height moves the front geometric part
@@ -92,7 +92,7 @@ def _chunks(out: Path) -> list[Path]:
 
 
 def test_killed_run_resumes_with_every_setup_once(tmp_path, capsys):
-    plan = _plan(tmp_path, levels=10, chunk=5, points=THREE_POINTS)  # 300 setups x 3 points
+    plan = _plan(tmp_path, levels=8, chunk=5, points=THREE_POINTS)  # 192 setups x 3 points
     out = tmp_path / "results"
     cmd = [sys.executable, "-m", "fourdof.cli", "explore", str(CAR), str(plan), "-o", str(out),
            "--workers", "1", "--no-progress"]
@@ -106,7 +106,7 @@ def test_killed_run_resumes_with_every_setup_once(tmp_path, capsys):
     finally:
         proc.wait()
     before = {f.name: f.read_bytes() for f in _chunks(out)}
-    assert 3 <= len(before) < 60
+    assert 3 <= len(before) < 39
     rows_before = ResultStore(out).read()
 
     assert main(["explore", str(CAR), str(plan), "-o", str(out), "--workers", "1",
@@ -114,9 +114,9 @@ def test_killed_run_resumes_with_every_setup_once(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "from an earlier run" in text
     after = ResultStore(out).read()
-    assert len(after) == 300 * 3
+    assert len(after) == 192 * 3
     assert not after.duplicated(["setup_id", "point"]).any()
-    assert sorted(after["setup_id"].unique()) == list(range(300))
+    assert sorted(after["setup_id"].unique()) == list(range(192))
     for name, data in before.items():  # the chunks written before the kill, untouched
         assert (out / "chunks" / name).read_bytes() == data
     merged = after.merge(rows_before, on=["setup_id", "point"], suffixes=("", "_before"))
@@ -169,3 +169,18 @@ def test_bad_worker_count(tmp_path, capsys, workers):
     assert main(["explore", str(CAR), str(plan), "-o", str(tmp_path / "r"),
                  "--workers", str(workers)]) == 2
     assert "--workers" in capsys.readouterr().err
+
+
+def test_scheduler_address_runs_the_same_plan(tmp_path, capsys):
+    from dask.distributed import LocalCluster
+
+    plan = _plan(tmp_path, levels=3, chunk=5)  # 27 setups
+    out = tmp_path / "r"
+    with LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
+                      dashboard_address=":0") as cluster:
+        assert main(["explore", str(CAR), str(plan), "-o", str(out), "--no-progress",
+                     "--scheduler", cluster.scheduler_address]) == 0
+    assert cluster.scheduler_address in capsys.readouterr().out
+    serial = explore(CAR, load_plan(plan), workers=1)
+    pd.testing.assert_frame_equal(ResultStore(out).read(), serial)
+

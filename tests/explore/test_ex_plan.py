@@ -106,3 +106,12 @@ def test_good_plan_parses_units_and_levels(tmp_path):
     assert sorted(set(d["rear.spring.rate_N_per_m"])) == pytest.approx([350 * lbf_in,
                                                                         400 * lbf_in])
     assert list(d["setup_id"]) == [0, 1, 2, 3]
+
+
+def test_example_plan_is_a_valid_plan():
+    from fourdof.explore.design import build_design
+    from fourdof.explore.plan import load_plan
+
+    p = load_plan(REPO / "examples" / "plans" / "formula_ford_bars_springs.toml")
+    assert len(build_design(p)) == 4 * 3 * 3 * 3
+    assert p.analysis["type"] == "sweep"

@@ -190,7 +190,7 @@ def _run_dask(todo, make_task, finished, bar, *, workers: int, scheduler: str | 
     try:
         if scheduler is None:
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=logging.ERROR)
+                                   dashboard_address=":0", silence_logs=logging.ERROR)
             client = Client(cluster)
         else:
             try:

@@ -1,0 +1,121 @@
+"""Benchmark of ``fourdof explore``: setups per overhead unit, sweeps per unit, 1 -> 2 workers, Dask cost.
+
+Run ``.venv/bin/python benchmarks/bench_explore.py`` (or ``make bench``). Every figure is
+given as a ratio to calibration work timed in this process, with the absolute time beside
+it: the overhead unit is 1,000 small numpy calls on 4-element arrays, the array unit one
+pass of ``np.sin(np.arctan(x))`` over 1e6 doubles (``benchmarks/calibration.py`` when it
+exists, else the local copy below).
+
+* single-point setups: a full-factorial plan on the minimal linear car, one point per
+  setup, in this process: setup-points per overhead unit;
+* sweep-to-the-limit setups: the same car, a constant-radius sweep per setup;
+* scaling: the single-point plan on a Dask LocalCluster of 1 and of 2 worker processes
+  (started beforehand; the run's time only), and the speed-up 1 -> 2;
+* Dask overhead: the 1-worker cluster against in-process, per chunk, and the time to
+  start a LocalCluster.
+"""
+
+from __future__ import annotations
+
+import logging
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+CAR = REPO / "examples" / "minimal" / "vehicle.toml"
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+
+def _calibration() -> tuple[float, float]:
+    """(overhead unit [s], array unit [s]): the project's calibration, or a local copy."""
+    try:
+        import calibration  # type: ignore[import-not-found]
+
+        return calibration.overhead_unit_s(), calibration.array_unit_s()
+    except (ImportError, AttributeError):
+        pass
+    a, b = np.arange(4.0), np.ones(4)
+    best_o = best_a = float("inf")
+    x = np.linspace(-3, 3, 1_000_000)
+    for _ in range(7):
+        t = time.perf_counter()
+        for _ in range(1000):
+            np.add(a, b)
+        best_o = min(best_o, time.perf_counter() - t)
+        t = time.perf_counter()
+        np.sin(np.arctan(x))
+        best_a = min(best_a, time.perf_counter() - t)
+    return best_o, best_a
+
+
+def _plan(n_levels: int, analysis: str) -> object:
+    from fourdof.explore.plan import parse_plan
+
+    a = ({"type": "points", "point": [{"name": "mid", "ay_g": 0.8, "radius_m": 50}],
+          "chunk_size": 50} if analysis == "points" else
+         {"type": "sweep", "radius_m": 50, "chunk_size": 5})
+    return parse_plan({"design": {"type": "full_factorial", "levels": n_levels}, "analysis": a,
+                       "parameter": [
+                           {"key": "front.bar.bench_rate_N_per_m", "range": [5000, 35000]},
+                           {"key": "rear.spring.rate_N_per_m", "range": [55000, 85000]}]})
+
+
+def _timed(fn) -> tuple[float, object]:
+    t = time.perf_counter()
+    out = fn()
+    return time.perf_counter() - t, out
+
+
+def main() -> None:
+    import os
+
+    from dask.distributed import Client, LocalCluster
+
+    from fourdof.explore.execute import run_plan
+
+    unit_o, unit_a = _calibration()
+    print(f"calibration: overhead unit {unit_o * 1e3:.3f} ms, array unit {unit_a * 1e3:.2f} ms "
+          f"(load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores: figures taken on "
+          "a busy machine are not comparable)")
+
+    pts = _plan(20, "points")  # 400 setups, one point each
+    run_plan(_plan(3, "points"), CAR, workers=1)  # warm-up (imports)
+    t1, r = _timed(lambda: run_plan(pts, CAR, workers=1))
+    n = r.summary.rows
+    print(f"single-point setups, in this process: {n} setup-points in {t1:.2f} s = "
+          f"{n / t1:.0f} /s = {n / (t1 / unit_o):.2f} per overhead unit "
+          f"(issue target >= 20 with the batched path)")
+
+    sw = _plan(4, "sweep")  # 16 setups, a sweep each
+    ts, r = _timed(lambda: run_plan(sw, CAR, workers=1))
+    print(f"sweep-to-the-limit setups, in this process: {r.summary.setups} in {ts:.2f} s = "
+          f"{r.summary.setups / ts:.1f} /s = {r.summary.setups / (ts / unit_o):.4f} per "
+          "overhead unit")
+
+    big = _plan(40, "points")  # 1600 setups, 32 chunks
+    t_in, _ = _timed(lambda: run_plan(big, CAR, workers=1))
+    times = {}
+    for k in (1, 2):
+        t_start, cluster = _timed(lambda k=k: LocalCluster(
+            n_workers=k, threads_per_worker=1, processes=True, dashboard_address=":0",
+            silence_logs=logging.ERROR))
+        with cluster, Client(cluster) as client:
+            with tempfile.TemporaryDirectory() as d:
+                run_plan(_plan(3, "points"), CAR, client=client)  # warm the workers
+                times[k], _ = _timed(lambda c=client, d=d: run_plan(big, CAR, Path(d) / "r",
+                                                                   client=c))
+        print(f"LocalCluster of {k} worker process(es): started in {t_start:.2f} s; "
+              f"1600 setups in {times[k]:.2f} s ({1600 / times[k]:.0f} setups/s)")
+    chunks = 1600 // 50
+    print(f"in this process (no Dask, no Parquet): 1600 setups in {t_in:.2f} s")
+    print(f"scaling 1 -> 2 workers: {times[1] / times[2]:.2f}x (issue target >= 1.7x)")
+    print(f"Dask (1 worker, Parquet chunks) vs in-process: {times[1] / t_in:.2f}x, "
+          f"{(times[1] - t_in) / chunks * 1e3:.1f} ms per chunk of 50 setups")
+
+
+if __name__ == "__main__":
+    main()
