@@ -32,7 +32,9 @@ def register(sub) -> None:
     p.add_argument("--summarise", "--summarize", dest="summarise", default=None, metavar="DIR",
                    help="summarise the results directory DIR instead of running a plan")
     p.add_argument("--by", default=None, metavar="METRIC[@POINT]",
-                   help="--summarise: rank setups by this metric (default: the first metric)")
+                   help="--summarise: rank setups by this metric (default: understeer_angle_deg "
+                        "for points, limit_ay_g for sweeps, understeer_gradient_deg_per_g for "
+                        "gradients)")
     p.add_argument("--minimise", action="store_true",
                    help="--summarise: the best setups have the smallest --by value (default: "
                         "largest, smallest for an understeer gradient)")

@@ -141,7 +141,8 @@ def run_plan(plan: Plan, vehicle_path: str | Path, output: str | Path | None = N
     memory: dict[int, pd.DataFrame] = {}
     n = _workers(workers)
     where = ("the given Dask client" if client is not None else
-             scheduler or ("this process" if n == 1 else f"{n} local worker processes"))
+             scheduler or ("this process" if n == 1 or (workers is None and len(todo) == 1)
+                           else f"{n} local worker processes"))
 
     def finished(i: int, frame: pd.DataFrame) -> None:
         if store is not None:
@@ -154,7 +155,10 @@ def run_plan(plan: Plan, vehicle_path: str | Path, output: str | Path | None = N
     t0 = time.perf_counter()
     with tqdm(total=len(design), initial=resumed, unit="setup", desc="explore", file=sys.stderr,
               disable=not progress, smoothing=0.1, dynamic_ncols=True) as bar:
-        if todo and client is None and scheduler is None and n == 1:
+        # one chunk left and no cluster asked for: not worth starting one
+        local = client is None and scheduler is None and (n == 1 or (workers is None
+                                                                   and len(todo) == 1))
+        if todo and local:
             for i, c in todo:
                 finished(i, evaluate_chunk(_task(plan, vehicle_path, base, c)))
                 bar.update(len(c))

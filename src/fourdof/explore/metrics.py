@@ -39,3 +39,7 @@ METRICS: dict[str, tuple[str, ...]] = {"points": POINT_METRICS, "sweep": SWEEP_M
 
 #: what "better" means by default for the metrics a race engineer ranks setups by
 DEFAULT_SENSE = {"limit_ay_g": "max", "understeer_gradient_deg_per_g": "min"}
+
+#: the metric a summary ranks by when none is named (when the plan keeps it)
+DEFAULT_BY = {"points": "understeer_angle_deg", "sweep": "limit_ay_g",
+              "gradients": "understeer_gradient_deg_per_g"}

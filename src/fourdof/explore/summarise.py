@@ -32,7 +32,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError
-from .metrics import DEFAULT_SENSE, IDENTITY, METRICS
+from .metrics import DEFAULT_BY, DEFAULT_SENSE, IDENTITY, METRICS
 from .plan import Plan
 from .store import open_results
 
@@ -283,7 +283,11 @@ def summarise(results: str | Path, *, by: str | None = None, minimise: bool | No
     metrics = list(plan.metrics or METRICS[plan.analysis["type"]])
     table = setup_table(frame, plan.keys, metrics)
     cols = metric_columns(table, plan.keys)
-    by_col = _resolve(by, cols, "--by") if by else cols[0]
+    if by:
+        by_col = _resolve(by, cols, "--by")
+    else:
+        want = DEFAULT_BY[plan.analysis["type"]]
+        by_col = next((c for c in cols if c.split("@")[0] == want), cols[0])
     if minimise is None:
         minimise = DEFAULT_SENSE.get(by_col.split("@")[0], "max") == "min"
     ok = table[table["converged"]]

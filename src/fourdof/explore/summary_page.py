@@ -108,6 +108,16 @@ def _rows(df, cols):
             for r in df[cols].head(_MAX_ROWS).itertuples(index=False)]
 
 
+def _pivot(df, column: str, value: str, order) -> str:
+    """A metrics x (parameters or pairs) table of one value."""
+    if df.empty:
+        return ""
+    wide = df.pivot_table(index="metric", columns=column, values=value, aggfunc="first",
+                          sort=False)[list(order)]
+    rows = [[m, *(fmt(float(v), ".4g") for v in r)] for m, r in wide.iterrows()]
+    return table(["metric", *order], rows)
+
+
 def summary_html(s: Summary) -> str:
     c = s.counts()
     keys = s.keys
@@ -120,20 +130,22 @@ def summary_html(s: Summary) -> str:
     body.append(section("best", f"Best setups by {s.by}",
                         para("smallest first" if s.minimise else "largest first")
                         + table(best_cols, _rows(s.best, best_cols))))
-    es = s.effect_sizes.sort_values(["metric", "effect"], ascending=[True, False])
     eff_html = figure_html(plot_main_effects(s), f"Main effects on {s.by}",
                            "mean of the metric at each level of each parameter")
-    eff_html += table(["parameter", "metric", "effect (spread of level means)"],
-                      _rows(es, ["parameter", "metric", "effect"]))
+    eff_html += para("Effect = spread (max − min) of the metric's mean over the levels of each "
+                     "parameter, in the metric's units; one row per metric.")
+    eff_html += _pivot(s.effect_sizes, "parameter", "effect", keys)
     body.append(section("effects", "Main effects", eff_html))
     if len(keys) > 1:
-        it = s.interactions.sort_values("interaction_rms", ascending=False)
+        it = s.interactions.assign(pair=s.interactions["parameter_a"] + " × "
+                                   + s.interactions["parameter_b"])
+        pairs = list(dict.fromkeys(it["pair"]))
         body.append(section("interactions", "Two-way interactions",
                             figure_html(plot_interactions(s), "interaction strengths",
                                         "rms of the non-additive part of each two-way table")
-                            + table(["parameter A", "parameter B", "metric", "rms interaction"],
-                                    _rows(it, ["parameter_a", "parameter_b", "metric",
-                                               "interaction_rms"]))))
+                            + para("rms of the two-way table of cell means left after its "
+                                   "additive fit (0 = no interaction), in the metric's units.")
+                            + _pivot(it, "pair", "interaction_rms", pairs)))
     if not s.sensitivity.empty:
         cols = list(s.sensitivity.columns)
         html = ""
