@@ -1,8 +1,11 @@
-"""A tiny progress bar on stderr for sweeps, grids and sensitivity runs.
+"""The progress bar of sweeps, grids and sensitivity runs: tqdm, on stderr.
 
-It draws only when the stream is a terminal (``isatty()``) and only after the
-work has taken longer than ``delay_s`` (0.5 s by default), so fast runs and
-pipes/CI logs stay clean. ``total=None`` gives a counter without a bar.
+A thin adapter that keeps the analyses' small interface (``Progress(total, label)``,
+``update(n, note)``, ``close()``, ``make_progress``) on top of tqdm, the ecosystem's
+standard bar (rate, elapsed and remaining time). It draws only when the stream is a
+terminal (``isatty()``) and only after the work has taken longer than ``delay_s``
+(0.5 s by default), so fast runs and pipes/CI logs stay clean. ``total=None`` gives a
+counter without a bar.
 
 Usage::
 
@@ -14,8 +17,9 @@ Usage::
 from __future__ import annotations
 
 import sys
-import time
 from typing import TextIO
+
+from tqdm.auto import tqdm
 
 
 class Progress:
@@ -32,13 +36,14 @@ class Progress:
             except (AttributeError, ValueError):
                 enabled = False
         self.enabled = enabled
-        self.delay_s = delay_s
-        self.width = width
         self.count = 0
         self.note = ""
-        self._t0 = time.perf_counter()
-        self._last_draw = 0.0
-        self._drawn = False
+        bar = "{bar:" + str(width) + "}"
+        fmt = ("{desc} [" + bar + "] {n_fmt}/{total_fmt} {elapsed} (eta {remaining}){postfix}"
+               if total else "{desc} {n_fmt} {elapsed}{postfix}")
+        self._bar = tqdm(total=total, desc=label, file=self.stream, disable=not enabled,
+                         delay=delay_s, mininterval=0.1, ascii=" #", bar_format=fmt, leave=True,
+                         dynamic_ncols=False)
 
     # -- context manager ------------------------------------------------------------
     def __enter__(self) -> Progress:
@@ -53,36 +58,12 @@ class Progress:
         self.count += n
         if note is not None:
             self.note = note
-        if not self.enabled:
-            return
-        now = time.perf_counter()
-        if now - self._t0 < self.delay_s or now - self._last_draw < 0.1:
-            return
-        self._last_draw = now
-        self._draw(now)
-
-    def _draw(self, now: float) -> None:
-        el = now - self._t0
-        if self.total:
-            frac = min(self.count / self.total, 1.0)
-            fill = round(frac * self.width)
-            bar = "#" * fill + "-" * (self.width - fill)
-            eta = el / frac - el if frac > 0 else 0.0
-            text = (f"\r{self.label} [{bar}] {self.count}/{self.total} "
-                    f"{el:5.1f} s (eta {eta:4.1f} s) {self.note}")
-        else:
-            text = f"\r{self.label} {self.count} {el:5.1f} s {self.note}"
-        self.stream.write(text[:200].ljust(80))
-        self.stream.flush()
-        self._drawn = True
+            self._bar.set_postfix_str(note, refresh=False)
+        self._bar.update(n)
 
     def close(self) -> None:
         """Finish the line (only if something was drawn)."""
-        if self._drawn:
-            self._draw(time.perf_counter())
-            self.stream.write("\n")
-            self.stream.flush()
-            self._drawn = False
+        self._bar.close()
 
 
 def make_progress(progress: bool | Progress | None, total: int | None, label: str) -> Progress:
