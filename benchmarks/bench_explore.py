@@ -13,13 +13,14 @@ exists, else the local copy below).
   (started beforehand; the run's time only), and the speed-up 1 -> 2;
 * Dask overhead: the 1-worker cluster against in-process, per chunk, and the time to
   start a LocalCluster.
+
+Each figure is the best of two or three runs (a shared machine's load inflates them).
 """
 
 from __future__ import annotations
 
 import logging
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -64,10 +65,14 @@ def _plan(n_levels: int, analysis: str) -> object:
                            {"key": "rear.spring.rate_N_per_m", "range": [55000, 85000]}]})
 
 
-def _timed(fn) -> tuple[float, object]:
-    t = time.perf_counter()
-    out = fn()
-    return time.perf_counter() - t, out
+def _timed(fn, repeat: int = 1) -> tuple[float, object]:
+    """Best wall time of ``repeat`` runs (and the last result)."""
+    best, out = float("inf"), None
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t)
+    return best, out
 
 
 def main() -> None:
@@ -84,36 +89,35 @@ def main() -> None:
 
     pts = _plan(20, "points")  # 400 setups, one point each
     run_plan(_plan(3, "points"), CAR, workers=1)  # warm-up (imports)
-    t1, r = _timed(lambda: run_plan(pts, CAR, workers=1))
+    t1, r = _timed(lambda: run_plan(pts, CAR, workers=1), repeat=3)
     n = r.summary.rows
     print(f"single-point setups, in this process: {n} setup-points in {t1:.2f} s = "
           f"{n / t1:.0f} /s = {n / (t1 / unit_o):.2f} per overhead unit "
           f"(issue target >= 20 with the batched path)")
 
     sw = _plan(4, "sweep")  # 16 setups, a sweep each
-    ts, r = _timed(lambda: run_plan(sw, CAR, workers=1))
+    ts, r = _timed(lambda: run_plan(sw, CAR, workers=1), repeat=2)
     print(f"sweep-to-the-limit setups, in this process: {r.summary.setups} in {ts:.2f} s = "
           f"{r.summary.setups / ts:.1f} /s = {r.summary.setups / (ts / unit_o):.4f} per "
           "overhead unit")
 
-    big = _plan(40, "points")  # 1600 setups, 32 chunks
-    t_in, _ = _timed(lambda: run_plan(big, CAR, workers=1))
+    big = _plan(28, "points")  # 784 setups, 16 chunks
+    nb = 28 * 28
+    t_in, _ = _timed(lambda: run_plan(big, CAR, workers=1), repeat=2)
     times = {}
     for k in (1, 2):
         t_start, cluster = _timed(lambda k=k: LocalCluster(
             n_workers=k, threads_per_worker=1, processes=True, dashboard_address=":0",
             silence_logs=logging.ERROR))
         with cluster, Client(cluster) as client:
-            with tempfile.TemporaryDirectory() as d:
-                run_plan(_plan(3, "points"), CAR, client=client)  # warm the workers
-                times[k], _ = _timed(lambda c=client, d=d: run_plan(big, CAR, Path(d) / "r",
-                                                                   client=c))
+            run_plan(_plan(3, "points"), CAR, client=client)  # warm the workers
+            times[k], _ = _timed(lambda c=client: run_plan(big, CAR, None, client=c), repeat=2)
         print(f"LocalCluster of {k} worker process(es): started in {t_start:.2f} s; "
-              f"1600 setups in {times[k]:.2f} s ({1600 / times[k]:.0f} setups/s)")
-    chunks = 1600 // 50
-    print(f"in this process (no Dask, no Parquet): 1600 setups in {t_in:.2f} s")
+              f"{nb} setups in {times[k]:.2f} s ({nb / times[k]:.0f} setups/s)")
+    chunks = -(-nb // 50)
+    print(f"in this process (no Dask): {nb} setups in {t_in:.2f} s ({nb / t_in:.0f} setups/s)")
     print(f"scaling 1 -> 2 workers: {times[1] / times[2]:.2f}x (issue target >= 1.7x)")
-    print(f"Dask (1 worker, Parquet chunks) vs in-process: {times[1] / t_in:.2f}x, "
+    print(f"Dask (1 worker) vs in-process: {times[1] / t_in:.2f}x, "
           f"{(times[1] - t_in) / chunks * 1e3:.1f} ms per chunk of 50 setups")
 
 

@@ -59,6 +59,11 @@ CASES = [
     ("unknown analysis", ('type = "points"', 'type = "pointz"'), 'type = "pointz"',
      "unknown analysis"),
     ("unknown plan key", ("levels = 3", "level = 3"), "level = 3", "unknown key 'level'"),
+    ("Saltelli samples not a power of 2", ('type = "full_factorial"\nlevels = 3',
+                                           'type = "sobol_sa"\nsamples = 100'),
+     "samples = 100", "power of 2"),
+    ("point with three of ay, speed, radius", ("radius_m = 50", "radius_m = 50\nspeed_m_s = 30"),
+     "[[analysis.point]]", "exactly two"),
     ("unit string of the wrong kind", ("range = [60000, 80000]", 'range = ["60 kg", 80000]'),
      'range = ["60 kg", 80000]', "60 kg"),
 ]

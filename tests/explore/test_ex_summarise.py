@@ -138,6 +138,16 @@ def test_effects_interactions_pareto_and_page(tmp_path, capsys):
                  "--html", str(html)]) == 0
     text = capsys.readouterr().out
     assert "best by lateral_load_transfer_front_share" in text
+    assert main(["explore", "--summarise", str(out), "--top", "3", "--html", str(tmp_path / "b.html"),
+                 "--json", str(tmp_path / "s.json"), "--csv", str(tmp_path / "best.csv")]) == 0
+    import json
+
+    import pandas as pd
+
+    d = json.loads((tmp_path / "s.json").read_text())
+    assert d["setups_done"] == 64 and d["failed"] == 0 and len(d["best"]) == 3
+    assert d["by"] == "understeer_angle_deg"  # the points analysis' default ranking
+    assert len(pd.read_csv(tmp_path / "best.csv")) == 3
     page = html.read_text()
     assert page.count("data:image/png;base64,") >= 3 and "<script" not in page
     s = summarise(out, by="lateral_load_transfer_front_share",
