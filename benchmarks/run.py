@@ -13,7 +13,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 MODULES = ("bench_tire", "bench_kinematics", "bench_solver", "bench_analyses", "bench_engine",
-           "bench_workbench")
+           "bench_explore", "bench_workbench")
 
 
 def main() -> int:

@@ -59,6 +59,11 @@ CASES = [
     ("unknown analysis", ('type = "points"', 'type = "pointz"'), 'type = "pointz"',
      "unknown analysis"),
     ("unknown plan key", ("levels = 3", "level = 3"), "level = 3", "unknown key 'level'"),
+    ("Saltelli samples not a power of 2", ('type = "full_factorial"\nlevels = 3',
+                                           'type = "sobol_sa"\nsamples = 100'),
+     "samples = 100", "power of 2"),
+    ("point with three of ay, speed, radius", ("radius_m = 50", "radius_m = 50\nspeed_m_s = 30"),
+     "[[analysis.point]]", "exactly two"),
     ("unit string of the wrong kind", ("range = [60000, 80000]", 'range = ["60 kg", 80000]'),
      'range = ["60 kg", 80000]', "60 kg"),
 ]
@@ -106,3 +111,12 @@ def test_good_plan_parses_units_and_levels(tmp_path):
     assert sorted(set(d["rear.spring.rate_N_per_m"])) == pytest.approx([350 * lbf_in,
                                                                         400 * lbf_in])
     assert list(d["setup_id"]) == [0, 1, 2, 3]
+
+
+def test_example_plan_is_a_valid_plan():
+    from fourdof.explore.design import build_design
+    from fourdof.explore.plan import load_plan
+
+    p = load_plan(REPO / "examples" / "plans" / "formula_ford_bars_springs.toml")
+    assert len(build_design(p)) == 4 * 3 * 3 * 3
+    assert p.analysis["type"] == "sweep"
