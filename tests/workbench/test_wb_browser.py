@@ -105,11 +105,27 @@ def test_workbench_in_chromium(tmp_path, capsys):
             assert _text(page, "change-lateral_load_transfer_front_share") == share
             assert _text(page, "change-steer_deg") == steer
 
-            # back to a good value, then save beside the base
+            # back to a good value; a bad reference a_y is refused beside the test
             field.fill(NEW_RATE)
             field.press("Enter")
             expect(err).to_have_text("", timeout=20000)
             expect(status).to_contain_text("1 edited key(s)", timeout=40000)
+            ay = page.locator('[data-testid="test-ay"]')
+            ay.fill("-2")
+            ay.press("Enter")
+            expect(page.locator('[data-testid="test-error"]')).to_contain_text(
+                "reference a_y: found -2 g", timeout=20000)
+            ay.fill("1.0")
+            ay.press("Enter")
+            expect(page.locator('[data-testid="test-error"]')).to_have_text("", timeout=40000)
+            expect(status).to_contain_text("1 edited key(s)", timeout=40000)
+            # the other test: constant speed
+            page.locator('[data-testid="test-mode"]').select_option("constant_speed")
+            expect(page.locator('[data-testid="reference"]')).to_contain_text(
+                "constant speed 25 m/s", timeout=40000)
+            assert "converged by newton" in _text(page, "conv-point")
+
+            # save beside the base
             page.locator('[data-testid="save-name"]').fill("ff_stiffer_bar.toml")
             page.locator('[data-testid="save-button"]').click()
             expect(page.locator('[data-testid="save-status"]')).to_contain_text(

@@ -29,6 +29,7 @@ from ..analyses.sweep import PointFailedError, SweepResult, SweepSpec
 from ..conventions import AXLES, CORNERS
 from ..errors import FourDofError, InputError
 from ..vehicle.loader import load_vehicle, load_vehicle_data
+from ..vehicle.model import Vehicle
 from ..vehicle.overrides import parse_value
 from .setup_keys import SetupKey, grouped, setup_keys
 
@@ -153,7 +154,8 @@ class Workbench:
                 return o
         return None
 
-    def validate(self, overrides: Mapping[str, Any]):
+    def validate(self, overrides: Mapping[str, Any]
+                 ) -> tuple[Vehicle | None, dict[str, str], str | None]:
         """(edited vehicle or None, errors per key, message not tied to one key or None)."""
         try:
             car = load_vehicle_data(self.raw, source=self.source, base_dir=self.folder,
@@ -188,9 +190,12 @@ class Workbench:
         t0 = time.perf_counter()
         try:
             overrides, errors = self.overrides(fields)
-            spec, ay = self.test_spec(test)
         except InputError as exc:
             return {"ok": False, "errors": {}, "message": str(exc)}
+        try:
+            spec, ay = self.test_spec(test)
+        except InputError as exc:
+            return {"ok": False, "errors": {}, "message": str(exc), "test_error": True}
         if errors:
             return {"ok": False, "errors": errors, "message": None}
         car, errors, message = self.validate(overrides)

@@ -160,11 +160,10 @@ function showErrors(res) {
     if (e) e.textContent = msg;
   }
   const g = document.getElementById("general-error");
-  const general = !res.ok && !res.failed && res.message;
+  const general = !res.ok && !res.failed && !res.test_error && res.message;
   g.hidden = !general;
   g.textContent = general || "";
-  const t = document.getElementById("test-error");
-  t.textContent = "";
+  document.getElementById("test-error").textContent = res.test_error ? res.message : "";
 }
 
 function showFailure(res) {
