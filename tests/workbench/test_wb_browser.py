@@ -75,7 +75,7 @@ def test_workbench_in_chromium(tmp_path, capsys):
             expect(status).to_contain_text("0 edited key(s)", timeout=40000)
             assert _text(page, "car-name") == "formula_ford_a"
             assert _text(page, "change-lateral_load_transfer_front_share") == "+0.00"
-            assert page.locator(".plot .main-svg").count() >= 6  # plotly drew the six plots
+            assert page.locator(".plot.js-plotly-plot").count() == 7  # plotly drew all seven plots
 
             # change the front bar rate: the page shows the changes compare prints
             field = page.locator(f'[data-testid="field-{BAR}"]')

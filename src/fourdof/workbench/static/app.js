@@ -369,6 +369,24 @@ function drawPlots(res, withEdited) {
   plot("plot-lt", lt, "Front load-transfer split", "ΔFz [N]", res, e);
   const sh = lines(res, e, "front_share", "front share");
   plot("plot-share", sh, "Front share of lateral load transfer", "share [-]", res, e);
+  splitBars(res, e);
+}
+
+function splitBars(res, withEdited) {
+  // the load-transfer split per axle at the reference point, base and edited side by side
+  if (typeof Plotly === "undefined") return;
+  const parts = ["geometric", "elastic", "unsprung"];
+  const x = [], names = [];
+  for (const a of ["front", "rear"]) for (const p of parts) { names.push(`${a}_${p}_load_transfer_N`); x.push(`${a} ${p}`); }
+  const traces = [{ type: "bar", name: "base", x, y: names.map(k => res.metrics.base[k]), marker: { color: "#1f77b4" } }];
+  if (withEdited) {
+    traces.push({ type: "bar", name: "edited", x, y: names.map(k => res.metrics.changed[k]), marker: { color: "#d62728" } });
+  }
+  Plotly.react("plot-split", traces, {
+    title: { text: `Load-transfer split per axle at ${res.reference_ay_g.toFixed(2)} g`, font: { size: 13 } },
+    margin: { l: 55, r: 10, t: 30, b: 60 }, barmode: "group", yaxis: { title: { text: "ΔFz [N]" } },
+    legend: { font: { size: 10 } },
+  }, { displayModeBar: false, responsive: true });
 }
 
 // ---------------------------------------------------------------- save
