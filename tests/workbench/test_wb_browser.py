@@ -4,7 +4,9 @@ Opens the page for (a private copy of) examples/formula_ford_a, changes the fron
 and checks that the page shows the changes of the front load-transfer share and of the steer
 at the reference point that ``fourdof compare BASE --set front.bar.bench_rate_N_per_m=...``
 prints; enters a bad value and checks the loader's sentence beside the field with the last
-good results kept; saves the edited setup and checks it with ``fourdof check``.
+good results kept; a bad reference a_y, the constant-speed test, a point that cannot be held
+(flagged with its cause, nothing of the edited car plotted); saves the edited setup and checks
+it with ``fourdof check``.
 
 Skipped only when no Chromium executable is found (the skip reason says so). All traffic
 goes to the test's own server on 127.0.0.1.
@@ -56,8 +58,22 @@ def _text(page, testid: str) -> str:
     return page.locator(f'[data-testid="{testid}"]').inner_text().strip()
 
 
-def test_workbench_in_chromium(tmp_path, capsys):
+def test_workbench_in_chromium(tmp_path, capsys, monkeypatch):
     from playwright.sync_api import expect, sync_playwright
+
+    from fourdof.analyses.sweep import PointFailedError
+    from fourdof.workbench import evaluate as wb_evaluate
+
+    real_compare = wb_evaluate.compare
+
+    def compare_failing_on_23456(base, changed, *a, changes=None, **k):
+        # the shipped cars hold their reference point for any value the loader accepts, so
+        # the page's handling of a point that cannot be held is exercised by this one value
+        if (changes or {}).get(BAR) == 23456:
+            raise PointFailedError("front axle saturation", "needs 2900 N, gives at most 2800 N")
+        return real_compare(base, changed, *a, changes=changes, **k)
+
+    monkeypatch.setattr(wb_evaluate, "compare", compare_failing_on_23456)
 
     car = copy_car(tmp_path)
     expected = _compare_changes(car, capsys)
@@ -124,6 +140,23 @@ def test_workbench_in_chromium(tmp_path, capsys):
             expect(page.locator('[data-testid="reference"]')).to_contain_text(
                 "constant speed 25 m/s", timeout=40000)
             assert "converged by newton" in _text(page, "conv-point")
+
+            # a point that does not converge: flagged with its cause, the edited car not plotted
+            field.fill("23456")
+            field.press("Enter")
+            failure = page.locator('[data-testid="failure"]')
+            expect(failure).to_contain_text("NOT CONVERGED — front axle saturation: needs 2900 N",
+                                            timeout=40000)
+            expect(status).to_contain_text("did not converge")
+            expect(page.locator("#plot-steer .legend .traces")).to_have_count(1)  # base only
+            assert "stale" in (page.locator('[data-testid="metrics"]').get_attribute("class") or "")
+            assert _text(page, "change-steer_deg") == "—"  # no number of an earlier setup
+            assert "NOT converged — front axle saturation" in _text(page, "conv-point")
+            assert _text(page, "verdict").startswith("No verdict for this setup")
+            field.fill(NEW_RATE)
+            field.press("Enter")
+            expect(failure).to_be_hidden(timeout=40000)
+            expect(page.locator("#plot-steer .legend .traces")).to_have_count(2)
 
             # save beside the base
             page.locator('[data-testid="save-name"]').fill("ff_stiffer_bar.toml")

@@ -18,6 +18,7 @@ from fourdof.workbench.evaluate import Workbench
 from fourdof.workbench.server import DEFAULT_HOST, BackgroundServer, bind, is_loopback
 
 FF = EXAMPLES / "formula_ford_a" / "vehicle.toml"
+MINIMAL = EXAMPLES / "minimal" / "vehicle.toml"
 
 
 def _outward_address() -> str | None:
@@ -93,3 +94,33 @@ def test_a_failed_edited_car_is_flagged_not_plotted(monkeypatch):
     assert out["failed"] == {"cause": "front axle saturation",
                              "detail": "needs 3000 N, gives at most 2800 N"}
     assert "edited_curve" not in out and "metrics" not in out
+
+
+def test_serve_command_prints_its_loopback_address_and_serves(tmp_path):
+    """`fourdof serve CAR --port 0` as a user runs it: the printed address answers; Ctrl-C
+    (SIGINT to the process this test started) stops it with the CLI's interrupt code, 130."""
+    import re
+    import signal
+    import subprocess
+    import sys
+
+    cmd = [sys.executable, "-c", "import sys; from fourdof.cli import main; sys.exit(main())",
+           "serve", str(MINIMAL), "--port", "0"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            cwd=tmp_path)
+    try:
+        line = proc.stdout.readline()
+        m = re.search(r"(http://127\.0\.0\.1:\d+/)", line)
+        assert m, (line, proc.stderr.read() if proc.poll() is not None else "")
+        with urllib.request.urlopen(m.group(1) + "api/setup", timeout=30) as r:
+            assert json.loads(r.read())["file"] == "vehicle.toml"
+    finally:
+        proc.send_signal(signal.SIGINT)
+        try:
+            proc.wait(timeout=20)
+        except subprocess.TimeoutExpired:  # pragma: no cover
+            proc.kill()
+            proc.wait()
+        proc.stdout.close()
+        proc.stderr.close()
+    assert proc.returncode == 130

@@ -171,9 +171,22 @@ function showFailure(res) {
   f.hidden = false;
   f.textContent = "Edited car NOT CONVERGED — " + res.failed.cause + ": " + res.failed.detail
                   + ". Nothing of the edited car is plotted for this setup.";
-  for (const id of ["verdict", "metrics", "corners", "balance", "axles", "convergence"]) {
-    document.getElementById(id).classList.add("stale");
+  document.getElementById("verdict").textContent =
+    "No verdict for this setup: the edited car did not converge at the reference point.";
+  // the edited car's numbers of an earlier setup are not shown as if they were this one's
+  for (const tr of document.querySelectorAll("#metrics tr[data-metric]")) {
+    tr.children[2].textContent = "—";
+    tr.children[3].textContent = "—";
   }
+  for (const id of ["metrics", "corners", "balance", "axles"]) {
+    const t = document.getElementById(id);
+    t.classList.add("stale");
+    t.title = "last converged setup, not this one";
+  }
+  const conv = document.getElementById("convergence");
+  conv.textContent = "";
+  conv.appendChild(el("p", { "data-testid": "conv-point" },
+    `Reference point: NOT converged — ${res.failed.cause}: ${res.failed.detail}`));
   if (state.last) drawPlots(state.last, false);
 }
 
@@ -200,8 +213,9 @@ function row(table, cells, attrs = {}) {
 
 function showResults(res) {
   document.getElementById("failure").hidden = true;
-  for (const id of ["verdict", "metrics", "corners", "balance", "axles", "convergence"]) {
+  for (const id of ["metrics", "corners", "balance", "axles"]) {
     document.getElementById(id).classList.remove("stale");
+    document.getElementById(id).removeAttribute("title");
   }
   document.getElementById("verdict").textContent = res.verdict;
   document.getElementById("reference").textContent =
@@ -347,7 +361,7 @@ function plot(id, traces, title, ytitle, res, withEdited) {
   Plotly.react(id, traces, {
     title: { text: title, font: { size: 13 } }, margin: { l: 55, r: 10, t: 30, b: 40 },
     xaxis: { title: { text: "a_y [g]" } }, yaxis: { title: { text: ytitle } },
-    legend: { font: { size: 10 } }, shapes: limitMarks(res, withEdited),
+    showlegend: true, legend: { font: { size: 10 } }, shapes: limitMarks(res, withEdited),
   }, { displayModeBar: false, responsive: true });
 }
 
