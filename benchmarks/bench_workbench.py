@@ -70,11 +70,55 @@ def main() -> None:
             out = edit(16000 + 1000 * i)
             times.append(time.perf_counter() - t)
             assert out["ok"] and not out["cached"], out.get("message")
+        page_times = _in_browser(url)
     ou, au = overhead_unit(), array_unit()
     best, med = min(times), statistics.median(times)
     print(f"workbench edit -> audit answer (formula_ford_a, R 50 m, 1.0 g): best {best:.2f} s, "
           f"median {med:.2f} s of {len(times)} = {best / ou:.0f} overhead units "
           f"({ou * 1e3:.2f} ms each) = {best / au:.0f} array units ({au * 1e3:.1f} ms each)")
+    if page_times:
+        pb, pm = min(page_times), statistics.median(page_times)
+        print(f"workbench edit -> page drawn in headless Chromium: best {pb:.2f} s, median "
+              f"{pm:.2f} s of {len(page_times)} = {pb / ou:.0f} overhead units = "
+              f"{pb / au:.0f} array units")
+    else:
+        print("workbench edit -> page drawn: skipped (no Chromium or Playwright)")
+
+
+def _in_browser(url: str, n: int = 5) -> list[float]:
+    """Edit-to-drawn times [s] as the page measures them (its status line), in headless Chromium."""
+    import re
+    import shutil
+
+    chromium = next((p for p in ("/usr/bin/chromium", "/usr/bin/chromium-browser")
+                     if Path(p).exists()), None) or shutil.which("chromium")
+    try:
+        from playwright.sync_api import expect, sync_playwright
+    except ImportError:
+        return []
+    if chromium is None:
+        return []
+    args = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+            "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+    out = []
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=chromium, args=args)
+        try:
+            page = browser.new_page(viewport={"width": 1400, "height": 1000})
+            page.goto(url)
+            status = page.locator('[data-testid="status"]')
+            expect(status).to_contain_text("0 edited", timeout=60000)
+            field = page.locator('[data-testid="field-front.bar.bench_rate_N_per_m"]')
+            for i in range(n):
+                field.fill(str(26000 + 500 * i))  # new values: nothing cached
+                field.press("Enter")
+                expect(status).to_contain_text(f"bench_rate_N_per_m={26000 + 500 * i}",
+                                               timeout=60000)
+                m = re.search(r"updated in ([0-9.]+) s", status.inner_text())
+                out.append(float(m.group(1)))
+        finally:
+            browser.close()
+    return out
 
 
 if __name__ == "__main__":

@@ -58,15 +58,28 @@ def test_save_outside_the_folder_is_refused(client, car, name):
     assert sorted(p.name for p in car.parent.parent.rglob("*")) == before
 
 
-def test_save_refuses_the_base_then_overwrites_when_confirmed(client, car):
+def test_save_beside_the_base(client, car):
+    r = client.post("/api/save", json={"name": "api_saved.toml", "fields": {BAR: "20000"}})
+    assert r.status_code == 200
+    assert r.json() == {"ok": True, "name": "api_saved.toml", "edits": 1, "base_replaced": False}
+    saved = load_vehicle(car.parent / "api_saved.toml")
+    assert saved.source_data == load_vehicle(car, overrides={BAR: 20000}).source_data
+
+
+def test_save_refuses_the_base_then_replaces_it_when_confirmed(tmp_path):
+    car = copy_car(tmp_path)
+    client = TestClient(create_app(car), base_url="http://127.0.0.1")
     before = car.read_bytes()
     r = client.post("/api/save", json={"name": "vehicle.toml", "fields": {BAR: "20000"}})
     assert r.status_code == 409 and r.json()["exists"] is True
     assert car.read_bytes() == before
-    r = client.post("/api/save", json={"name": "api_saved.toml", "fields": {BAR: "20000"}})
-    assert r.status_code == 200 and r.json() == {"ok": True, "name": "api_saved.toml", "edits": 1}
-    saved = load_vehicle(car.parent / "api_saved.toml")
-    assert saved.source_data == load_vehicle(car, overrides={BAR: 20000}).source_data
+    r = client.post("/api/save", json={"name": "vehicle.toml", "fields": {BAR: "20000"},
+                                       "overwrite": True})
+    assert r.status_code == 200 and r.json()["base_replaced"] is True
+    assert car.read_bytes() != before
+    # the replaced file is the session's new base: its value is the base value now
+    keys = {k["key"]: k for g in client.get("/api/setup").json()["groups"] for k in g["keys"]}
+    assert keys[BAR]["base"] == 20000
 
 
 def test_bad_value_gets_the_loaders_sentence_beside_its_field(client, car):

@@ -140,7 +140,11 @@ def create_app(vehicle_path: str | Path, *,
             exists = "confirm to overwrite" in str(exc)
             return _json({"ok": False, "message": str(exc), "exists": exists},
                          409 if exists else 422)
-        return _json({"ok": True, "name": path.name, "edits": len(overrides)})
+        replaced = path == wb.path
+        if replaced:  # the base itself was replaced (confirmed): it is the new base
+            await run_in_threadpool(wb.reload)
+        return _json({"ok": True, "name": path.name, "edits": len(overrides),
+                      "base_replaced": replaced})
 
     routes = [Route("/", index), Route("/static/{name}", static), Route("/api/setup", setup),
               Route("/api/evaluate", evaluate, methods=["POST"]),

@@ -104,12 +104,19 @@ class Workbench:
         self.path = Path(vehicle_path).resolve()
         self.source = str(vehicle_path)  # the file as the user named it, for messages
         self.folder = self.path.parent
-        self.base = load_vehicle(vehicle_path)
-        self.raw = dict(self.base.source_data or {})
-        self.keys: list[SetupKey] = setup_keys(self.raw)
-        self._by_key = {k.key: k for k in self.keys}
         self._lock = threading.Lock()
         self._cache: OrderedDict[Any, dict[str, Any]] = OrderedDict()
+        self.reload()
+
+    def reload(self) -> None:
+        """(Re)read the base file: after it was replaced by a confirmed save, it is the new base."""
+        base = load_vehicle(self.source)
+        with self._lock:
+            self.base = base
+            self.raw = dict(base.source_data or {})
+            self.keys: list[SetupKey] = setup_keys(self.raw)
+            self._by_key = {k.key: k for k in self.keys}
+            self._cache.clear()
 
     # -- what the page shows first --------------------------------------------------------
     def setup(self) -> dict[str, Any]:

@@ -136,8 +136,9 @@ async function evaluate() {
     state.last = res;
     showResults(res);
     const dt = (performance.now() - t0) / 1000;
+    const n = Object.keys(res.overrides).length;
     setStatus(`updated in ${dt.toFixed(2)} s (server ${res.compute_s.toFixed(2)} s${res.cached ? ", cached" : ""}); `
-              + `${Object.keys(res.overrides).length} edited key(s)`, "done");
+              + `${n} edited key(s)` + (n ? ": " + Object.entries(res.overrides).map(([k, v]) => `${k}=${v}`).join(", ") : ""), "done");
   } else if (res.failed) {
     showFailure(res);
     setStatus("the edited car did not converge at the reference point (see above)", "failed");
@@ -410,7 +411,10 @@ async function save(overwrite) {
   st.textContent = "saving…";
   const res = await post("/api/save", { name, fields: edits(), overwrite });
   showErrors({ ok: res.ok, errors: res.errors || {} });
-  if (res.ok) {
+  if (res.ok && res.base_replaced) {
+    // the base file now holds the edits: start again from it
+    window.location.reload();
+  } else if (res.ok) {
     st.textContent = `saved ${res.name} (${res.edits} edited key(s)) beside the base file`;
     st.dataset.state = "saved";
   } else if (res.exists && !overwrite) {
