@@ -97,9 +97,15 @@ def test_bad_value_gets_the_loaders_sentence_beside_its_field(client, car):
     assert not (car.parent / "bad.toml").exists()
 
 
-def test_unknown_key_and_bad_test_are_refused(client):
+def test_unknown_key_and_bad_test_are_refused(client, car):
+    # a key the file does not have goes to the loader, which names what is wrong with it
+    with pytest.raises(InputError) as exc:
+        load_vehicle(str(car), overrides={"front.bar.colour": "red"})
     r = client.post("/api/evaluate", json={"fields": {"front.bar.colour": "red"}, "test": TEST})
-    assert r.status_code == 200 and "not an editable key" in r.json()["errors"]["front.bar.colour"]
+    assert r.status_code == 200 and r.json()["errors"] == {"front.bar.colour": str(exc.value)}
+    for bad in ("front..bar", "__class__.x", "a" * 200, "front.bar[0]"):
+        r = client.post("/api/evaluate", json={"fields": {bad: "1"}, "test": TEST})
+        assert "is not a dotted key" in next(iter(r.json()["errors"].values())), bad
     r = client.post("/api/evaluate", json={"fields": {}, "test": {**TEST, "ay_g": -1}})
     assert r.status_code == 200 and "reference a_y" in r.json()["message"]
     r = client.post("/api/evaluate", json={"fields": {}, "test": {**TEST, "mode": "eval"}})

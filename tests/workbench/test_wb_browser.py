@@ -5,8 +5,8 @@ and checks that the page shows the changes of the front load-transfer share and 
 at the reference point that ``fourdof compare BASE --set front.bar.bench_rate_N_per_m=...``
 prints; enters a bad value and checks the loader's sentence beside the field with the last
 good results kept; a bad reference a_y, the constant-speed test, a point that cannot be held
-(flagged with its cause, nothing of the edited car plotted); saves the edited setup and checks
-it with ``fourdof check``.
+(flagged with its cause, nothing of the edited car plotted), a key the file does not have (a
+rear bar); saves the edited setup and checks it with ``fourdof check``.
 
 Skipped only when no Chromium executable is found (the skip reason says so). All traffic
 goes to the test's own server on 127.0.0.1.
@@ -32,6 +32,7 @@ ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-f
         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 BAR = "front.bar.bench_rate_N_per_m"
 NEW_RATE = "21000"
+REAR_BAR = "rear.bar.bench_rate_N_per_m"
 
 pytestmark = [pytest.mark.browser,
               pytest.mark.skipif(CHROMIUM is None,
@@ -158,6 +159,15 @@ def test_workbench_in_chromium(tmp_path, capsys, monkeypatch):
             expect(failure).to_be_hidden(timeout=40000)
             expect(page.locator("#plot-steer .legend .traces")).to_have_count(2)
 
+            # a key the file does not have: a rear bar
+            page.locator('[data-testid="add-key"]').fill(REAR_BAR)
+            page.locator('[data-testid="add-button"]').click()
+            added = page.locator(f'[data-testid="field-{REAR_BAR}"]')
+            added.fill("8000")
+            added.press("Enter")
+            expect(status).to_contain_text(f"{REAR_BAR}=8000", timeout=40000)
+            assert _text(page, "verdict").startswith("toward")
+
             # save beside the base
             page.locator('[data-testid="save-name"]').fill("ff_stiffer_bar.toml")
             page.locator('[data-testid="save-button"]').click()
@@ -167,6 +177,7 @@ def test_workbench_in_chromium(tmp_path, capsys, monkeypatch):
             browser.close()
     saved = car.parent / "ff_stiffer_bar.toml"
     assert main(["check", str(saved)]) == 0
-    assert load_vehicle(saved).source_data == load_vehicle(car, overrides={BAR: 21000}).source_data
+    both = {BAR: 21000, REAR_BAR: 8000}
+    assert load_vehicle(saved).source_data == load_vehicle(car, overrides=both).source_data
     assert not problems, problems
     assert requests and all(r.startswith(url) for r in requests), requests

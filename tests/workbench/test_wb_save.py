@@ -14,7 +14,8 @@ from fourdof.vehicle.loader import load_vehicle
 from fourdof.workbench.save import save_setup, target_path
 
 EDITS = {"front.bar.bench_rate_N_per_m": 21000, "rear.spring.rate_N_per_m": "340 lbf/in",
-         "front.static_camber_deg.right": -2.25, "mass.driver.mass_kg": 72.5}
+         "front.static_camber_deg.right": -2.25, "mass.driver.mass_kg": 72.5,
+         "rear.bar.bench_rate_N_per_m": 8000, "rear.bar.installation_ratio": 0.5}
 
 
 @pytest.mark.parametrize("name", ["../evil.toml", "/tmp/evil.toml", "sub/evil.toml", "..toml",
@@ -51,6 +52,9 @@ def test_saved_file_loads_back_to_the_same_car_and_results(tmp_path):
     assert text.startswith("# Saved by 'fourdof serve' from vehicle.toml with: ")
     assert "front.bar.bench_rate_N_per_m = 21000" in text.splitlines()[0]
     assert tomllib.loads(text)["front"]["static_camber_deg"] == {"left": -1.5, "right": -2.25}
+    assert tomllib.loads(text)["rear"]["bar"] == {"bench_rate_N_per_m": 8000,
+                                                  "installation_ratio": 0.5}  # a new table
+    assert again.rear.bar is not None
     assert main(["check", str(saved)]) == 0
 
 

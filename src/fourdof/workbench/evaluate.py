@@ -17,6 +17,7 @@ the gradients, the limit and the verdict.
 from __future__ import annotations
 
 import math
+import re
 import threading
 import time
 from collections import OrderedDict
@@ -36,6 +37,9 @@ from .setup_keys import SetupKey, grouped, setup_keys
 #: the tests the page offers and the held quantity of each
 TESTS = {"constant_radius": "radius [m]", "constant_speed": "speed [m/s]"}
 MAX_TEXT = 200
+MAX_KEY = 120
+MAX_FIELDS = 400
+_DOTTED = re.compile(r"^[A-Za-z][A-Za-z0-9_-]*(\.[A-Za-z0-9_-]+){0,7}$")
 _CACHE_SIZE = 16
 
 
@@ -129,19 +133,25 @@ class Workbench:
         """(overrides, errors per key) from the page's ``{dotted key: text}``."""
         if not isinstance(fields, Mapping):
             raise InputError("edits: expected an object of dotted key -> text")
+        if len(fields) > MAX_FIELDS:
+            raise InputError(f"edits: {len(fields)} keys, expected at most {MAX_FIELDS}")
         out: dict[str, Any] = {}
         errors: dict[str, str] = {}
         for key, text in fields.items():
-            if key not in self._by_key:
-                errors[str(key)[:80]] = f"'{str(key)[:80]}' is not an editable key of this car"
+            if not (isinstance(key, str) and len(key) <= MAX_KEY and _DOTTED.match(key)):
+                k = str(key)[:MAX_KEY]
+                errors[k] = (f"'{k}' is not a dotted key such as front.bar.bench_rate_N_per_m "
+                             f"(at most {MAX_KEY} characters)")
                 continue
             if not isinstance(text, str) or not text.strip() or len(text) > MAX_TEXT:
                 errors[key] = f"key '{key}': expected a value (at most {MAX_TEXT} characters)"
                 continue
             value = parse_value(text)
-            base = self._by_key[key].base
-            if value == base and type(value) is type(base):
+            known = self._by_key.get(key)
+            if known is not None and value == known.base and type(value) is type(known.base):
                 continue
+            # a key the file does not have (a rear bar on a car without one) is set like --set
+            # sets it; the loader refuses it when it is not a key of the vehicle format
             out[key] = value
         return out, errors
 

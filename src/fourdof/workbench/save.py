@@ -47,15 +47,13 @@ def target_path(base_file: str | Path, name: str) -> Path:
     return target
 
 
-def _item(value: Any) -> Any:
-    """A tomlkit value for a new plain value (tables of scalars become inline tables)."""
+def _item(value: Any, *, inline: bool = False) -> Any:
+    """A tomlkit value for a new plain value: a table (``[a.b]``), or an inline table where it
+    replaces a value (a both-sides number split into ``{left = .., right = ..}``)."""
     if isinstance(value, Mapping):
-        if all(not isinstance(v, Mapping) for v in value.values()):
-            t = tomlkit.inline_table()
-        else:
-            t = tomlkit.table()
+        t = tomlkit.inline_table() if inline else tomlkit.table()
         for k, v in value.items():
-            t[k] = _item(v)
+            t[k] = _item(v, inline=inline)
         return t
     return value
 
@@ -73,7 +71,7 @@ def _sync(node: Any, target: Mapping[str, Any]) -> None:
         if cur is not None and isinstance(v, Mapping) and isinstance(cur, Mapping):
             _sync(cur, v)
         elif cur is None or _plain(cur) != v or type(_plain(cur)) is not type(v):
-            node[k] = _item(v)
+            node[k] = _item(v, inline=cur is not None and not isinstance(cur, Mapping))
 
 
 def edited_text(base_text: str, overrides: Mapping[str, Any], *, base_name: str,

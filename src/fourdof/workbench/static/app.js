@@ -56,9 +56,27 @@ function buildFields() {
   }
 }
 
+function addKey() {
+  const input = document.getElementById("add-key");
+  const key = input.value.trim();
+  if (!key || state.keys[key]) { input.focus(); return; }
+  const unit = "";  // the server knows units by name; an added key shows none until it is set
+  const k = { key, text: "", kind: "added", unit, base: null, min: null, max: null };
+  state.keys[key] = k;
+  const row = buildField(k);
+  row.classList.add("added");
+  row.querySelector(".base").textContent = "not in the file";
+  const drop = el("button", { type: "button", "aria-label": "remove " + key }, "remove");
+  drop.addEventListener("click", () => { delete state.keys[key]; row.remove(); schedule(0); });
+  row.insertBefore(drop, row.querySelector(".error"));
+  document.getElementById("added").appendChild(row);
+  input.value = "";
+  row.querySelector("input[type=text]").focus();
+}
+
 function buildField(k) {
   const row = el("div", { class: "field", "data-key": k.key });
-  const short = k.key.split(".").slice(1).join(".") || k.key;
+  const short = k.kind === "added" ? k.key : (k.key.split(".").slice(1).join(".") || k.key);
   const label = el("label", { class: "key", for: "f-" + k.key, title: k.key }, short);
   const input = el("input", { type: "text", id: "f-" + k.key, "data-testid": "field-" + k.key,
                               value: k.text, spellcheck: "false" });
@@ -456,6 +474,8 @@ async function start() {
   }
   document.getElementById("test-form").addEventListener("submit", ev => { ev.preventDefault(); schedule(0); });
   document.getElementById("save-button").addEventListener("click", () => save(false));
+  document.getElementById("add-button").addEventListener("click", addKey);
+  document.getElementById("add-key").addEventListener("keydown", ev => { if (ev.key === "Enter") addKey(); });
   buildFields();
   schedule(0);
 }
