@@ -103,6 +103,11 @@ def test_unknown_key_and_bad_test_are_refused(client, car):
         load_vehicle(str(car), overrides={"front.bar.colour": "red"})
     r = client.post("/api/evaluate", json={"fields": {"front.bar.colour": "red"}, "test": TEST})
     assert r.status_code == 200 and r.json()["errors"] == {"front.bar.colour": str(exc.value)}
+    for key in ("front.tire.file", "rear.kinematics.hardpoints", "front.kinematics.file_left",
+                "front.tire.left.file"):
+        r = client.post("/api/evaluate", json={"fields": {key: "../../../../etc/passwd"},
+                                               "test": TEST})
+        assert "a file reference" in r.json()["errors"][key], key
     for bad in ("front..bar", "__class__.x", "a" * 200, "front.bar[0]"):
         r = client.post("/api/evaluate", json={"fields": {bad: "1"}, "test": TEST})
         assert "is not a dotted key" in next(iter(r.json()["errors"].values())), bad

@@ -39,6 +39,9 @@ TESTS = {"constant_radius": "radius [m]", "constant_speed": "speed [m/s]"}
 MAX_TEXT = 200
 MAX_KEY = 120
 MAX_FIELDS = 400
+#: keys that name files the loader reads (tyres, tables, hardpoints): never set from the page
+_FILE_KEY = re.compile(r"(^|\.)(file|file_left|file_right|hardpoints|[A-Za-z0-9_]*_file)"
+                       r"(\.(left|right))?$")
 _DOTTED = re.compile(r"^[A-Za-z][A-Za-z0-9_-]*(\.[A-Za-z0-9_-]+){0,7}$")
 _CACHE_SIZE = 16
 
@@ -142,6 +145,10 @@ class Workbench:
                 k = str(key)[:MAX_KEY]
                 errors[k] = (f"'{k}' is not a dotted key such as front.bar.bench_rate_N_per_m "
                              f"(at most {MAX_KEY} characters)")
+                continue
+            if _FILE_KEY.search(key):
+                errors[key] = (f"key '{key}': a file reference; the workbench edits the car's "
+                               "setup values only, never which files it reads")
                 continue
             if not isinstance(text, str) or not text.strip() or len(text) > MAX_TEXT:
                 errors[key] = f"key '{key}': expected a value (at most {MAX_TEXT} characters)"
