@@ -238,7 +238,7 @@ class Workbench:
             except PointFailedError as exc:
                 return {"ok": False, "errors": {}, "failed": {"cause": exc.cause,
                                                               "detail": exc.detail},
-                        "message": f"the edited car has no converged point at the reference a_y: "
+                        "message": f"no converged point at the reference a_y: "
                                    f"{exc.cause} ({exc.detail})"}
             except FourDofError as exc:
                 return {"ok": False, "errors": {}, "failed": {"cause": type(exc).__name__,

@@ -95,8 +95,9 @@ def serve(vehicle_path: str | Path, *, host: str = DEFAULT_HOST, port: int = DEF
     """Serve the workbench for one car until interrupted (Ctrl-C); returns the exit code."""
     sock = bind(host, port, allow_remote=allow_remote)
     try:
+        named = f"[{host}]" if ":" in host else host  # the Host header brackets IPv6
         app = create_app(vehicle_path, allowed_hosts=(["*"] if not is_loopback(host)
-                                                      else ["127.0.0.1", "localhost", host]))
+                                                      else ["127.0.0.1", "localhost", named]))
     except BaseException:
         sock.close()
         raise
