@@ -4,7 +4,9 @@ Opens the page for (a private copy of) examples/formula_ford_a, changes the fron
 and checks that the page shows the changes of the front load-transfer share and of the steer
 at the reference point that ``fourdof compare BASE --set front.bar.bench_rate_N_per_m=...``
 prints; enters a bad value and checks the loader's sentence beside the field with the last
-good results kept; saves the edited setup and checks it with ``fourdof check``.
+good results kept; a bad reference a_y, the constant-speed test, a point that cannot be held
+(flagged with its cause, nothing of the edited car plotted), a key the file does not have (a
+rear bar); saves the edited setup and checks it with ``fourdof check``.
 
 Skipped only when no Chromium executable is found (the skip reason says so). All traffic
 goes to the test's own server on 127.0.0.1.
@@ -30,6 +32,7 @@ ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-f
         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 BAR = "front.bar.bench_rate_N_per_m"
 NEW_RATE = "21000"
+REAR_BAR = "rear.bar.bench_rate_N_per_m"
 
 pytestmark = [pytest.mark.browser,
               pytest.mark.skipif(CHROMIUM is None,
@@ -56,8 +59,22 @@ def _text(page, testid: str) -> str:
     return page.locator(f'[data-testid="{testid}"]').inner_text().strip()
 
 
-def test_workbench_in_chromium(tmp_path, capsys):
+def test_workbench_in_chromium(tmp_path, capsys, monkeypatch):
     from playwright.sync_api import expect, sync_playwright
+
+    from fourdof.analyses.sweep import PointFailedError
+    from fourdof.workbench import evaluate as wb_evaluate
+
+    real_compare = wb_evaluate.compare
+
+    def compare_failing_on_23456(base, changed, *a, changes=None, **k):
+        # the shipped cars hold their reference point for any value the loader accepts, so
+        # the page's handling of a point that cannot be held is exercised by this one value
+        if (changes or {}).get(BAR) == 23456:
+            raise PointFailedError("front axle saturation", "needs 2900 N, gives at most 2800 N")
+        return real_compare(base, changed, *a, changes=changes, **k)
+
+    monkeypatch.setattr(wb_evaluate, "compare", compare_failing_on_23456)
 
     car = copy_car(tmp_path)
     expected = _compare_changes(car, capsys)
@@ -75,7 +92,7 @@ def test_workbench_in_chromium(tmp_path, capsys):
             expect(status).to_contain_text("0 edited key(s)", timeout=40000)
             assert _text(page, "car-name") == "formula_ford_a"
             assert _text(page, "change-lateral_load_transfer_front_share") == "+0.00"
-            assert page.locator(".plot .main-svg").count() >= 6  # plotly drew the six plots
+            assert page.locator(".plot.js-plotly-plot").count() == 7  # plotly drew all seven plots
 
             # change the front bar rate: the page shows the changes compare prints
             field = page.locator(f'[data-testid="field-{BAR}"]')
@@ -105,11 +122,53 @@ def test_workbench_in_chromium(tmp_path, capsys):
             assert _text(page, "change-lateral_load_transfer_front_share") == share
             assert _text(page, "change-steer_deg") == steer
 
-            # back to a good value, then save beside the base
+            # back to a good value; a bad reference a_y is refused beside the test
             field.fill(NEW_RATE)
             field.press("Enter")
             expect(err).to_have_text("", timeout=20000)
             expect(status).to_contain_text("1 edited key(s)", timeout=40000)
+            ay = page.locator('[data-testid="test-ay"]')
+            ay.fill("-2")
+            ay.press("Enter")
+            expect(page.locator('[data-testid="test-error"]')).to_contain_text(
+                "reference a_y: found -2 g", timeout=20000)
+            ay.fill("1.0")
+            ay.press("Enter")
+            expect(page.locator('[data-testid="test-error"]')).to_have_text("", timeout=40000)
+            expect(status).to_contain_text("1 edited key(s)", timeout=40000)
+            # the other test: constant speed
+            page.locator('[data-testid="test-mode"]').select_option("constant_speed")
+            expect(page.locator('[data-testid="reference"]')).to_contain_text(
+                "constant speed 25 m/s", timeout=40000)
+            assert "converged by newton" in _text(page, "conv-point")
+
+            # a point that does not converge: flagged with its cause, the edited car not plotted
+            field.fill("23456")
+            field.press("Enter")
+            failure = page.locator('[data-testid="failure"]')
+            expect(failure).to_contain_text("NOT CONVERGED — front axle saturation: needs 2900 N",
+                                            timeout=40000)
+            expect(status).to_contain_text("did not converge")
+            expect(page.locator("#plot-steer .legend .traces")).to_have_count(1)  # base only
+            assert "stale" in (page.locator('[data-testid="metrics"]').get_attribute("class") or "")
+            assert _text(page, "change-steer_deg") == "—"  # no number of an earlier setup
+            assert "NOT converged — front axle saturation" in _text(page, "conv-point")
+            assert _text(page, "verdict").startswith("No verdict for this setup")
+            field.fill(NEW_RATE)
+            field.press("Enter")
+            expect(failure).to_be_hidden(timeout=40000)
+            expect(page.locator("#plot-steer .legend .traces")).to_have_count(2)
+
+            # a key the file does not have: a rear bar
+            page.locator('[data-testid="add-key"]').fill(REAR_BAR)
+            page.locator('[data-testid="add-button"]').click()
+            added = page.locator(f'[data-testid="field-{REAR_BAR}"]')
+            added.fill("8000")
+            added.press("Enter")
+            expect(status).to_contain_text(f"{REAR_BAR}=8000", timeout=40000)
+            assert _text(page, "verdict").startswith("toward")
+
+            # save beside the base
             page.locator('[data-testid="save-name"]').fill("ff_stiffer_bar.toml")
             page.locator('[data-testid="save-button"]').click()
             expect(page.locator('[data-testid="save-status"]')).to_contain_text(
@@ -118,6 +177,7 @@ def test_workbench_in_chromium(tmp_path, capsys):
             browser.close()
     saved = car.parent / "ff_stiffer_bar.toml"
     assert main(["check", str(saved)]) == 0
-    assert load_vehicle(saved).source_data == load_vehicle(car, overrides={BAR: 21000}).source_data
+    both = {BAR: 21000, REAR_BAR: 8000}
+    assert load_vehicle(saved).source_data == load_vehicle(car, overrides=both).source_data
     assert not problems, problems
     assert requests and all(r.startswith(url) for r in requests), requests

@@ -17,6 +17,7 @@ the gradients, the limit and the verdict.
 from __future__ import annotations
 
 import math
+import re
 import threading
 import time
 from collections import OrderedDict
@@ -29,12 +30,19 @@ from ..analyses.sweep import PointFailedError, SweepResult, SweepSpec
 from ..conventions import AXLES, CORNERS
 from ..errors import FourDofError, InputError
 from ..vehicle.loader import load_vehicle, load_vehicle_data
+from ..vehicle.model import Vehicle
 from ..vehicle.overrides import parse_value
 from .setup_keys import SetupKey, grouped, setup_keys
 
 #: the tests the page offers and the held quantity of each
 TESTS = {"constant_radius": "radius [m]", "constant_speed": "speed [m/s]"}
 MAX_TEXT = 200
+MAX_KEY = 120
+MAX_FIELDS = 400
+#: keys that name files the loader reads (tyres, tables, hardpoints): never set from the page
+_FILE_KEY = re.compile(r"(^|\.)(file|file_left|file_right|hardpoints|[A-Za-z0-9_]*_file)"
+                       r"(\.(left|right))?$")
+_DOTTED = re.compile(r"^[A-Za-z][A-Za-z0-9_-]*(\.[A-Za-z0-9_-]+){0,7}$")
 _CACHE_SIZE = 16
 
 
@@ -103,12 +111,19 @@ class Workbench:
         self.path = Path(vehicle_path).resolve()
         self.source = str(vehicle_path)  # the file as the user named it, for messages
         self.folder = self.path.parent
-        self.base = load_vehicle(vehicle_path)
-        self.raw = dict(self.base.source_data or {})
-        self.keys: list[SetupKey] = setup_keys(self.raw)
-        self._by_key = {k.key: k for k in self.keys}
         self._lock = threading.Lock()
         self._cache: OrderedDict[Any, dict[str, Any]] = OrderedDict()
+        self.reload()
+
+    def reload(self) -> None:
+        """(Re)read the base file: after it was replaced by a confirmed save, it is the new base."""
+        base = load_vehicle(self.source)
+        with self._lock:
+            self.base = base
+            self.raw = dict(base.source_data or {})
+            self.keys: list[SetupKey] = setup_keys(self.raw)
+            self._by_key = {k.key: k for k in self.keys}
+            self._cache.clear()
 
     # -- what the page shows first --------------------------------------------------------
     def setup(self) -> dict[str, Any]:
@@ -121,19 +136,29 @@ class Workbench:
         """(overrides, errors per key) from the page's ``{dotted key: text}``."""
         if not isinstance(fields, Mapping):
             raise InputError("edits: expected an object of dotted key -> text")
+        if len(fields) > MAX_FIELDS:
+            raise InputError(f"edits: {len(fields)} keys, expected at most {MAX_FIELDS}")
         out: dict[str, Any] = {}
         errors: dict[str, str] = {}
         for key, text in fields.items():
-            if key not in self._by_key:
-                errors[str(key)[:80]] = f"'{str(key)[:80]}' is not an editable key of this car"
+            if not (isinstance(key, str) and len(key) <= MAX_KEY and _DOTTED.match(key)):
+                k = str(key)[:MAX_KEY]
+                errors[k] = (f"'{k}' is not a dotted key such as front.bar.bench_rate_N_per_m "
+                             f"(at most {MAX_KEY} characters)")
+                continue
+            if _FILE_KEY.search(key):
+                errors[key] = (f"key '{key}': a file reference; the workbench edits the car's "
+                               "setup values only, never which files it reads")
                 continue
             if not isinstance(text, str) or not text.strip() or len(text) > MAX_TEXT:
                 errors[key] = f"key '{key}': expected a value (at most {MAX_TEXT} characters)"
                 continue
             value = parse_value(text)
-            base = self._by_key[key].base
-            if value == base and type(value) is type(base):
+            known = self._by_key.get(key)
+            if known is not None and value == known.base and type(value) is type(known.base):
                 continue
+            # a key the file does not have (a rear bar on a car without one) is set like --set
+            # sets it; the loader refuses it when it is not a key of the vehicle format
             out[key] = value
         return out, errors
 
@@ -153,7 +178,8 @@ class Workbench:
                 return o
         return None
 
-    def validate(self, overrides: Mapping[str, Any]):
+    def validate(self, overrides: Mapping[str, Any]
+                 ) -> tuple[Vehicle | None, dict[str, str], str | None]:
         """(edited vehicle or None, errors per key, message not tied to one key or None)."""
         try:
             car = load_vehicle_data(self.raw, source=self.source, base_dir=self.folder,
@@ -188,9 +214,12 @@ class Workbench:
         t0 = time.perf_counter()
         try:
             overrides, errors = self.overrides(fields)
-            spec, ay = self.test_spec(test)
         except InputError as exc:
             return {"ok": False, "errors": {}, "message": str(exc)}
+        try:
+            spec, ay = self.test_spec(test)
+        except InputError as exc:
+            return {"ok": False, "errors": {}, "message": str(exc), "test_error": True}
         if errors:
             return {"ok": False, "errors": errors, "message": None}
         car, errors, message = self.validate(overrides)
@@ -210,7 +239,7 @@ class Workbench:
                 cause = exc.cause
                 return {"ok": False, "errors": {}, "failed": {"cause": cause.text, "kind": cause.kind,
                                                               "detail": exc.detail},
-                        "message": f"the edited car has no converged point at the reference a_y: "
+                        "message": f"no converged point at the reference a_y: "
                                    f"{cause.text} ({exc.detail})"}
             except FourDofError as exc:
                 return {"ok": False, "errors": {}, "failed": {"cause": type(exc).__name__,

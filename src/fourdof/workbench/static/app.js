@@ -56,9 +56,27 @@ function buildFields() {
   }
 }
 
+function addKey() {
+  const input = document.getElementById("add-key");
+  const key = input.value.trim();
+  if (!key || state.keys[key]) { input.focus(); return; }
+  const unit = "";  // the server knows units by name; an added key shows none until it is set
+  const k = { key, text: "", kind: "added", unit, base: null, min: null, max: null };
+  state.keys[key] = k;
+  const row = buildField(k);
+  row.classList.add("added");
+  row.querySelector(".base").textContent = "not in the file";
+  const drop = el("button", { type: "button", "aria-label": "remove " + key }, "remove");
+  drop.addEventListener("click", () => { delete state.keys[key]; row.remove(); schedule(0); });
+  row.insertBefore(drop, row.querySelector(".error"));
+  document.getElementById("added").appendChild(row);
+  input.value = "";
+  row.querySelector("input[type=text]").focus();
+}
+
 function buildField(k) {
   const row = el("div", { class: "field", "data-key": k.key });
-  const short = k.key.split(".").slice(1).join(".") || k.key;
+  const short = k.kind === "added" ? k.key : (k.key.split(".").slice(1).join(".") || k.key);
   const label = el("label", { class: "key", for: "f-" + k.key, title: k.key }, short);
   const input = el("input", { type: "text", id: "f-" + k.key, "data-testid": "field-" + k.key,
                               value: k.text, spellcheck: "false" });
@@ -136,8 +154,9 @@ async function evaluate() {
     state.last = res;
     showResults(res);
     const dt = (performance.now() - t0) / 1000;
+    const n = Object.keys(res.overrides).length;
     setStatus(`updated in ${dt.toFixed(2)} s (server ${res.compute_s.toFixed(2)} s${res.cached ? ", cached" : ""}); `
-              + `${Object.keys(res.overrides).length} edited key(s)`, "done");
+              + `${n} edited key(s)` + (n ? ": " + Object.entries(res.overrides).map(([k, v]) => `${k}=${v}`).join(", ") : ""), "done");
   } else if (res.failed) {
     showFailure(res);
     setStatus("the edited car did not converge at the reference point (see above)", "failed");
@@ -160,11 +179,10 @@ function showErrors(res) {
     if (e) e.textContent = msg;
   }
   const g = document.getElementById("general-error");
-  const general = !res.ok && !res.failed && res.message;
+  const general = !res.ok && !res.failed && !res.test_error && res.message;
   g.hidden = !general;
   g.textContent = general || "";
-  const t = document.getElementById("test-error");
-  t.textContent = "";
+  document.getElementById("test-error").textContent = res.test_error ? res.message : "";
 }
 
 function showFailure(res) {
@@ -172,9 +190,22 @@ function showFailure(res) {
   f.hidden = false;
   f.textContent = "Edited car NOT CONVERGED — " + res.failed.cause + ": " + res.failed.detail
                   + ". Nothing of the edited car is plotted for this setup.";
-  for (const id of ["verdict", "metrics", "corners", "balance", "axles", "convergence"]) {
-    document.getElementById(id).classList.add("stale");
+  document.getElementById("verdict").textContent =
+    "No verdict for this setup: the edited car did not converge at the reference point.";
+  // the edited car's numbers of an earlier setup are not shown as if they were this one's
+  for (const tr of document.querySelectorAll("#metrics tr[data-metric]")) {
+    tr.children[2].textContent = "—";
+    tr.children[3].textContent = "—";
   }
+  for (const id of ["metrics", "corners", "balance", "axles"]) {
+    const t = document.getElementById(id);
+    t.classList.add("stale");
+    t.title = "last converged setup, not this one";
+  }
+  const conv = document.getElementById("convergence");
+  conv.textContent = "";
+  conv.appendChild(el("p", { "data-testid": "conv-point" },
+    `Reference point: NOT converged — ${res.failed.cause}: ${res.failed.detail}`));
   if (state.last) drawPlots(state.last, false);
 }
 
@@ -201,8 +232,9 @@ function row(table, cells, attrs = {}) {
 
 function showResults(res) {
   document.getElementById("failure").hidden = true;
-  for (const id of ["verdict", "metrics", "corners", "balance", "axles", "convergence"]) {
+  for (const id of ["metrics", "corners", "balance", "axles"]) {
     document.getElementById(id).classList.remove("stale");
+    document.getElementById(id).removeAttribute("title");
   }
   document.getElementById("verdict").textContent = res.verdict;
   document.getElementById("reference").textContent =
@@ -348,7 +380,7 @@ function plot(id, traces, title, ytitle, res, withEdited) {
   Plotly.react(id, traces, {
     title: { text: title, font: { size: 13 } }, margin: { l: 55, r: 10, t: 30, b: 40 },
     xaxis: { title: { text: "a_y [g]" } }, yaxis: { title: { text: ytitle } },
-    legend: { font: { size: 10 } }, shapes: limitMarks(res, withEdited),
+    showlegend: true, legend: { font: { size: 10 } }, shapes: limitMarks(res, withEdited),
   }, { displayModeBar: false, responsive: true });
 }
 
@@ -370,6 +402,24 @@ function drawPlots(res, withEdited) {
   plot("plot-lt", lt, "Front load-transfer split", "ΔFz [N]", res, e);
   const sh = lines(res, e, "front_share", "front share");
   plot("plot-share", sh, "Front share of lateral load transfer", "share [-]", res, e);
+  splitBars(res, e);
+}
+
+function splitBars(res, withEdited) {
+  // the load-transfer split per axle at the reference point, base and edited side by side
+  if (typeof Plotly === "undefined") return;
+  const parts = ["geometric", "elastic", "unsprung"];
+  const x = [], names = [];
+  for (const a of ["front", "rear"]) for (const p of parts) { names.push(`${a}_${p}_load_transfer_N`); x.push(`${a} ${p}`); }
+  const traces = [{ type: "bar", name: "base", x, y: names.map(k => res.metrics.base[k]), marker: { color: "#1f77b4" } }];
+  if (withEdited) {
+    traces.push({ type: "bar", name: "edited", x, y: names.map(k => res.metrics.changed[k]), marker: { color: "#d62728" } });
+  }
+  Plotly.react("plot-split", traces, {
+    title: { text: `Load-transfer split per axle at ${res.reference_ay_g.toFixed(2)} g`, font: { size: 13 } },
+    margin: { l: 55, r: 10, t: 30, b: 60 }, barmode: "group", yaxis: { title: { text: "ΔFz [N]" } },
+    legend: { font: { size: 10 } },
+  }, { displayModeBar: false, responsive: true });
 }
 
 // ---------------------------------------------------------------- save
@@ -379,7 +429,10 @@ async function save(overwrite) {
   st.textContent = "saving…";
   const res = await post("/api/save", { name, fields: edits(), overwrite });
   showErrors({ ok: res.ok, errors: res.errors || {} });
-  if (res.ok) {
+  if (res.ok && res.base_replaced) {
+    // the base file now holds the edits: start again from it
+    window.location.reload();
+  } else if (res.ok) {
     st.textContent = `saved ${res.name} (${res.edits} edited key(s)) beside the base file`;
     st.dataset.state = "saved";
   } else if (res.exists && !overwrite) {
@@ -421,6 +474,8 @@ async function start() {
   }
   document.getElementById("test-form").addEventListener("submit", ev => { ev.preventDefault(); schedule(0); });
   document.getElementById("save-button").addEventListener("click", () => save(false));
+  document.getElementById("add-button").addEventListener("click", addKey);
+  document.getElementById("add-key").addEventListener("keydown", ev => { if (ev.key === "Enter") addKey(); });
   buildFields();
   schedule(0);
 }
