@@ -8,7 +8,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-MODULES = ("bench_tire", "bench_kinematics", "bench_solver", "bench_analyses")
+MODULES = ("bench_tire", "bench_kinematics", "bench_solver", "bench_analyses", "bench_engine")
 
 
 def main() -> int:

@@ -7,7 +7,9 @@ so choosing a model is never a guess from which keys happen to be present.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import json
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from typing import Any
 
 from .errors import did_you_mean
@@ -21,6 +23,7 @@ class Registry:
         self._builders: dict[str, Callable[..., Any]] = {}
         self._docs: dict[str, str] = {}
         self._traits: dict[str, dict[str, Any]] = {}
+        self._reuse: dict[str, Any] | None = None
 
     def register(self, name: str, doc: str = "", **traits: Any
                  ) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
@@ -45,7 +48,8 @@ class Registry:
 
     def get(self, name: str) -> Callable[..., Any]:
         try:
-            return self._builders[name]
+            fn = self._builders[name]
+            return fn if self._reuse is None else self._reusing(name, fn)
         except KeyError:
             raise KeyError(
                 f"unknown {self.role} type '{name}', expected one of {', '.join(self.names())}"
@@ -54,6 +58,35 @@ class Registry:
 
     def describe(self) -> dict[str, str]:
         return dict(self._docs)
+
+    @contextmanager
+    def reusing_builds(self) -> Iterator[None]:
+        """Within the block, a builder called again with the same table (same data, file and
+        path) and the same keywords returns the model it built the first time.
+
+        For rebuilding one car many times with other setup values (``fourdof.setups``):
+        the built models are immutable, so the cars can share them.
+        """
+        outer = self._reuse
+        self._reuse = {} if outer is None else outer
+        try:
+            yield
+        finally:
+            self._reuse = outer
+
+    def _reusing(self, name: str, fn: Callable[..., Any]) -> Callable[..., Any]:
+        memo = self._reuse
+
+        def build(section: Any, **kw: Any) -> Any:
+            key = json.dumps([name, str(section.file), section.path, section.data,
+                              {k: repr(v) for k, v in kw.items()}], sort_keys=True, default=repr)
+            if memo is None:  # pragma: no cover - only called inside reusing_builds
+                return fn(section, **kw)
+            if key not in memo:
+                memo[key] = fn(section, **kw)
+            return memo[key]
+
+        return build
 
 
 TIRE_TYPES = Registry("tire")

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import FourDofError, InputError, KinematicsError
+from ..registry import KINEMATICS_TYPES, TIRE_TYPES
 from ..result import SolveResult, diagnose_limit
 from ..solver.assembly import Assembly
 from ..solver.options import ConvergenceRecord, OperatingPoint, SolveOptions
@@ -173,14 +174,16 @@ def _members(vehicle, arrays: dict[str, np.ndarray], n: int, options: SolveOptio
     from ..vehicle.loader import with_overrides
 
     members = []
-    for i in range(n):
-        ov = {k: float(v[i]) for k, v in arrays.items()}
-        try:
-            vi = with_overrides(vehicle, ov)
-        except FourDofError as exc:
-            raise type(exc)(f"setup {i} ({', '.join(f'{k}={v:g}' for k, v in ov.items())}): "
-                            f"{exc}") from None
-        members.append(Assembly(vi, options))
+    # the setups share their tyre and kinematics models wherever their tables are the same
+    with TIRE_TYPES.reusing_builds(), KINEMATICS_TYPES.reusing_builds():
+        for i in range(n):
+            ov = {k: float(v[i]) for k, v in arrays.items()}
+            try:
+                vi = with_overrides(vehicle, ov)
+            except FourDofError as exc:
+                raise type(exc)(f"setup {i} ({', '.join(f'{k}={v:g}' for k, v in ov.items())}): "
+                                f"{exc}") from None
+            members.append(Assembly(vi, options))
     ref = members[0]
     for i, a in enumerate(members[1:], 1):
         for ax in range(2):

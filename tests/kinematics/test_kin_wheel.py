@@ -1,0 +1,26 @@
+"""Wheel travel and wheel-plane angles from the body's attitude, by hand."""
+
+import math
+
+import numpy as np
+import pytest
+
+from fourdof.conventions import SIDE_SIGN
+from fourdof.kinematics import wheel
+
+
+def test_wheel_travel_from_heave_roll_and_tyre_deflection():
+    # left wheel at y = +0.7: body rolls 0.02 rad (left side rises) -> the wheel droops;
+    # its tyre gains 400 N at 200 N/mm -> 2 mm less travel
+    s = wheel.wheel_travel(np.array([-0.005, -0.005]), np.array([0.02, 0.02]),
+                           np.array([2400.0, 1600.0]), np.array([2000.0, 2000.0]),
+                           np.array([0.7, -0.7]), np.array([1 / 200000.0, 1 / 200000.0]))
+    assert s[0] == pytest.approx(-0.002 - (-0.005 + 0.7 * math.sin(0.02)))
+    assert s[1] == pytest.approx(0.002 - (-0.005 - 0.7 * math.sin(0.02)))
+
+
+def test_camber_to_road_and_inclination_signs():
+    body = np.array([-0.02, -0.02, -0.01, -0.01])  # top toward the centreline
+    cam = wheel.road_camber(body, np.full(4, 0.01), SIDE_SIGN)
+    assert cam == pytest.approx([-0.03, -0.01, -0.02, 0.0])
+    assert wheel.inclination(cam, SIDE_SIGN) == pytest.approx([0.03, -0.01, 0.02, 0.0])
