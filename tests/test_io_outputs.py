@@ -217,3 +217,28 @@ def test_interrupted_command_leaves_the_previous_set(tmp_path, capsys, monkeypat
     capsys.readouterr()
     assert all(p.read_bytes() != b"previous run" for p in outs.values())
     assert outs["--plot"].read_bytes()[:4] == b"\x89PNG"
+
+
+def test_output_folder_check(tmp_path):
+    from fourdof.io import check_output_dir
+
+    assert check_output_dir(tmp_path) == tmp_path  # an existing folder
+    assert check_output_dir(tmp_path / "new" / "deeper") == tmp_path / "new" / "deeper"
+    assert not (tmp_path / "new").exists()  # nothing created by the check
+    f = tmp_path / "a_file"
+    f.write_text("x")
+    with pytest.raises(InputError, match="is a file, expected a folder"):
+        check_output_dir(f)
+    with pytest.raises(InputError, match="is a file, not a directory"):
+        check_output_dir(f / "below")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a_file"]  # no probe left behind
+
+
+def test_explore_output_folder_is_checked_before_work(tmp_path, capsys):
+    from fourdof.cli import main
+
+    f = tmp_path / "a_file"
+    f.write_text("x")
+    assert main(["explore", "missing.toml", "missing_plan.toml", "-o", str(f / "results")]) == 2
+    err = capsys.readouterr().err
+    assert "-o/--output" in err and "is a file, not a directory" in err

@@ -60,13 +60,41 @@ def check_output_path(path: str | Path, *, what: str = "output file") -> Path:
             raise InputError(f"cannot write '{shown}': no permission to create folders in "
                              f"'{base}'")
         return target
-    try:  # a real attempt, right for root, ACLs and read-only mounts alike
-        fd, probe = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".check", dir=parent)
+    _probe(parent, shown, target.name)
+    return target
+
+
+def _probe(folder: Path, shown: str, name: str) -> None:
+    """Create and remove a file in ``folder``: a real attempt, right for root, ACLs and
+    read-only mounts alike."""
+    from .errors import InputError
+
+    try:
+        fd, probe = tempfile.mkstemp(prefix=f".{name}.", suffix=".check", dir=folder)
     except OSError as exc:
-        raise InputError(f"cannot write '{shown}': {exc.strerror or exc} in '{parent}'") from None
+        raise InputError(f"cannot write '{shown}': {exc.strerror or exc} in '{folder}'") from None
     os.close(fd)
     os.unlink(probe)
-    return target
+
+
+def check_output_dir(path: str | Path, *, what: str = "output folder") -> Path:
+    """Refuse (``InputError`` naming ``path``) an output folder that cannot be written: an
+    existing file, a path below a file, a folder without write permission. A folder that does
+    not exist yet is accepted when the nearest existing one can take it. Returns the folder."""
+    from .errors import InputError
+
+    shown = str(path)
+    if shown == "":
+        raise InputError(f"found '', expected a folder name for the {what}")
+    folder = Path(path)
+    if folder.exists() and not folder.is_dir():
+        raise InputError(f"'{shown}' is a file, expected a folder for the {what}")
+    base = _existing_ancestor(folder)
+    if not base.is_dir():
+        raise InputError(f"cannot write '{shown}': '{base}' is a file, not a directory "
+                         f"(expected a folder for the {what})")
+    _probe(base, shown, folder.name or "out")
+    return folder
 
 
 def _new_file_mode(target: Path) -> int:

@@ -45,7 +45,7 @@ def one_sentence(msg: str) -> None:
     assert len(re.findall(r"\.\s+[A-Z]", msg)) == 0  # no second sentence
 
 
-@pytest.mark.parametrize("value,what", [("nan", "not finite"), ("inf", "not finite"),
+@pytest.mark.parametrize("value,what", [("nan", "finite"), ("inf", "finite"),
                                         ("1e30", "beyond 10 m"), ("-20000.0", "beyond 10 m")])
 def test_bad_coordinate_names_the_file_section_and_point(tmp_path, value, what):
     f = edited(tmp_path, "lower_outer_mm = [0.0, 640.0, 110.0]",
@@ -60,7 +60,7 @@ def test_bad_coordinate_names_the_file_section_and_point(tmp_path, value, what):
 
 def test_bad_coordinate_in_a_sub_table(tmp_path):
     f = edited(tmp_path, "pickup_mm = [0.0, 530.0, 118.0]", "pickup_mm = [0.0, nan, 118.0]")
-    with pytest.raises(InputError, match=r"left\.spring\.pickup_mm.*not finite"):
+    with pytest.raises(InputError, match=r"left\.spring\.pickup_mm.*finite"):
         build(f)
 
 
@@ -130,8 +130,13 @@ def test_formula_ford_without_bar_ratio_is_refused_by_check(tmp_path, capsys):
 
 
 def test_cli_exit_code_for_a_linkage_failure(tmp_path, capsys):
-    f = _car_copy(tmp_path, "formula_ford_a", "travel_range_mm = [-50, 50]\n[front.spring]",
-                  "travel_range_mm = [-50, 600]\n[front.spring]")
+    # a wishbone with no plane (lower outer joint on the line of the inner points): the
+    # linkage cannot be solved, which is bad input like any other
+    hp = edited(tmp_path, "lower_outer_mm = [0.0, 640.0, 110.0]",
+                "lower_outer_mm = [0.0, 230.0, 105.0]")
+    f = _car_copy(tmp_path, "formula_ford_a",
+                  f'"{(CARS / "formula_ford_a").as_posix()}/../hardpoints/ff_front_outboard.toml"',
+                  f'"{hp.as_posix()}"')
     rc = main(["check", str(f)])
     err = capsys.readouterr().err
-    assert rc == 2 and "front left: at wheel travel" in err
+    assert rc == 2 and "front left" in err and str(hp) in err

@@ -33,6 +33,7 @@ ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-f
 BAR = "front.bar.bench_rate_N_per_m"
 NEW_RATE = "21000"
 REAR_BAR = "rear.bar.bench_rate_N_per_m"
+REAR_BAR_IR = "rear.bar.installation_ratio"
 
 pytestmark = [pytest.mark.browser,
               pytest.mark.skipif(CHROMIUM is None,
@@ -62,7 +63,7 @@ def _text(page, testid: str) -> str:
 def test_workbench_in_chromium(tmp_path, capsys, monkeypatch):
     from playwright.sync_api import expect, sync_playwright
 
-    from fourdof.analyses.sweep import PointFailedError
+    from fourdof.limits import FRONT_SATURATION, LimitCause, PointFailedError
     from fourdof.workbench import evaluate as wb_evaluate
 
     real_compare = wb_evaluate.compare
@@ -71,7 +72,8 @@ def test_workbench_in_chromium(tmp_path, capsys, monkeypatch):
         # the shipped cars hold their reference point for any value the loader accepts, so
         # the page's handling of a point that cannot be held is exercised by this one value
         if (changes or {}).get(BAR) == 23456:
-            raise PointFailedError("front axle saturation", "needs 2900 N, gives at most 2800 N")
+            raise PointFailedError([LimitCause(FRONT_SATURATION, "front axle saturated", axle="front")],
+                                   "needs 2900 N, gives at most 2800 N")
         return real_compare(base, changed, *a, changes=changes, **k)
 
     monkeypatch.setattr(wb_evaluate, "compare", compare_failing_on_23456)
@@ -146,25 +148,27 @@ def test_workbench_in_chromium(tmp_path, capsys, monkeypatch):
             field.fill("23456")
             field.press("Enter")
             failure = page.locator('[data-testid="failure"]')
-            expect(failure).to_contain_text("NOT CONVERGED — front axle saturation: needs 2900 N",
+            expect(failure).to_contain_text("NOT CONVERGED — front axle saturated: needs 2900 N",
                                             timeout=40000)
             expect(status).to_contain_text("did not converge")
             expect(page.locator("#plot-steer .legend .traces")).to_have_count(1)  # base only
             assert "stale" in (page.locator('[data-testid="metrics"]').get_attribute("class") or "")
             assert _text(page, "change-steer_deg") == "—"  # no number of an earlier setup
-            assert "NOT converged — front axle saturation" in _text(page, "conv-point")
+            assert "NOT converged — front axle saturated" in _text(page, "conv-point")
             assert _text(page, "verdict").startswith("No verdict for this setup")
             field.fill(NEW_RATE)
             field.press("Enter")
             expect(failure).to_be_hidden(timeout=40000)
             expect(page.locator("#plot-steer .legend .traces")).to_have_count(2)
 
-            # a key the file does not have: a rear bar
-            page.locator('[data-testid="add-key"]').fill(REAR_BAR)
-            page.locator('[data-testid="add-button"]').click()
-            added = page.locator(f'[data-testid="field-{REAR_BAR}"]')
-            added.fill("8000")
-            added.press("Enter")
+            # keys the file does not have: a rear bar (its rate and, since the rear
+            # hardpoints have no bar link, its installation ratio)
+            for key, value in ((REAR_BAR_IR, "0.6"), (REAR_BAR, "8000")):
+                page.locator('[data-testid="add-key"]').fill(key)
+                page.locator('[data-testid="add-button"]').click()
+                added = page.locator(f'[data-testid="field-{key}"]')
+                added.fill(value)
+                added.press("Enter")
             expect(status).to_contain_text(f"{REAR_BAR}=8000", timeout=40000)
             assert _text(page, "verdict").startswith("toward")
 
@@ -177,7 +181,7 @@ def test_workbench_in_chromium(tmp_path, capsys, monkeypatch):
             browser.close()
     saved = car.parent / "ff_stiffer_bar.toml"
     assert main(["check", str(saved)]) == 0
-    both = {BAR: 21000, REAR_BAR: 8000}
+    both = {BAR: 21000, REAR_BAR_IR: 0.6, REAR_BAR: 8000}
     assert load_vehicle(saved).source_data == load_vehicle(car, overrides=both).source_data
     assert not problems, problems
     assert requests and all(r.startswith(url) for r in requests), requests

@@ -89,15 +89,17 @@ OUTPUT_ARGS = ("json", "csv", "plot", "output")
 def check_outputs(args: argparse.Namespace) -> None:
     """Refuse, right after argument parsing and before any computation, an output path that
     cannot be written (``fourdof.io.check_output_path``: one sentence naming the path, exit
-    code 2, nothing left behind)."""
-    from ..io import check_output_path
+    code 2, nothing left behind). A command whose ``-o`` names a folder sets the parser
+    default ``output_is_directory=True`` and gets ``fourdof.io.check_output_dir`` instead."""
+    from ..io import check_output_dir, check_output_path
 
     for name in OUTPUT_ARGS:
         target = getattr(args, name, None)
         if isinstance(target, str) and target != "-":
             flag = "-o/--output" if name == "output" else f"--{name}"
+            folder = name == "output" and getattr(args, "output_is_directory", False)
             try:
-                check_output_path(target)
+                (check_output_dir if folder else check_output_path)(target)
             except InputError as exc:
                 raise InputError(f"{flag}: {exc}") from None
 

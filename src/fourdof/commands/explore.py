@@ -44,7 +44,7 @@ def register(sub) -> None:
     p.add_argument("--html", default=None, metavar="FILE.html",
                    help="--summarise: write the summary page (default DIR/summary.html)")
     _common.add_outputs(p, plot=False)
-    p.set_defaults(func=run)
+    p.set_defaults(func=run, output_is_directory=True)
 
 
 def run(args: argparse.Namespace) -> int:
