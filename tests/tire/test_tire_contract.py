@@ -139,3 +139,16 @@ def test_zero_load_gives_zero_force(model):
         pytest.skip("linear tyre ignores load")
     np.testing.assert_allclose(tire.lateral_force(np.radians([-5.0, 3.0]), 0.02, 0.0), 0.0,
                                atol=1e-9)
+
+
+def test_cornering_stiffness_follows_the_pressure_it_is_given(model):
+    """Every model takes the pressure keyword; where Fy depends on pressure (and through a
+    mirror too), the analytic stiffness equals a central difference at that pressure."""
+    tire, _, _ = model
+    h = 1e-6
+    fz = tire.nominal_load_N
+    p0 = getattr(tire, "inflation_pressure_Pa", None) or 2.0e5
+    for p in (0.8 * p0, 1.2 * p0):
+        fd = (tire.lateral_force(h, 0.0, fz, pressure=p)
+              - tire.lateral_force(-h, 0.0, fz, pressure=p)) / (2 * h)
+        np.testing.assert_allclose(tire.cornering_stiffness(fz, 0.0, pressure=p), fd, rtol=2e-6)

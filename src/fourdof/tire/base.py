@@ -75,9 +75,10 @@ class TireModel(ABC):
         """Lateral force Fy [N] at slip angle [rad], inclination [rad], load [N]."""
 
     @abstractmethod
-    def cornering_stiffness(self, normal_load: ArrayLike,
-                            inclination: ArrayLike = 0.0) -> FloatArray:
-        """dFy/dalpha at alpha = 0 [N/rad] (negative for an ISO-fitted tyre)."""
+    def cornering_stiffness(self, normal_load: ArrayLike, inclination: ArrayLike = 0.0, *,
+                            pressure: ArrayLike | None = None) -> FloatArray:
+        """dFy/dalpha at alpha = 0 [N/rad] (negative for an ISO-fitted tyre), at inflation
+        ``pressure`` [Pa] (None: the tyre's own; models without pressure terms ignore it)."""
 
     def longitudinal_force(
         self,
@@ -180,9 +181,10 @@ class MirroredTire(TireModel):
         return -self.base.lateral_force(a, g, normal_load, longitudinal_slip=longitudinal_slip,
                                         pressure=pressure)
 
-    def cornering_stiffness(self, normal_load, inclination=0.0):
+    def cornering_stiffness(self, normal_load, inclination=0.0, *, pressure=None):
         # d(-Fy(-a, -g))/da = Fy'(-a, -g): same stiffness at the mirrored inclination
-        return self.base.cornering_stiffness(normal_load, -np.asarray(inclination, float))
+        return self.base.cornering_stiffness(normal_load, -np.asarray(inclination, float),
+                                             pressure=pressure)
 
     def longitudinal_force(self, slip_angle, inclination, normal_load, *, longitudinal_slip=0.0,
                            pressure=None):

@@ -62,9 +62,9 @@ class LinearTire(TireModel):
         fy = -self.C_alpha * a - self.C_gamma * g
         return fy + 0.0 * fz + 0.0 * np.asarray(longitudinal_slip, float)
 
-    def cornering_stiffness(self, normal_load: ArrayLike,
-                            inclination: ArrayLike = 0.0) -> FloatArray:
-        """dFy/dalpha [N/rad] = -C_alpha (negative, ISO)."""
+    def cornering_stiffness(self, normal_load: ArrayLike, inclination: ArrayLike = 0.0, *,
+                            pressure: ArrayLike | None = None) -> FloatArray:
+        """dFy/dalpha [N/rad] = -C_alpha (negative, ISO); no pressure terms."""
         shape = np.broadcast(np.asarray(normal_load), np.asarray(inclination)).shape
         return np.full(shape, -self.C_alpha)
 

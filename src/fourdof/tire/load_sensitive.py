@@ -111,9 +111,10 @@ class LoadSensitiveTire(TireModel):
         fy = -mu * fz * np.sin(self.Cs * np.arctan(B * (a + shift)))
         return fy + 0.0 * np.asarray(longitudinal_slip, float)
 
-    def cornering_stiffness(self, normal_load: ArrayLike,
-                            inclination: ArrayLike = 0.0) -> FloatArray:
-        """dFy/dalpha at alpha = 0 [N/rad] (analytic; = -C(Fz) at gamma = 0)."""
+    def cornering_stiffness(self, normal_load: ArrayLike, inclination: ArrayLike = 0.0, *,
+                            pressure: ArrayLike | None = None) -> FloatArray:
+        """dFy/dalpha at alpha = 0 [N/rad] (analytic; = -C(Fz) at gamma = 0); no pressure
+        terms."""
         fz, mu, B, shift = self._terms(inclination, normal_load)
         x = B * shift
         return -mu * fz * self.Cs * np.cos(self.Cs * np.arctan(x)) * B / (1.0 + x * x)
