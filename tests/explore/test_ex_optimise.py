@@ -119,3 +119,36 @@ def test_parse_vary_forms():
         "key": "a.b_N_per_m", "inventory": ["225 lbf/in", "250 lbf/in"]}
     t = parse_target("x=0.48..0.52")
     assert t.value == pytest.approx(0.5) and t.tolerance == pytest.approx(0.02)
+
+
+def test_plan_file_optimise_table(tmp_path, capsys):
+    plan = tmp_path / "plan.toml"
+    plan.write_text(f"""
+[analysis]
+type = "points"
+[[analysis.point]]
+name = "mid"
+ay_g = 0.8
+radius_m = 50
+
+[[parameter]]
+key = "front.bar.bench_rate_N_per_m"
+inventory = [0, 5000, 10000, 15000, 20000, 25000, 30000]
+
+[optimise]
+target = ["lateral_load_transfer_front_share={TARGET:.6f}±0.01"]
+trials = 50
+""")
+    from fourdof.explore.plan import load_plan
+
+    res = optimise(CAR, load_plan(plan))  # the API reads the [optimise] table
+    assert res.met and res.sampler.startswith("grid")
+    items = np.array([0, 5000, 10000, 15000, 20000, 25000, 30000], float)
+    best = items[np.argmin(np.abs(closed_form_share(items, REAR_BAR) - TARGET))]
+    assert res.chosen["front.bar.bench_rate_N_per_m"] == best
+    assert main(["optimise", str(CAR), "--plan", str(plan), "--no-explain", "--json", "-"]) == 0
+    import json
+
+    d = json.loads(capsys.readouterr().out)
+    assert d["optimise"]["chosen"]["front.bar.bench_rate_N_per_m"] == best
+    assert d["optimise"]["targets_met"] is True

@@ -64,6 +64,9 @@ CASES = [
      "samples = 100", "power of 2"),
     ("point with three of ay, speed, radius", ("radius_m = 50", "radius_m = 50\nspeed_m_s = 30"),
      "[[analysis.point]]", "exactly two"),
+    ("mixed level kinds", ('key = "front.bar.bench_rate_N_per_m"\nlevels = [10000, 20000]',
+                           'key = "front.kinematics.type"\nlevels = ["linear", 3]'),
+     'levels = ["linear", 3]', "mixes"),
     ("unit string of the wrong kind", ("range = [60000, 80000]", 'range = ["60 kg", 80000]'),
      'range = ["60 kg", 80000]', "60 kg"),
 ]

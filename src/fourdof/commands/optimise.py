@@ -93,9 +93,7 @@ def run(args: argparse.Namespace) -> int:
     minimise = list(cfg.get("minimise", [])) + args.minimise
     base = parse_set_options(args.overrides)
     res = optimise(args.vehicle, plan, targets=targets, maximise=maximise, minimise=minimise,
-                   trials=args.trials or int(cfg.get("trials", 100)),
-                   seed=args.seed if args.seed is not None else int(cfg.get("seed", 0)),
-                   base_overrides=base)
+                   trials=args.trials, seed=args.seed, base_overrides=base)
     out = {"optimise": res.to_dict()}
     quiet = args.json == "-"
     if not quiet:

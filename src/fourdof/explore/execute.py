@@ -7,7 +7,8 @@
 The coordinator (this process) submits chunks as Dask futures, keeps a few per worker
 in flight (``as_completed``), and writes each finished chunk to the result store as it
 arrives, so an interrupted run keeps every chunk it had received and a re-run submits
-only the chunks that are missing. Progress (tqdm, on stderr) counts setups.
+only the chunks that are missing. Progress (tqdm, on stderr when it is a terminal) counts
+setups.
 """
 
 from __future__ import annotations
@@ -153,8 +154,12 @@ def run_plan(plan: Plan, vehicle_path: str | Path, output: str | Path | None = N
     from tqdm.auto import tqdm
 
     t0 = time.perf_counter()
+    try:
+        tty = sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        tty = False
     with tqdm(total=len(design), initial=resumed, unit="setup", desc="explore", file=sys.stderr,
-              disable=not progress, smoothing=0.1, dynamic_ncols=True) as bar:
+              disable=not (progress and tty), smoothing=0.1, dynamic_ncols=True) as bar:
         # one chunk left and no cluster asked for: not worth starting one
         local = client is None and scheduler is None and (n == 1 or (workers is None
                                                                    and len(todo) == 1))

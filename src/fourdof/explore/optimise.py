@@ -153,21 +153,32 @@ def _nondominated(values: np.ndarray) -> np.ndarray:
     return keep
 
 
-def optimise(vehicle_path: str | Path, plan: Plan, *, targets: Sequence[Target] = (),
-             maximise: Sequence[str] = (), minimise: Sequence[str] = (), trials: int = 100,
-             seed: int = 0, batch: int = 8,
+def optimise(vehicle_path: str | Path, plan: Plan, *, targets: Sequence[Target] | None = None,
+             maximise: Sequence[str] | None = None, minimise: Sequence[str] | None = None,
+             trials: int | None = None, seed: int | None = None, batch: int = 8,
              base_overrides: Mapping[str, Any] | None = None) -> OptimiseResult:
     """Seek the setup of ``plan``'s parameters that meets ``targets`` and is best in the objectives.
 
     Metrics are the plan's analysis metrics (``fourdof.explore.metrics``); with several
-    points, one point's metric is ``metric@point``. Every level is checked against the car
-    first, as for ``explore``.
+    points, one point's metric is ``metric@point``. What is not given comes from the
+    plan's ``[optimise]`` table (targets as ``"METRIC=VALUE±TOL"`` strings; trials
+    default 100, seed 0). Every level is checked against the car first, as for
+    ``explore``. Trials are evaluated in this process, a batch per call.
     """
     import optuna
 
     from .execute import _task
     from .plan import validate_levels
 
+    cfg = plan.optimise
+    if targets is None:
+        targets = [parse_target(t, where=f"{plan.source} [optimise] target")
+                   for t in cfg.get("target", [])]
+    maximise = list(cfg.get("maximise", [])) if maximise is None else list(maximise)
+    minimise = list(cfg.get("minimise", [])) if minimise is None else list(minimise)
+    trials = int(cfg.get("trials", 100)) if trials is None else trials
+    seed = int(cfg.get("seed", 0)) if seed is None else seed
+    batch = int(cfg.get("batch", batch))
     if trials < 1:
         raise InputError(f"trials: found {trials}, expected at least 1")
     kind = plan.analysis["type"]

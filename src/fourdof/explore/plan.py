@@ -297,6 +297,11 @@ def _parameter(plan: Plan, i: int, p: Any) -> Parameter:
         raise plan.error(f"{where} is empty, so the design is empty; expected a non-empty list",
                          **la_k)
     vals = tuple(_level(plan, x, key, where, la_k) for x in v)
+    kinds = {type(x).__name__ for x in vals}
+    if len(kinds) > 1:
+        raise plan.error(f"{where}: {list(v)!r} mixes {' and '.join(sorted(kinds))} values; "
+                         "expected all numbers (with or without units), all names or all switches",
+                         **la_k)
     if len(set(map(repr, vals))) != len(vals):
         raise plan.error(f"{where}: {list(v)!r} repeats a value", **la_k)
     return Parameter(key, kind, values=vals, line=find_line(plan.text, **la_k))
