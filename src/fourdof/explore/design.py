@@ -6,7 +6,7 @@ a range ``[lo, hi]`` linearly, a list of levels or an inventory by index
 
 * ``full_factorial``: every combination (a range contributes ``levels`` evenly spaced values);
 * ``latin_hypercube``, ``sobol``, ``halton``: ``samples`` setups from ``scipy.stats.qmc``
-  (seeded; scrambled by default);
+  (seeded; scrambled by default; a power of 2 for ``sobol``);
 * ``morris``: SALib's Morris trajectories (``samples`` trajectories of D + 1 setups,
   ``morris_levels`` grid levels) for elementary-effects screening;
 * ``sobol_sa``: SALib's Saltelli/Sobol' sample (``samples`` base points, N (D + 2) setups)
@@ -72,15 +72,12 @@ def _full_factorial(plan: Plan) -> pd.DataFrame:
 
 def _qmc(plan: Plan, engine) -> pd.DataFrame:
     n = plan.design["samples"]
-    if engine == "sobol":
-        import math
-
+    if engine == "sobol":  # n is a power of 2 (checked with the plan)
         from scipy.stats import qmc
 
         e = qmc.Sobol(len(plan.parameters), scramble=plan.design["scramble"],
                       seed=plan.design["seed"])
-        m = math.ceil(math.log2(n))
-        u = e.random_base2(m)[:n] if 2**m == n else e.random(n)
+        u = e.random_base2(n.bit_length() - 1)
     else:
         from scipy.stats import qmc
 

@@ -330,9 +330,10 @@ def _design(plan: Plan, d: Any, params: tuple[Parameter, ...]) -> dict[str, Any]
         if "samples" in d and d["samples"] < 2 and kind != "morris":
             raise plan.error(f"[design] samples: found {d['samples']}, expected at least 2",
                              table="design", key="samples")
-        if kind == "sobol_sa" and out["samples"] & (out["samples"] - 1):
+        if kind in ("sobol", "sobol_sa") and out["samples"] & (out["samples"] - 1):
             raise plan.error(f"[design] samples: found {out['samples']}, expected a power of 2 "
-                             "(Saltelli's Sobol' sequence)", table="design", key="samples")
+                             "(the balance of Sobol' points needs it)", table="design",
+                             key="samples")
     if kind == "morris":
         out["morris_levels"] = _int(plan, d, "morris_levels", 4, 2, "design")
     if kind in ("sobol", "halton", "latin_hypercube"):
