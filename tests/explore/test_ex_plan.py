@@ -123,3 +123,12 @@ def test_example_plan_is_a_valid_plan():
     p = load_plan(REPO / "examples" / "plans" / "formula_ford_bars_springs.toml")
     assert len(build_design(p)) == 4 * 3 * 3 * 3
     assert p.analysis["type"] == "sweep"
+
+
+def test_bad_base_override_is_named_as_such(tmp_path, capsys, no_solve):
+    plan = tmp_path / "plan.toml"
+    plan.write_text(GOOD)
+    code = main(["explore", str(CAR), str(plan), "-o", str(tmp_path / "r"), "--no-progress",
+                 "--set", "front.spring.rate_N_per_m=-3"])
+    err = capsys.readouterr().err
+    assert code == 2 and "--set front.spring.rate_N_per_m" in err and "base car" in err

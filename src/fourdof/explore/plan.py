@@ -413,6 +413,11 @@ def validate_levels(plan: Plan, vehicle_path: str | Path,
     path = Path(vehicle_path)
     data = tomllib.loads(path.read_text(encoding="utf-8"))
     base = dict(base_overrides or {})
+    try:
+        load_vehicle_data(data, source=str(path), base_dir=path.parent, overrides=base)
+    except FourDofError as exc:
+        raise InputError(f"the base car (with --set {', '.join(base) or 'nothing'}) is refused: "
+                         f"{exc}") from None
     for p in plan.parameters:
         levels = p.values if p.discrete else (p.low, p.high)
         for v in levels:
