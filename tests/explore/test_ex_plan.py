@@ -64,6 +64,9 @@ CASES = [
      "samples = 100", "power of 2"),
     ("point with three of ay, speed, radius", ("radius_m = 50", "radius_m = 50\nspeed_m_s = 30"),
      "[[analysis.point]]", "exactly two"),
+    ("mixed level kinds", ('key = "front.bar.bench_rate_N_per_m"\nlevels = [10000, 20000]',
+                           'key = "front.kinematics.type"\nlevels = ["linear", 3]'),
+     'levels = ["linear", 3]', "mixes"),
     ("unit string of the wrong kind", ("range = [60000, 80000]", 'range = ["60 kg", 80000]'),
      'range = ["60 kg", 80000]', "60 kg"),
 ]
@@ -120,3 +123,12 @@ def test_example_plan_is_a_valid_plan():
     p = load_plan(REPO / "examples" / "plans" / "formula_ford_bars_springs.toml")
     assert len(build_design(p)) == 4 * 3 * 3 * 3
     assert p.analysis["type"] == "sweep"
+
+
+def test_bad_base_override_is_named_as_such(tmp_path, capsys, no_solve):
+    plan = tmp_path / "plan.toml"
+    plan.write_text(GOOD)
+    code = main(["explore", str(CAR), str(plan), "-o", str(tmp_path / "r"), "--no-progress",
+                 "--set", "front.spring.rate_N_per_m=-3"])
+    err = capsys.readouterr().err
+    assert code == 2 and "--set front.spring.rate_N_per_m" in err and "base car" in err

@@ -297,6 +297,11 @@ def _parameter(plan: Plan, i: int, p: Any) -> Parameter:
         raise plan.error(f"{where} is empty, so the design is empty; expected a non-empty list",
                          **la_k)
     vals = tuple(_level(plan, x, key, where, la_k) for x in v)
+    kinds = {type(x).__name__ for x in vals}
+    if len(kinds) > 1:
+        raise plan.error(f"{where}: {list(v)!r} mixes {' and '.join(sorted(kinds))} values; "
+                         "expected all numbers (with or without units), all names or all switches",
+                         **la_k)
     if len(set(map(repr, vals))) != len(vals):
         raise plan.error(f"{where}: {list(v)!r} repeats a value", **la_k)
     return Parameter(key, kind, values=vals, line=find_line(plan.text, **la_k))
@@ -325,9 +330,10 @@ def _design(plan: Plan, d: Any, params: tuple[Parameter, ...]) -> dict[str, Any]
         if "samples" in d and d["samples"] < 2 and kind != "morris":
             raise plan.error(f"[design] samples: found {d['samples']}, expected at least 2",
                              table="design", key="samples")
-        if kind == "sobol_sa" and out["samples"] & (out["samples"] - 1):
+        if kind in ("sobol", "sobol_sa") and out["samples"] & (out["samples"] - 1):
             raise plan.error(f"[design] samples: found {out['samples']}, expected a power of 2 "
-                             "(Saltelli's Sobol' sequence)", table="design", key="samples")
+                             "(the balance of Sobol' points needs it)", table="design",
+                             key="samples")
     if kind == "morris":
         out["morris_levels"] = _int(plan, d, "morris_levels", 4, 2, "design")
     if kind in ("sobol", "halton", "latin_hypercube"):
@@ -407,6 +413,11 @@ def validate_levels(plan: Plan, vehicle_path: str | Path,
     path = Path(vehicle_path)
     data = tomllib.loads(path.read_text(encoding="utf-8"))
     base = dict(base_overrides or {})
+    try:
+        load_vehicle_data(data, source=str(path), base_dir=path.parent, overrides=base)
+    except FourDofError as exc:
+        raise InputError(f"the base car (with --set {', '.join(base) or 'nothing'}) is refused: "
+                         f"{exc}") from None
     for p in plan.parameters:
         levels = p.values if p.discrete else (p.low, p.high)
         for v in levels:
