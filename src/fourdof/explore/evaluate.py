@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from ..conventions import AXLES, CORNERS
+from ..conventions import AXLES, CORNERS, G0
 from ..errors import ConvergenceError, FourDofError
 from .metrics import IDENTITY, METRICS
 from .plan import Point
@@ -90,15 +90,85 @@ def _solve_points_chunk(vehicle_path: str | Path, base_overrides: Mapping[str, A
     A point that does not converge is a row with converged False, its error and limit
     cause, iterations and residual, and NaN metrics.
 
-    Today one car build and one ``fourdof.solve`` per setup and point (failures flagged,
-    ``raise_on_failure=False``); the batched engine path replaces this body, the columns
-    stay.
+    The chunk is solved by the engine's batched path (``fourdof.solve_setups``: all its
+    setups at one point as one array problem, equal to single solves to 1e-9) where every
+    varied key is a scalar setup key and the batch takes the solver options; otherwise,
+    or when the batch refuses a setup as a whole (a combination the loader rejects), one
+    car build and one ``fourdof.solve`` per setup and point, which names the bad setup.
     """
-    from ..solver import SolveOptions, solve
+    from ..setups import batchable
+    from ..solver import SolveOptions
 
     data, path = _read(vehicle_path)
     opts = SolveOptions(**{**dict(options), "raise_on_failure": False})
     keys = [c for c in setups_frame.columns if c != "setup_id"]
+    if len(setups_frame) and keys and all(batchable(k) for k in keys):
+        try:
+            base = _car(data, path, base_overrides, {})
+            return _batched_points(base, setups_frame, keys, points, opts)
+        except FourDofError:
+            pass  # solved one by one below, where each setup's own error is kept
+    return _single_points(data, path, base_overrides, setups_frame, keys, points, opts)
+
+
+def _batched_points(base, setups_frame: pd.DataFrame, keys: Sequence[str],
+                    points: Sequence[Point], opts) -> pd.DataFrame:
+    """``solve_setups`` at each named point; rows as ``_single_points`` makes them."""
+    from ..setups import solve_setups
+
+    ids = setups_frame["setup_id"].to_numpy()
+    values = {k: setups_frame[k].to_numpy(dtype=float) for k in keys}
+    metrics = METRICS["points"]
+    deg = math.degrees(1.0)
+    per_point = []
+    for p in points:
+        b = solve_setups(base, values, options=opts, **p.kwargs())
+        c = b.columns
+        for i, sid in enumerate(ids):
+            params = _params(setups_frame.iloc[i], keys)
+            if not bool(c["converged"][i, 0]):
+                res = b.result(i, 0)  # the flagged result, as a single solve gives it
+                row = {"setup_id": int(sid), "point": p.name, "converged": False,
+                       "iterations": int(res.convergence.iterations),
+                       "max_scaled_residual": float(res.convergence.max_scaled_residual),
+                       "limit_cause": "; ".join(res.limit_causes),
+                       "error": res.convergence.message or "did not converge", **params}
+                row.update(dict.fromkeys(metrics, math.nan))
+                per_point.append(row)
+                continue
+            radius = float(b.radius_m[0])
+            row = {"setup_id": int(sid), "point": p.name, "converged": True,
+                   "iterations": int(c["iterations"][i, 0]),
+                   "max_scaled_residual": float(c["max_scaled_residual"][i, 0]),
+                   "limit_cause": "", "error": "", **params,
+                   "lateral_acceleration_g": float(b.lateral_acceleration_m_s2[0]) / G0,
+                   "speed_m_s": float(b.speed_m_s[0]), "radius_m": radius,
+                   "steer_deg": float(c["steer_deg"][i, 0]),
+                   "understeer_angle_deg": float(c["steer_deg"][i, 0])
+                   - deg * base.wheelbase_m / radius,
+                   "body_slip_deg": float(c["body_slip_deg"][i, 0]),
+                   "roll_front_deg": float(c["roll_front_deg"][i, 0]),
+                   "roll_rear_deg": float(c["roll_rear_deg"][i, 0]),
+                   "lateral_load_transfer_front_share":
+                       float(c["lateral_load_transfer_front_share"][i, 0])}
+            for corner in CORNERS:
+                row[f"{corner}_normal_load_N"] = float(c[f"{corner}_normal_load_N"][i, 0])
+            for a in AXLES:
+                for part in ("total", "geometric", "elastic", "unsprung"):  # as SolveResult
+                    row[f"{a}_{part}_load_transfer_N"] = float(
+                        c[f"{a}_load_transfer_{part}_N"][i, 0])
+            per_point.append(row)
+    order = {p.name: k for k, p in enumerate(points)}
+    position = {int(sid): k for k, sid in enumerate(ids)}
+    per_point.sort(key=lambda r: (position[r["setup_id"]], order[r["point"]]))
+    return pd.DataFrame(per_point)
+
+
+def _single_points(data, path, base_overrides, setups_frame: pd.DataFrame, keys: Sequence[str],
+                   points: Sequence[Point], opts) -> pd.DataFrame:
+    """One car build and one ``fourdof.solve`` per setup and point (failures flagged)."""
+    from ..solver import solve
+
     metrics = METRICS["points"]
     rows: list[dict[str, Any]] = []
     for _, s in setups_frame.iterrows():

@@ -2,6 +2,6 @@
 
 from __future__ import annotations
 
-from .batch import SetupBatchResult, solve_setups
+from .batch import SetupBatchResult, batchable, solve_setups
 
-__all__ = ["SetupBatchResult", "solve_setups"]
+__all__ = ["SetupBatchResult", "batchable", "solve_setups"]

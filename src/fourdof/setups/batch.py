@@ -122,6 +122,12 @@ def _copy_record(rec: ConvergenceRecord) -> ConvergenceRecord:
 
 
 # -- inputs ---------------------------------------------------------------------------------
+def batchable(key: str) -> bool:
+    """True when setups differing in ``key`` can be solved as one batch (a scalar setup key);
+    False for keys that change the car's structure (a model, a type or a file)."""
+    return isinstance(key, str) and not _STRUCTURAL.search(key)
+
+
 def _override_arrays(overrides: Mapping[str, object]) -> tuple[dict[str, np.ndarray], int]:
     if not isinstance(overrides, Mapping) or not overrides:
         raise InputError("overrides must map at least one dotted key to an array of values",
@@ -130,7 +136,7 @@ def _override_arrays(overrides: Mapping[str, object]) -> tuple[dict[str, np.ndar
     for key, values in overrides.items():
         if not isinstance(key, str):
             raise InputError(f"override key {key!r} is not a dotted key", key="overrides")
-        if _STRUCTURAL.search(key):
+        if not batchable(key):
             raise InputError(f"'{key}' changes the car's structure (a model, a type or a file), "
                              "which a batch of setups must share; vary it across separate "
                              "solves instead", key=key)
