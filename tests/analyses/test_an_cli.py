@@ -111,3 +111,24 @@ def test_solver_arguments_that_cannot_mean_what_they_say_are_refused(argv, capsy
     flag = argv[-2]  # the argument under test is the last one given
     assert flag in err and "expected" in err and "Traceback" not in err
     assert len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("argv", [
+    ["sweep", MINIMAL, "--speed", "1e300"],
+    ["sweep", MINIMAL, "--radius", "1e300"],
+    ["sweep", MINIMAL, "--radius", "-0.5"],
+    ["sweep", MINIMAL, "--steer", "1e300"],
+    ["sweep", MINIMAL, "--step", "1e-300"],
+    ["sweep", MINIMAL, "--cap", "1e300"],
+    ["compare", MINIMAL, "--set", "front.bar.bench_rate_N_per_m=30000", "--speed", "1e300"],
+    ["report", MINIMAL, "-o", "never-written.html", "--radius", "1e-300"],
+])
+def test_held_values_step_and_cap_outside_their_range_are_refused(argv, capsys, tmp_path,
+                                                                  monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    rc = main([str(a) for a in argv])
+    err = capsys.readouterr().err
+    assert rc == 2, err
+    assert "expected" in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert argv[-2].lstrip("-") in err
+    assert not list(tmp_path.iterdir())

@@ -67,6 +67,15 @@ RAD2DEG = 180.0 / math.pi
 MODES = ("constant_radius", "constant_speed", "constant_steer")
 MODE_UNITS = {"constant_radius": "m", "constant_speed": "m/s", "constant_steer": "rad"}
 MAX_STEP_M_S2 = limits.STEP_M_S2
+#: smallest lateral-acceleration step [m/s^2] (5 g in 0.01 m/s^2 steps is ~4,900 points)
+MIN_STEP_M_S2 = 0.01
+#: highest cap [g] (the fastest car here holds 2.7 g; beyond 10 g a sweep only burns time)
+MAX_CAP_G = 10.0
+#: the held value's magnitude range per test, in its SI unit: radius [m], speed [m/s], steer [rad]
+HELD_RANGE = {"constant_radius": (1.0, 1.0e5), "constant_speed": (1.0, 150.0),
+              "constant_steer": (math.radians(0.01), math.radians(30.0))}
+_HELD_ARG = {"constant_radius": ("radius", "m", 1.0), "constant_speed": ("speed", "m/s", 1.0),
+             "constant_steer": ("steer", "deg road wheel", 180.0 / math.pi)}
 #: Newton iteration cap of a sweep point (the limit search's, ``fourdof.limits``)
 SWEEP_MAX_ITERATIONS = limits.MAX_ITERATIONS
 
@@ -81,9 +90,12 @@ class SweepSpec:
     def __post_init__(self) -> None:
         if self.mode not in MODES:
             raise InputError(f"sweep mode '{self.mode}' is not one of {', '.join(MODES)}")
-        if not math.isfinite(self.value) or self.value == 0:
-            raise InputError(f"the held {self.mode.replace('_', ' ')} value {self.value} must be "
-                             "finite and non-zero")
+        lo, hi = HELD_RANGE[self.mode]
+        arg, unit, scale = _HELD_ARG[self.mode]
+        if not (math.isfinite(self.value) and lo <= abs(self.value) <= hi):
+            raise InputError(f"found {self.value * scale:g} {unit} for the {self.mode.replace('_', ' ')}"
+                             f" test, expected a magnitude from {lo * scale:g} to {hi * scale:g} "
+                             f"{unit} (negative: right turn)", key=arg)
 
     @classmethod
     def from_args(cls, radius_m: float | None = None, speed_m_s: float | None = None,
@@ -335,15 +347,15 @@ def sweep(vehicle, spec: SweepSpec | None = None, *, radius_m: float | None = No
     """
     if spec is None:
         spec = SweepSpec.from_args(radius_m, speed_m_s, steer_rad)
-    if not 0 < step_m_s2 <= MAX_STEP_M_S2:
-        raise InputError(f"sweep step {step_m_s2} m/s^2 must be in (0, {MAX_STEP_M_S2}]",
-                         key="step")
+    if not MIN_STEP_M_S2 <= step_m_s2 <= MAX_STEP_M_S2:
+        raise InputError(f"sweep step {step_m_s2} m/s^2 must be in [{MIN_STEP_M_S2}, "
+                         f"{MAX_STEP_M_S2}]", key="step")
     if not 0 < start_m_s2 <= step_m_s2 * 4:
         raise InputError(f"sweep start {start_m_s2} m/s^2 must be positive and near zero",
                          key="start")
-    if not cap_g * G0 >= start_m_s2:
-        raise InputError(f"cap {cap_g:g} g must be positive and at least the first point's "
-                         f"{start_m_s2 / G0:.4f} g", key="cap")
+    if not start_m_s2 <= cap_g * G0 <= MAX_CAP_G * G0:
+        raise InputError(f"cap {cap_g:g} g must be at least the first point's "
+                         f"{start_m_s2 / G0:.4f} g and at most {MAX_CAP_G:g} g", key="cap")
     if not 0 < limit_tolerance_g <= 1e-3:
         raise InputError(f"limit tolerance {limit_tolerance_g} g must be in (0, 0.001]",
                          key="limit_tolerance")

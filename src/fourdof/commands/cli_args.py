@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 
-from ..analyses.sweep import MAX_STEP_M_S2, SweepSpec
+from ..analyses.sweep import MAX_CAP_G, MAX_STEP_M_S2, MIN_STEP_M_S2, SweepSpec
 from ..errors import InputError
 
 
@@ -36,11 +36,11 @@ def spec_from_args(args: argparse.Namespace, default_radius: float = 50.0) -> Sw
 
 
 def sweep_kwargs(args: argparse.Namespace) -> dict:
-    if not 0 < args.step <= MAX_STEP_M_S2:
-        raise InputError(f"--step: found {args.step:g}, expected a value in (0, {MAX_STEP_M_S2}] "
-                         "m/s^2")
-    if not args.cap > 0:
-        raise InputError(f"--cap: found {args.cap:g}, expected a positive value in g")
+    if not MIN_STEP_M_S2 <= args.step <= MAX_STEP_M_S2:
+        raise InputError(f"--step: found {args.step:g}, expected a value in [{MIN_STEP_M_S2}, "
+                         f"{MAX_STEP_M_S2}] m/s^2")
+    if not 0 < args.cap <= MAX_CAP_G:
+        raise InputError(f"--cap: found {args.cap:g}, expected a value in (0, {MAX_CAP_G:g}] g")
     return {"step_m_s2": args.step, "cap_g": args.cap}
 
 
