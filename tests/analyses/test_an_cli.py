@@ -122,6 +122,10 @@ def test_solver_arguments_that_cannot_mean_what_they_say_are_refused(argv, capsy
     ["sweep", MINIMAL, "--cap", "1e300"],
     ["compare", MINIMAL, "--set", "front.bar.bench_rate_N_per_m=30000", "--speed", "1e300"],
     ["report", MINIMAL, "-o", "never-written.html", "--radius", "1e-300"],
+    ["solve", MINIMAL, "--ay", "1", "--speed", "1e300"],
+    ["solve", MINIMAL, "--radius", "50", "--ay", "1e300"],
+    ["solve", MINIMAL, "--speed", "30", "--radius", "1e-300"],
+    ["ymd", MINIMAL, "--speed", "1e300"],
 ])
 def test_held_values_step_and_cap_outside_their_range_are_refused(argv, capsys, tmp_path,
                                                                   monkeypatch):

@@ -63,6 +63,28 @@ def check_solver_args(args: argparse.Namespace) -> None:
         raise InputError(f"--relaxation: found {args.relaxation:g}, expected a value in (0, 1]")
 
 
+def check_operating_point(ay_g: float | None, speed_m_s: float | None,
+                          radius_m: float | None) -> None:
+    """Refuse an operating point outside the physical ranges the sweeps use (one sentence).
+
+    |ay| up to the sweeps' highest cap [g]; speed [m/s] and |radius| [m] in the ranges of the
+    constant-speed and constant-radius tests (``fourdof.analyses.sweep.HELD_RANGE``).
+    """
+    import math
+
+    from ..analyses.sweep import HELD_RANGE, MAX_CAP_G
+
+    checks = (("--ay", ay_g, (0.0, MAX_CAP_G), "g"),
+              ("--speed", speed_m_s, HELD_RANGE["constant_speed"], "m/s"),
+              ("--radius", radius_m, HELD_RANGE["constant_radius"], "m"))
+    for flag, v, (lo, hi), unit in checks:
+        if v is None:
+            continue
+        if not (math.isfinite(v) and lo <= abs(v) <= hi):
+            raise InputError(f"{flag}: found {v:g}, expected a magnitude from {lo:g} to {hi:g} "
+                             f"{unit}")
+
+
 def solver_kwargs(args: argparse.Namespace) -> dict:
     check_solver_args(args)
     return {"method": args.method, "relaxation": args.relaxation, "tolerance": args.tolerance,

@@ -32,6 +32,7 @@ def run(args: argparse.Namespace) -> int:
     if len(given) != 2:
         raise InputError("give exactly two of --ay, --speed and --radius (got "
                          + (", ".join(given) if given else "none") + ")")
+    _common.check_operating_point(args.ay, args.speed, args.radius)
     vehicle = _common.load(args)
     kw = _common.solver_kwargs(args)
     method = kw.pop("method")

@@ -35,6 +35,7 @@ def run(args: argparse.Namespace) -> int:
 
     if not math.isfinite(args.speed) or args.speed <= 0:
         raise InputError(f"--speed: found {args.speed:g}, expected a positive speed in m/s")
+    _common.check_operating_point(None, args.speed, None)
     if args.method != "newton":
         raise InputError("the yaw moment diagram is solved by the batched Newton method only "
                          "(--method newton)")
