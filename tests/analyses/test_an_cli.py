@@ -136,3 +136,34 @@ def test_held_values_step_and_cap_outside_their_range_are_refused(argv, capsys, 
     assert "expected" in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
     assert argv[-2].lstrip("-") in err
     assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("command", [
+    ["sweep", MINIMAL, "--cap", "0.5", "--json"], ["sweep", MINIMAL, "--cap", "0.5", "--csv"],
+    ["sweep", MINIMAL, "--cap", "0.5", "--plot"], ["solve", MINIMAL, "--ay", "0.5", "--radius",
+                                                   "50", "--json"],
+    ["compare", MINIMAL, "--set", "front.bar.bench_rate_N_per_m=30000", "--cap", "0.5", "--json"],
+    ["report", MINIMAL, "--cap", "0.5", "-o"], ["ymd", MINIMAL, "--speed", "30", "--n", "5",
+                                                "--csv"],
+    ["ladder", MINIMAL, "--ay-points", "0.3,0.8,1.2", "--json"], ["audit", MINIMAL, "--json"],
+])
+@pytest.mark.parametrize("bad", ["folder", "missing-folder", "parent-is-a-file"])
+def test_an_output_path_that_cannot_be_written_is_refused_before_the_work(command, bad, tmp_path,
+                                                                          capsys, monkeypatch):
+    import fourdof.vehicle.loader as loader
+
+    (tmp_path / "afile").write_text("x")
+    (tmp_path / "adir").mkdir()
+    target = {"folder": tmp_path / "adir", "missing-folder": tmp_path / "nope" / "out.json",
+              "parent-is-a-file": tmp_path / "afile" / "out.json"}[bad]
+
+    def never(*a, **k):  # the check comes before the car is even loaded
+        raise AssertionError("the computation started")
+
+    monkeypatch.setattr(loader, "load_vehicle", never)
+    before = sorted(p.name for p in tmp_path.rglob("*"))
+    rc = main([str(a) for a in command] + [str(target)])
+    err = capsys.readouterr().err
+    assert rc == 2, err
+    assert str(target) in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.rglob("*")) == before
