@@ -284,12 +284,18 @@ def search_options(options=None):
     return SolveOptions(max_iterations=MAX_ITERATIONS)
 
 
-def _failed(vehicle, options, res, message: str) -> PointFailedError:
-    causes: list[LimitCause] = []
-    if res is not None:
-        from .solver import get_assembly
+def causes_of(vehicle, result, options=None) -> list[LimitCause]:
+    """The structured causes of a solved (or flagged) ``result`` of ``vehicle``, solved with
+    ``options`` (default ``SolveOptions()``): :func:`diagnose` on its assembly; the texts are
+    the solver's ``result.limit_causes``. Empty when the point can be held."""
+    from .solver import SolveOptions, get_assembly
 
-        causes = diagnose(get_assembly(vehicle, options), res.lateral_acceleration_m_s2, res)
+    asm = get_assembly(vehicle, options if options is not None else SolveOptions())
+    return diagnose(asm, result.lateral_acceleration_m_s2, result)
+
+
+def _failed(vehicle, options, res, message: str) -> PointFailedError:
+    causes = causes_of(vehicle, res, options) if res is not None else []
     if not causes:
         causes = [LimitCause(NO_CONVERGENCE, message)]
     return PointFailedError(causes, message, res)
@@ -520,5 +526,5 @@ def find_limit(vehicle, *, radius_m: float | None = None, speed_m_s: float | Non
 
 
 __all__ = ["KINDS", "LimitCause", "LimitSearch", "PointFailedError", "axle_capacity",
-           "axle_margins", "diagnose", "find_limit", "limit_cause", "point_events", "primary",
+           "axle_margins", "causes_of", "diagnose", "find_limit", "limit_cause", "point_events", "primary",
            "search_limit", "solve_held"]

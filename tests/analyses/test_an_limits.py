@@ -71,6 +71,7 @@ def test_solver_sentences_are_the_structured_causes_texts():
     asm = get_assembly(v, SolveOptions())
     structured = limits.diagnose(asm, res.lateral_acceleration_m_s2, res)
     assert structured and res.limit_causes == [c.text for c in structured]
+    assert limits.causes_of(v, res) == structured
     assert all(c.kind in limits.KINDS for c in structured)
     # the result.py re-export gives the same sentences
     op = SimpleNamespace(lateral_acceleration_m_s2=res.lateral_acceleration_m_s2)
