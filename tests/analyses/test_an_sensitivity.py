@@ -65,3 +65,27 @@ def test_bad_parameters():
     with pytest.raises(InputError):
         sensitivity(v, "front.bar.bench_rate_N_per_m", "1x:2x", 2, param2="front.bar.bench_rate_N_per_m",
                     range2="1x:2x")
+
+
+def test_a_value_without_a_sweep_prints_n_a_not_nan(monkeypatch):
+    import json
+    import re
+
+    from fourdof.analyses import sensitivity as mod
+    from fourdof.io import dumps_json
+
+    real = mod._run_one
+
+    def one_fails(source_data, source_file, overrides, *a, **k):
+        if overrides.get("front.bar.bench_rate_N_per_m") == 40000:
+            return {"no_sweep": "the first point could not be solved"}
+        return real(source_data, source_file, overrides, *a, **k)
+
+    monkeypatch.setattr(mod, "_run_one", one_fails)
+    res = sensitivity(minimal(), "front.bar.bench_rate_N_per_m", "0.5x:2x", 3, workers=1)
+    text = res.table()
+    assert not re.search(r"\bnan\b", text, re.IGNORECASE)
+    last = text.splitlines()[-1]
+    assert "n/a" in last and "no sweep: the first point could not be solved" in last
+    rows = json.loads(dumps_json(res.to_dict()), parse_constant=lambda c: 1 / 0)["rows"]
+    assert rows[-1]["limit_g"] is None and rows[0]["limit_g"] > 0

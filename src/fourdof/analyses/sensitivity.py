@@ -29,7 +29,7 @@ import numpy as np
 from ..errors import ConvergenceError, FourDofError, InputError
 from ..units import from_si, to_si, unit_of_key
 from .progress import Progress, make_progress
-from .sweep import SweepSpec, sweep
+from .sweep import SweepSpec, num, sweep
 
 METRICS = (("understeer_deg_per_g", "understeer gradient [deg/g]"),
            ("limit_g", "limit lateral acceleration [g]"),
@@ -234,9 +234,12 @@ class SensitivityResult:
         for r in self._rows():
             vals = "".join(f"{r[p]:>24.6g}" for p in self.params)
             st = r["limit_cause"] if r["status"] == "ok" else r["status"]
-            lines.append(vals + f"{r['understeer_deg_per_g']:>11.4f}{r['limit_g']:>11.4f}"
-                         f"{100 * r['lateral_load_transfer_front_share']:>11.2f}"
-                         f"{r['roll_front_deg_per_g']:>8.3f}{r['roll_rear_deg_per_g']:>8.3f}  {st}")
+            # a value whose sweep could not run has no figures: "n/a", never a NaN
+            lines.append(vals + f"{num(r['understeer_deg_per_g'], '.4f'):>11s}"
+                         f"{num(r['limit_g'], '.4f'):>11s}"
+                         f"{num(100 * r['lateral_load_transfer_front_share'], '.2f'):>11s}"
+                         f"{num(r['roll_front_deg_per_g'], '.3f'):>8s}"
+                         f"{num(r['roll_rear_deg_per_g'], '.3f'):>8s}  {st}")
         return "\n".join(lines)
 
     def plot(self):
