@@ -103,6 +103,9 @@ def test_bad_arguments_one_line_exit_2(argv, capsys, tmp_path, monkeypatch):
     ["ymd", MINIMAL, "--speed", "30", "--tolerance", "nan"],
     ["ladder", MINIMAL, "--tolerance", "1e10"],
     ["ladder", MINIMAL, "--radius", "nan"],
+    ["ladder", MINIMAL, "--radius", "1e300"],
+    ["audit", MINIMAL, "--radius", "nan"],
+    ["audit", MINIMAL, "--radius", "0.001"],
 ])
 def test_solver_arguments_that_cannot_mean_what_they_say_are_refused(argv, capsys):
     rc = main([str(a) for a in argv])

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 
-from ..errors import InputError
 from . import _common
 
 
@@ -31,8 +30,7 @@ def register(sub) -> None:
 def run(args: argparse.Namespace) -> int:
     from ..analyses.audit import run_audit
 
-    if args.radius is not None and args.radius == 0:
-        raise InputError("--radius must be non-zero")
+    _common.check_operating_point(None, None, args.radius)
     vehicle = _common.load(args)
     res = run_audit(vehicle, radius_m=args.radius)
     _common.emit_result(args, res)

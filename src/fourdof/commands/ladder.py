@@ -8,7 +8,6 @@ every run converged and the ownership check passed, 4 otherwise.
 from __future__ import annotations
 
 import argparse
-import math
 
 from ..errors import InputError
 from . import _common
@@ -54,8 +53,7 @@ def register(sub) -> None:
 def run(args: argparse.Namespace) -> int:
     from ..analyses.ladder import run_ladder
 
-    if args.radius is not None and not (math.isfinite(args.radius) and args.radius != 0):
-        raise InputError(f"--radius: found {args.radius:g}, expected a finite non-zero radius in m")
+    _common.check_operating_point(None, None, args.radius)
     _common.check_solver_args(args)
     vehicle = _common.load(args)
     res = run_ladder(vehicle, _points(args.ay_points), radius_m=args.radius,
