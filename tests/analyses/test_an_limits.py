@@ -131,7 +131,7 @@ def _strict_json(text: str):
 
 
 @pytest.mark.parametrize("args", [["--radius", "-5"], ["--radius", "5"], ["--speed", "-20"],
-                                  ["--radius", "-50", "--step", "0.5"]])
+                                  ["--radius", "-50", "--step", "0.5"], ["--steer", "-3"]])
 def test_no_nan_in_any_sweep_message(args, capsys):
     assert main(["sweep", str(FF_A), *args]) == 0
     _no_bad_numbers(capsys.readouterr().out, f"sweep {args} text")
