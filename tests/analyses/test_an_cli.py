@@ -103,6 +103,9 @@ def test_bad_arguments_one_line_exit_2(argv, capsys, tmp_path, monkeypatch):
     ["ymd", MINIMAL, "--speed", "30", "--tolerance", "nan"],
     ["ladder", MINIMAL, "--tolerance", "1e10"],
     ["ladder", MINIMAL, "--radius", "nan"],
+    ["ladder", MINIMAL, "--radius", "1e300"],
+    ["audit", MINIMAL, "--radius", "nan"],
+    ["audit", MINIMAL, "--radius", "0.001"],
 ])
 def test_solver_arguments_that_cannot_mean_what_they_say_are_refused(argv, capsys):
     rc = main([str(a) for a in argv])
@@ -111,3 +114,59 @@ def test_solver_arguments_that_cannot_mean_what_they_say_are_refused(argv, capsy
     flag = argv[-2]  # the argument under test is the last one given
     assert flag in err and "expected" in err and "Traceback" not in err
     assert len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("argv", [
+    ["sweep", MINIMAL, "--speed", "1e300"],
+    ["sweep", MINIMAL, "--radius", "1e300"],
+    ["sweep", MINIMAL, "--radius", "-0.5"],
+    ["sweep", MINIMAL, "--steer", "1e300"],
+    ["sweep", MINIMAL, "--step", "1e-300"],
+    ["sweep", MINIMAL, "--cap", "1e300"],
+    ["compare", MINIMAL, "--set", "front.bar.bench_rate_N_per_m=30000", "--speed", "1e300"],
+    ["report", MINIMAL, "-o", "never-written.html", "--radius", "1e-300"],
+    ["solve", MINIMAL, "--ay", "1", "--speed", "1e300"],
+    ["solve", MINIMAL, "--radius", "50", "--ay", "1e300"],
+    ["solve", MINIMAL, "--speed", "30", "--radius", "1e-300"],
+    ["ymd", MINIMAL, "--speed", "1e300"],
+])
+def test_held_values_step_and_cap_outside_their_range_are_refused(argv, capsys, tmp_path,
+                                                                  monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    rc = main([str(a) for a in argv])
+    err = capsys.readouterr().err
+    assert rc == 2, err
+    assert "expected" in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert argv[-2].lstrip("-") in err
+    assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("command", [
+    ["sweep", MINIMAL, "--cap", "0.5", "--json"], ["sweep", MINIMAL, "--cap", "0.5", "--csv"],
+    ["sweep", MINIMAL, "--cap", "0.5", "--plot"], ["solve", MINIMAL, "--ay", "0.5", "--radius",
+                                                   "50", "--json"],
+    ["compare", MINIMAL, "--set", "front.bar.bench_rate_N_per_m=30000", "--cap", "0.5", "--json"],
+    ["report", MINIMAL, "--cap", "0.5", "-o"], ["ymd", MINIMAL, "--speed", "30", "--n", "5",
+                                                "--csv"],
+    ["ladder", MINIMAL, "--ay-points", "0.3,0.8,1.2", "--json"], ["audit", MINIMAL, "--json"],
+])
+@pytest.mark.parametrize("bad", ["folder", "missing-folder", "parent-is-a-file"])
+def test_an_output_path_that_cannot_be_written_is_refused_before_the_work(command, bad, tmp_path,
+                                                                          capsys, monkeypatch):
+    import fourdof.vehicle.loader as loader
+
+    (tmp_path / "afile").write_text("x")
+    (tmp_path / "adir").mkdir()
+    target = {"folder": tmp_path / "adir", "missing-folder": tmp_path / "nope" / "out.json",
+              "parent-is-a-file": tmp_path / "afile" / "out.json"}[bad]
+
+    def never(*a, **k):  # the check comes before the car is even loaded
+        raise AssertionError("the computation started")
+
+    monkeypatch.setattr(loader, "load_vehicle", never)
+    before = sorted(p.name for p in tmp_path.rglob("*"))
+    rc = main([str(a) for a in command] + [str(target)])
+    err = capsys.readouterr().err
+    assert rc == 2, err
+    assert str(target) in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.rglob("*")) == before

@@ -71,6 +71,7 @@ def test_solver_sentences_are_the_structured_causes_texts():
     asm = get_assembly(v, SolveOptions())
     structured = limits.diagnose(asm, res.lateral_acceleration_m_s2, res)
     assert structured and res.limit_causes == [c.text for c in structured]
+    assert limits.causes_of(v, res) == structured
     assert all(c.kind in limits.KINDS for c in structured)
     # the result.py re-export gives the same sentences
     op = SimpleNamespace(lateral_acceleration_m_s2=res.lateral_acceleration_m_s2)
@@ -130,7 +131,7 @@ def _strict_json(text: str):
 
 
 @pytest.mark.parametrize("args", [["--radius", "-5"], ["--radius", "5"], ["--speed", "-20"],
-                                  ["--radius", "-50", "--step", "0.5"]])
+                                  ["--radius", "-50", "--step", "0.5"], ["--steer", "-3"]])
 def test_no_nan_in_any_sweep_message(args, capsys):
     assert main(["sweep", str(FF_A), *args]) == 0
     _no_bad_numbers(capsys.readouterr().out, f"sweep {args} text")

@@ -63,6 +63,28 @@ def check_solver_args(args: argparse.Namespace) -> None:
         raise InputError(f"--relaxation: found {args.relaxation:g}, expected a value in (0, 1]")
 
 
+def check_operating_point(ay_g: float | None, speed_m_s: float | None,
+                          radius_m: float | None) -> None:
+    """Refuse an operating point outside the physical ranges the sweeps use (one sentence).
+
+    |ay| up to the sweeps' highest cap [g]; speed [m/s] and |radius| [m] in the ranges of the
+    constant-speed and constant-radius tests (``fourdof.analyses.sweep.HELD_RANGE``).
+    """
+    import math
+
+    from ..analyses.sweep import HELD_RANGE, MAX_CAP_G
+
+    checks = (("--ay", ay_g, (0.0, MAX_CAP_G), "g"),
+              ("--speed", speed_m_s, HELD_RANGE["constant_speed"], "m/s"),
+              ("--radius", radius_m, HELD_RANGE["constant_radius"], "m"))
+    for flag, v, (lo, hi), unit in checks:
+        if v is None:
+            continue
+        if not (math.isfinite(v) and lo <= abs(v) <= hi):
+            raise InputError(f"{flag}: found {v:g}, expected a magnitude from {lo:g} to {hi:g} "
+                             f"{unit}")
+
+
 def solver_kwargs(args: argparse.Namespace) -> dict:
     check_solver_args(args)
     return {"method": args.method, "relaxation": args.relaxation, "tolerance": args.tolerance,
@@ -71,9 +93,43 @@ def solver_kwargs(args: argparse.Namespace) -> dict:
             "aligning_moment": args.aligning_moment, "drive": args.drive}
 
 
+#: output arguments a command may carry: (attribute on the parsed arguments, flag)
+OUTPUT_ARGS = (("json", "--json"), ("csv", "--csv"), ("plot", "--plot"), ("output", "-o"))
+
+
+def check_writable(path: str, flag: str) -> None:
+    """Refuse, before any computation, an output path that cannot be written (one sentence).
+
+    The path must not be a folder, and its folder must exist, be a folder and be writable.
+    """
+    import os
+
+    p = Path(path)
+    if p.is_dir():
+        raise InputError(f"{flag}: '{path}' is a folder, expected the path of a file to write")
+    parent = p.parent
+    if not parent.exists():
+        raise InputError(f"{flag}: cannot write '{path}': the folder '{parent}' does not exist")
+    if not parent.is_dir():
+        raise InputError(f"{flag}: cannot write '{path}': '{parent}' is a file, not a folder")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise InputError(f"{flag}: cannot write '{path}': the folder '{parent}' is not writable")
+
+
+def check_outputs(args: argparse.Namespace) -> None:
+    """:func:`check_writable` for every output file the arguments name (``-`` is stdout)."""
+    for attr, flag in OUTPUT_ARGS:
+        target = getattr(args, attr, None)
+        if isinstance(target, str) and target and target != "-":
+            check_writable(target, flag)
+
+
 def load(args: argparse.Namespace, path: str | None = None):
+    """The vehicle the arguments name (with their --set overrides), after checking that every
+    output file they name can be written (so a bad path fails before the computation)."""
     from ..vehicle.loader import load_vehicle, parse_set_options
 
+    check_outputs(args)
     overrides = parse_set_options(args.overrides) if getattr(args, "overrides", None) else None
     p = path or args.vehicle
     if not Path(p).exists():
