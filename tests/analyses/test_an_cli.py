@@ -150,15 +150,15 @@ def test_held_values_step_and_cap_outside_their_range_are_refused(argv, capsys, 
                                                 "--csv"],
     ["ladder", MINIMAL, "--ay-points", "0.3,0.8,1.2", "--json"], ["audit", MINIMAL, "--json"],
 ])
-@pytest.mark.parametrize("bad", ["folder", "missing-folder", "parent-is-a-file"])
+# (a folder that does not exist yet is created, as fourdof.io.check_output_path documents)
+@pytest.mark.parametrize("bad", ["folder", "parent-is-a-file"])
 def test_an_output_path_that_cannot_be_written_is_refused_before_the_work(command, bad, tmp_path,
                                                                           capsys, monkeypatch):
     import fourdof.vehicle.loader as loader
 
     (tmp_path / "afile").write_text("x")
     (tmp_path / "adir").mkdir()
-    target = {"folder": tmp_path / "adir", "missing-folder": tmp_path / "nope" / "out.json",
-              "parent-is-a-file": tmp_path / "afile" / "out.json"}[bad]
+    target = {"folder": tmp_path / "adir", "parent-is-a-file": tmp_path / "afile" / "out.json"}[bad]
 
     def never(*a, **k):  # the check comes before the car is even loaded
         raise AssertionError("the computation started")

@@ -93,43 +93,11 @@ def solver_kwargs(args: argparse.Namespace) -> dict:
             "aligning_moment": args.aligning_moment, "drive": args.drive}
 
 
-#: output arguments a command may carry: (attribute on the parsed arguments, flag)
-OUTPUT_ARGS = (("json", "--json"), ("csv", "--csv"), ("plot", "--plot"), ("output", "-o"))
-
-
-def check_writable(path: str, flag: str) -> None:
-    """Refuse, before any computation, an output path that cannot be written (one sentence).
-
-    The path must not be a folder, and its folder must exist, be a folder and be writable.
-    """
-    import os
-
-    p = Path(path)
-    if p.is_dir():
-        raise InputError(f"{flag}: '{path}' is a folder, expected the path of a file to write")
-    parent = p.parent
-    if not parent.exists():
-        raise InputError(f"{flag}: cannot write '{path}': the folder '{parent}' does not exist")
-    if not parent.is_dir():
-        raise InputError(f"{flag}: cannot write '{path}': '{parent}' is a file, not a folder")
-    if not os.access(parent, os.W_OK | os.X_OK):
-        raise InputError(f"{flag}: cannot write '{path}': the folder '{parent}' is not writable")
-
-
-def check_outputs(args: argparse.Namespace) -> None:
-    """:func:`check_writable` for every output file the arguments name (``-`` is stdout)."""
-    for attr, flag in OUTPUT_ARGS:
-        target = getattr(args, attr, None)
-        if isinstance(target, str) and target and target != "-":
-            check_writable(target, flag)
-
-
 def load(args: argparse.Namespace, path: str | None = None):
-    """The vehicle the arguments name (with their --set overrides), after checking that every
-    output file they name can be written (so a bad path fails before the computation)."""
+    """The vehicle the arguments name (with their --set overrides). Output paths were checked
+    by ``fourdof.cli.main`` (:func:`check_outputs`) before the command ran."""
     from ..vehicle.loader import load_vehicle, parse_set_options
 
-    check_outputs(args)
     overrides = parse_set_options(args.overrides) if getattr(args, "overrides", None) else None
     p = path or args.vehicle
     if not Path(p).exists():

@@ -41,7 +41,6 @@ def run(args: argparse.Namespace) -> int:
     from .cli_args import sweep_setup
 
     spec, kw, options = sweep_setup(args)
-    _common.check_outputs(args)
     both = parse_set_options(args.overrides_both)
     changes = parse_set_options(args.overrides)
     if args.changed is None and not changes:
