@@ -79,7 +79,7 @@ def test_degenerate_solve_options_are_refused(kw, words):
     ({"ay": float("nan"), "radius": 50.0}, "ay"),
     ({"speed": 20.0, "radius": 1e-6}, "radius"),
     ({"ay": 1e6, "radius": 50.0}, "lateral acceleration"),
-    ({"ay": "fast", "radius": 50.0}, "not a number"),
+    ({"ay": "fast", "radius": 50.0}, "expected a number"),
 ])
 def test_absurd_operating_points_are_refused(kw, words):
     with pytest.raises(InputError, match=words):

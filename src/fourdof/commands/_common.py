@@ -10,10 +10,6 @@ from ..conventions import G0
 from ..errors import InputError
 from ..io import dumps_json, save_figure, write_atomic, write_json
 
-#: largest --tolerance accepted: a looser one would call a point converged with residuals of
-#: more than 0.1 % of the weight (the default is 1e-9)
-MAX_TOLERANCE = 1e-3
-
 
 def add_vehicle(p: argparse.ArgumentParser) -> None:
     p.add_argument("vehicle", help="vehicle TOML file")
@@ -48,19 +44,26 @@ def add_solver(p: argparse.ArgumentParser) -> None:
 
 
 def check_solver_args(args: argparse.Namespace) -> None:
-    """Refuse solver arguments that cannot mean what they say (one sentence, exit 2)."""
-    import math
+    """Refuse solver arguments that cannot mean what they say (one sentence naming the flag,
+    exit 2). The ranges are ``SolveOptions``'s own: they are checked there, once."""
+    from ..solver import SolveOptions
 
-    its = getattr(args, "max_iterations", None)
-    if its is not None and its < 1:
-        raise InputError(f"--max-iterations: found {its}, expected a positive "
-                         "integer (leave it out for the default)")
-    if not (math.isfinite(args.tolerance) and 0 < args.tolerance <= MAX_TOLERANCE):
-        raise InputError(f"--tolerance: found {args.tolerance:g}, expected a value in "
-                         f"(0, {MAX_TOLERANCE:g}] (scaled residuals: forces / weight, moments / "
-                         "(weight x wheelbase))")
-    if not (math.isfinite(args.relaxation) and 0 < args.relaxation <= 1):
-        raise InputError(f"--relaxation: found {args.relaxation:g}, expected a value in (0, 1]")
+    given = {k: v for k, v in _solver_fields(args).items() if v is not _ABSENT}
+    try:
+        SolveOptions(**given)
+    except InputError as exc:
+        flag = f"--{(exc.key or 'solver').replace('_', '-')}"
+        raise InputError(f"{flag}: {exc.detail}") from None
+
+
+_ABSENT = object()
+_SOLVER_FIELDS = ("method", "relaxation", "tolerance", "max_iterations", "freeze_motion_ratio",
+                  "aligning_moment", "drive")
+
+
+def _solver_fields(args: argparse.Namespace) -> dict:
+    """The SolveOptions fields the command's arguments carry (``_ABSENT`` where it has none)."""
+    return {k: getattr(args, k, _ABSENT) for k in _SOLVER_FIELDS}
 
 
 def check_operating_point(ay_g: float | None, speed_m_s: float | None,
@@ -87,10 +90,7 @@ def check_operating_point(ay_g: float | None, speed_m_s: float | None,
 
 def solver_kwargs(args: argparse.Namespace) -> dict:
     check_solver_args(args)
-    return {"method": args.method, "relaxation": args.relaxation, "tolerance": args.tolerance,
-            "max_iterations": args.max_iterations,
-            "freeze_motion_ratio": args.freeze_motion_ratio,
-            "aligning_moment": args.aligning_moment, "drive": args.drive}
+    return {k: v for k, v in _solver_fields(args).items() if v is not _ABSENT}
 
 
 def load(args: argparse.Namespace, path: str | None = None):

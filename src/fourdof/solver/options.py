@@ -59,24 +59,27 @@ class SolveOptions:
             raise InputError(f"method '{self.method}' is not known, expected 'newton' or "
                              "'fixed-point'", key="method")
         if not 0.0 < self.relaxation <= 1.0:
-            raise InputError(f"relaxation {self.relaxation} is outside (0, 1]", key="relaxation")
+            raise InputError(f"found relaxation {self.relaxation}, expected a value in (0, 1]",
+                             key="relaxation")
         if self.loads not in ("full", "rigid_split", "static"):
-            raise InputError(f"loads '{self.loads}' is not known", key="loads")
+            raise InputError(f"found loads '{self.loads}', expected 'full', 'rigid_split' or "
+                             "'static'", key="loads")
         if self.drive not in ("reported", "combined"):
             raise InputError(f"drive '{self.drive}' is not known, expected 'reported' or "
                              "'combined'", key="drive")
         if self.kinematics not in ("full", "static"):
-            raise InputError(f"kinematics '{self.kinematics}' is not known", key="kinematics")
+            raise InputError(f"found kinematics '{self.kinematics}', expected 'full' or 'static'",
+                             key="kinematics")
         if not (isinstance(self.tolerance, int | float) and 0.0 < self.tolerance <= MAX_TOLERANCE):
-            raise InputError(f"tolerance {self.tolerance} is outside (0, {MAX_TOLERANCE:g}]: "
-                             "the scaled residuals of a starting estimate are already about "
-                             "1e-2, so a looser tolerance would pass them unsolved",
-                             key="tolerance")
+            raise InputError(f"found tolerance {self.tolerance:g}, expected a value in "
+                             f"(0, {MAX_TOLERANCE:g}] (the scaled residuals of a starting "
+                             "estimate are already about 1e-2, so a looser tolerance would pass "
+                             "them unsolved)", key="tolerance")
         mi = self.max_iterations
         if mi is not None and (isinstance(mi, bool) or not isinstance(mi, int)
                                or not 1 <= mi <= MAX_ITERATIONS_CAP):
-            raise InputError(f"max_iterations {mi!r} must be a whole number from 1 to "
-                             f"{MAX_ITERATIONS_CAP} (or absent for the method's default)",
+            raise InputError(f"found max_iterations {mi!r}, expected a whole number from 1 to "
+                             f"{MAX_ITERATIONS_CAP} (or none for the method's default)",
                              key="max_iterations")
 
 
@@ -127,23 +130,23 @@ def _number(value, key: str) -> float:
     try:
         x = float(value)
     except (TypeError, ValueError, OverflowError):
-        raise InputError(f"{key} {value!r} is not a number", key=key) from None
+        raise InputError(f"found {key} {value!r}, expected a number", key=key) from None
     if not math.isfinite(x):
-        raise InputError(f"{key} {value!r} is not finite", key=key)
+        raise InputError(f"found {key} {value!r}, expected a finite number", key=key)
     return x
 
 
 def _check_point(ay: float | None, speed: float | None, radius: float | None) -> None:
     """Refuse speeds, radii and accelerations outside the model's physical range (one sentence)."""
     if speed is not None and not 0.0 < speed <= MAX_SPEED_M_S:
-        raise InputError(f"speed {speed:g} m/s is outside (0, {MAX_SPEED_M_S:g}] m/s",
-                         key="speed")
+        raise InputError(f"found speed {speed:g} m/s, expected a value in "
+                         f"(0, {MAX_SPEED_M_S:g}] m/s", key="speed")
     lo, hi = RADIUS_RANGE_M
     if radius is not None and not lo <= abs(radius) <= hi:
-        raise InputError(f"radius {radius:g} m is outside {lo:g}..{hi:g} m in magnitude "
-                         "(left turns positive, right turns negative)", key="radius")
+        raise InputError(f"found radius {radius:g} m, expected a magnitude from {lo:g} to "
+                         f"{hi:g} m (left turns positive, right turns negative)", key="radius")
     if ay is not None and not abs(ay) <= MAX_LATERAL_ACCELERATION_M_S2:
-        raise InputError(f"lateral acceleration {ay:g} m/s^2 is beyond "
+        raise InputError(f"found lateral acceleration {ay:g} m/s^2, expected at most "
                          f"{MAX_LATERAL_ACCELERATION_M_S2 / 9.80665:g} g in magnitude", key="ay")
 
 
