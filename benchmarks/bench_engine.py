@@ -50,6 +50,7 @@ def overhead_unit_s(repeats: int = 7) -> float:
 
 
 def _median_time(fn, n: int) -> float:
+    """Median seconds of ``n`` calls of ``fn`` (after one warm-up call)."""
     fn()
     ts = []
     for _ in range(n):

@@ -4,6 +4,11 @@ Each output name is a key of ``SolveResult.to_dict()`` (``corners.*`` per corner
 ``axles.*`` per axle, ``body.*``). The convergence ladder uses this table to
 check that each pass changes only what its new block owns, and
 ``fourdof blocks`` prints it. DESIGN.md section 1 is the source.
+
+``functions`` names each block's equations as the assembly
+(``fourdof.solver.assembly``) wires them; ``tests/solver/test_solver_blocks.py``
+checks that every one exists in its block's module, that the assembly calls
+exactly these, and that every output named here is a key of a solved result.
 """
 
 from __future__ import annotations
@@ -17,40 +22,52 @@ class Block:
     module: str
     takes: tuple[str, ...]
     gives: tuple[str, ...]
+    functions: tuple[str, ...] = ()
 
 
 BLOCKS: tuple[Block, ...] = (
     Block("tyre", "fourdof.tire",
           takes=("corners.slip_angle_deg", "corners.inclination_deg", "corners.normal_load_N"),
-          gives=("corners.lateral_force_N", "corners.aligning_moment_N_m")),
+          gives=("corners.lateral_force_N", "corners.aligning_moment_N_m"),
+          functions=("TireModel.lateral_force", "TireModel.forces")),
     Block("kinematics", "fourdof.kinematics",
           takes=("corners.wheel_travel_m",),
           gives=("corners.camber_deg", "corners.inclination_deg", "corners.steer_deg",
                  "corners.contact_patch_y_m", "corners.installation_ratio",
                  "corners.bar_installation_ratio", "axles.roll_centre_height_m",
-                 "axles.roll_centre_lateral_m")),
+                 "axles.roll_centre_lateral_m"),
+          functions=("AxleKinematics.evaluate_channels", "wheel.road_camber",
+                     "wheel.inclination")),
     Block("springs & bars", "fourdof.springs",
           takes=("corners.installation_ratio", "corners.bar_installation_ratio",
                  "corners.wheel_travel_m"),
           gives=("corners.wheel_rate_N_per_m", "corners.elastic_force_N", "corners.bar_force_N",
                  "corners.bump_stop_force_N", "axles.roll_stiffness_N_m_per_deg",
-                 "axles.spring_roll_stiffness_N_m_per_deg", "axles.bar_roll_stiffness_N_m_per_deg")),
+                 "axles.spring_roll_stiffness_N_m_per_deg", "axles.bar_roll_stiffness_N_m_per_deg"),
+          functions=("elastic_total_from", "elastic_parts_from", "roll_stiffness")),
     Block("roll / load transfer", "fourdof.roll",
           takes=("corners.lateral_force_N", "corners.elastic_force_N", "axles.roll_centre_height_m",
                  "lateral acceleration", "masses and CG heights"),
           gives=("corners.normal_load_N", "corners.jacking_force_N", "corners.wheel_travel_m",
                  "body.roll_front_deg", "body.roll_rear_deg", "body.heave_front_m",
-                 "body.heave_rear_m", "body.pitch_deg", "axles.load_transfer_N")),
+                 "body.heave_rear_m", "body.pitch_deg", "axles.load_transfer_N"),
+          functions=("wheel_travel", "link_forces", "jacking_loads", "heave_pitch_residuals",
+                     "suspension_roll_moment", "half_body_roll_residual", "wheel_loads",
+                     "held_attitude_residuals", "aero_corner_loads", "rigid_split_loads",
+                     "static_loads", "load_transfer_split", "rigid_chassis_estimate")),
     Block("chassis", "fourdof.chassis",
           takes=("body.roll_front_deg", "body.roll_rear_deg", "axles.roll_stiffness_N_m_per_deg"),
-          gives=("body.chassis_torque_N_m",)),
+          gives=("body.chassis_torque_N_m",),
+          functions=("torsion_moments", "roll_residuals")),
     Block("lateral & yaw balance", "fourdof.balance",
           takes=("corners.lateral_force_N", "speed", "radius"),
           gives=("body.steer_deg", "body.body_slip_deg", "corners.slip_angle_deg",
-                 "axles.lateral_force_N")),
+                 "axles.lateral_force_N"),
+          functions=("wheel_steer", "slip_angles", "to_vehicle_frame", "balance_residuals")),
     Block("solver", "fourdof.solver",
           takes=("all blocks",),
-          gives=("converged", "convergence")),
+          gives=("converged", "convergence"),
+          functions=("core.newton", "core.fixed_point")),
 )
 
 

@@ -1,10 +1,11 @@
-"""Wheel travel and wheel-plane angles from the body's attitude, by hand."""
+"""Wheel travel (roll block) and wheel-plane angles (kinematics) from the attitude, by hand."""
 
 import math
 
 import numpy as np
 import pytest
 
+from fourdof import roll
 from fourdof.conventions import SIDE_SIGN
 from fourdof.kinematics import wheel
 
@@ -12,7 +13,7 @@ from fourdof.kinematics import wheel
 def test_wheel_travel_from_heave_roll_and_tyre_deflection():
     # left wheel at y = +0.7: body rolls 0.02 rad (left side rises) -> the wheel droops;
     # its tyre gains 400 N at 200 N/mm -> 2 mm less travel
-    s = wheel.wheel_travel(np.array([-0.005, -0.005]), np.array([0.02, 0.02]),
+    s = roll.wheel_travel(np.array([-0.005, -0.005]), np.array([0.02, 0.02]),
                            np.array([2400.0, 1600.0]), np.array([2000.0, 2000.0]),
                            np.array([0.7, -0.7]), np.array([1 / 200000.0, 1 / 200000.0]))
     assert s[0] == pytest.approx(-0.002 - (-0.005 + 0.7 * math.sin(0.02)))

@@ -60,6 +60,17 @@ def half_body_roll_residual(mass_kg: float, accel, cg_height_m: float, rc_height
 
 
 # -- the block's equations, as the assembly wires them (arrays broadcast over a batch) --------
+def wheel_travel(heave_m, roll_rad, load_N, static_load_N, y_static_m, tyre_compliance_m_per_N):
+    """Wheel travel of each corner [m] (..., 4) (bump +) from heave and roll at its axle.
+
+    A loaded tyre compresses, so its wheel drops toward the ground relative to the body:
+    ``s_i = -(Fz_i - Fz_static,i) / k_tyre,i - (z_axle + y_i sin(phi_axle))`` with ``y_i``
+    the static contact-patch lateral position (left +) and heave z up +.
+    """
+    w = -tyre_compliance_m_per_N * (load_N - static_load_N)
+    return w - (heave_m + y_static_m * np.sin(roll_rad))
+
+
 def jacking_loads(ch, link_force_N):
     """Jacking load on each tyre of one axle [N] (..., 2): ``J = G @ F_link``.
 

@@ -4,7 +4,7 @@
 the block that owns it and hands its named outputs to the next block::
 
     state (STATE layout)
-      -> kinematics.wheel.wheel_travel           heave, roll, tyre deflection -> travel
+      -> roll.wheel_travel                       heave, roll, tyre deflection -> travel
       -> kinematics (AxleKinematics)             travel -> camber, steer, y_cp, IR, force lines
       -> balance.wheel_steer / slip_angles       steer input, body slip, yaw rate -> slip angles
       -> kinematics.wheel.road_camber/inclination body camber, roll -> tyre inclination
@@ -212,9 +212,10 @@ class Assembly:
                     self._corner_tyres.append((g.tire, float(g.sign[k]),
                                                self.axles[i // 2].pressure_Pa[i % 2]))
         self.pressure = [a.pressure_Pa[j] for a in self.axles for j in range(2)]
+        rates = [springs.static_rates(ax) for ax in self.axles]  # the block's static rates
         heave = []
-        for ax in self.axles:
-            k_susp = springs.static_rates(ax)["heave_rate_N_per_m"]
+        for ax, rt in zip(self.axles, rates, strict=True):
+            k_susp = rt["heave_rate_N_per_m"]
             k_tyre = sum(k for k in ax.tire_vertical_rate_N_per_m)
             heave.append(springs.series(k_susp, k_tyre) if k_susp > 0 else 1.0)
         self._static_heave_rate = np.array(heave)
@@ -224,8 +225,7 @@ class Assembly:
             else 0.5 * float(np.mean(ax.tire_vertical_rate_N_per_m)) * ax.track_m**2
             for ax in self.axles])
         self._static_roll = (
-            np.maximum(np.array([springs.static_rates(ax)["roll_stiffness_N_m_per_rad"]
-                                 for ax in self.axles]), 1.0),
+            np.maximum(np.array([rt["roll_stiffness_N_m_per_rad"] for rt in rates]), 1.0),
             np.array([float(st.roll_centre_height_m) for st in st0]))
         self.scale = STATE.residual_scale(self.W, self.L)
         self._aero_cache: dict[float, tuple] = {}
@@ -273,10 +273,10 @@ class Assembly:
         ay_v = a * np.cos(beta)
         body_on = o.loads == "full"
         kin_on = o.kinematics == "full"
-        # kinematics block: travel from heave, roll and tyre deflection, then the corners
+        # roll block's travel (heave, roll, tyre deflection), then the kinematics block
         zc = z[..., _AXLE_OF_CORNER]
         phic = phi[..., _AXLE_OF_CORNER]
-        travel = wheel.wheel_travel(zc, phic, Fz, self.Fz_static, self.y0, self.compliance)
+        travel = roll.wheel_travel(zc, phic, Fz, self.Fz_static, self.y0, self.compliance)
         travel_k = travel if kin_on else np.zeros_like(travel)
         chs = self.axle_channels(travel_k)
         kv = np.concatenate([chs[0].values, chs[1].values], -2)  # (..., 4 corners, 8 channels)
@@ -307,10 +307,12 @@ class Assembly:
         f_link = roll.link_forces(fy_v, self.m_u, ay_v)
         unspr = self._unsprung_coef * ay_v[..., None]
         if body_on:
-            dq = np.concatenate([self.elastic_forces(i, chs[i], travel[..., 2 * i:2 * i + 2])
-                                 for i in range(2)], -1)
-            jack = np.concatenate([roll.jacking_loads(chs[i], f_link[..., 2 * i:2 * i + 2])
-                                   for i in range(2)], -1)
+            dq = np.empty_like(Fz)
+            jack = np.empty_like(Fz)
+            for i in range(2):
+                sl = slice(2 * i, 2 * i + 2)
+                dq[..., sl] = self.elastic_forces(i, chs[i], travel[..., sl])
+                jack[..., sl] = roll.jacking_loads(chs[i], f_link[..., sl])
             vert, pitch = roll.heave_pitch_residuals(dq + jack, self.x, self.L, df, dr_)
             R[..., STATE.vertical_force] = vert
             R[..., STATE.pitch_moment] = pitch
