@@ -17,6 +17,7 @@ import math
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -253,26 +254,42 @@ def solve_setups(vehicle, overrides: Mapping[str, object], *, ay=None, speed=Non
                            radius_m=Rad, converged=conv.copy(), iterations=iters,
                            max_scaled_residual=norm, errors=np.full((n, m), "", dtype=object),
                            states=X, columns={}, _members=members, _records=records)
+    try:  # the blocks' outputs at every final state, in one call
+        d = stack.evaluate(X, _ArrayPoint(np.broadcast_to(A, (n, m)), np.broadcast_to(V, (n, m))),
+                           full=True)[1]
+    except KinematicsError:
+        d = None
     # the limit diagnosis of each problem, as a single solve runs it
     for i in range(n):
         for j in range(m):
-            r = res.result(i, j)
-            if not r.converged:
+            causes = _diagnose(res, d, i, j)
+            if causes or not res.converged[i, j]:
                 res.converged[i, j] = False
-                res.errors[i, j] = ("; ".join(r.limit_causes) or r.convergence.message
+                res.errors[i, j] = ("; ".join(causes) or records[i][j].message
                                     or "did not converge")
-    res.columns = _columns(stack, res, A, V)
+    res.columns = _columns(stack, res, d)
     return res
 
 
-def _columns(stack: SetupStack, res: SetupBatchResult, A, V) -> dict[str, np.ndarray]:
-    n, m = res.shape
+_DIAGNOSIS_KEYS = ("Fz", "fy", "alpha", "gamma", "steer")
+
+
+def _diagnose(res: SetupBatchResult, d, i: int, j: int) -> list[str]:
+    """``diagnose_limit`` of problem (i, j) from the stacked block outputs (no full result)."""
+    if d is None:
+        return res.result(i, j).limit_causes
+    asm = res._members[i]
+    op = OperatingPoint(float(res.lateral_acceleration_m_s2[j]), float(res.speed_m_s[j]),
+                        float(res.radius_m[j]))
+    details = {k: np.array(d[k][i, j]) for k in _DIAGNOSIS_KEYS}
+    details["kappa"] = None
+    view = SimpleNamespace(details=details, converged=bool(res.converged[i, j]),
+                           convergence=res._records[i][j])
+    return diagnose_limit(asm, op, res.states[i, j], view)
+
+
+def _columns(stack: SetupStack, res: SetupBatchResult, d) -> dict[str, np.ndarray]:
     X = res.states
-    op = _ArrayPoint(np.broadcast_to(A, (n, m)), np.broadcast_to(V, (n, m)))
-    try:
-        _R, d = stack.evaluate(X, op, full=True)
-    except KinematicsError:
-        d = None
     deg = 180.0 / math.pi
     cols = {"converged": res.converged, "iterations": res.iterations,
             "max_scaled_residual": res.max_scaled_residual, "error": res.errors,

@@ -160,7 +160,10 @@ class Assembly:
             raise InputError(f"the static sprung load at {bad} is not positive: the unsprung mass "
                              "is larger than the corner weight", file=v.source_file, key="mass")
         self.Q_static = q_s
-        self.preload = [springs.spring_preloads(a, q_s[2 * i:2 * i + 2])
+        # the axles' own (not frozen) kinematics at static, for the springs block
+        st_axle = (st0 if not o.freeze_motion_ratio
+                   else [a.kinematics.evaluate(0.0, 0.0) for a in self.axles])
+        self.preload = [springs.spring_preloads(a, q_s[2 * i:2 * i + 2], st_axle[i])
                         for i, a in enumerate(self.axles)]
         self.Q0_gen = [np.asarray(self.preload[i], float)
                        @ np.asarray(st0[i].spring_jacobian, float).reshape(2, 2) for i in range(2)]
@@ -212,7 +215,8 @@ class Assembly:
                     self._corner_tyres.append((g.tire, float(g.sign[k]),
                                                self.axles[i // 2].pressure_Pa[i % 2]))
         self.pressure = [a.pressure_Pa[j] for a in self.axles for j in range(2)]
-        rates = [springs.static_rates(ax) for ax in self.axles]  # the block's static rates
+        rates = [springs.static_rates(ax, st_axle[i])  # the block's static rates
+                 for i, ax in enumerate(self.axles)]
         heave = []
         for ax, rt in zip(self.axles, rates, strict=True):
             k_susp = rt["heave_rate_N_per_m"]

@@ -154,12 +154,14 @@ def _spring_rates(axle) -> np.ndarray:
     return np.array([axle.springs[0].rate_N_per_m, axle.springs[1].rate_N_per_m])
 
 
-def spring_preloads(axle, static_sprung_loads_N) -> np.ndarray:
+def spring_preloads(axle, static_sprung_loads_N, static_state: AxleState | None = None
+                    ) -> np.ndarray:
     """Spring forces at static [N] (left, right) that carry the static sprung corner loads.
 
-    Solves ``J(0)^T F = N`` with the static installation Jacobian.
+    Solves ``J(0)^T F = N`` with the static installation Jacobian (``static_state``: the
+    axle's kinematic state at static, if already evaluated).
     """
-    st = axle.kinematics.evaluate(0.0, 0.0)
+    st = axle.kinematics.evaluate(0.0, 0.0) if static_state is None else static_state
     J = np.asarray(st.spring_jacobian, float).reshape(2, 2)
     return np.linalg.solve(J.T, np.asarray(static_sprung_loads_N, float))
 
@@ -219,7 +221,7 @@ def axle_static_generalised(axle, preload_N) -> np.ndarray:
     return np.asarray(preload_N, float) @ J
 
 
-def static_rates(axle) -> dict:
+def static_rates(axle, static_state: AxleState | None = None) -> dict:
     """Static rates of an axle (rigid tyres): wheel rates and roll stiffnesses.
 
     Returns a dict (SI): ``wheel_rate_N_per_m`` (left, right) = k_s IR^2,
@@ -229,7 +231,7 @@ def static_rates(axle) -> dict:
     """
     from ..kinematics.base import channels_from_state
 
-    st = axle.kinematics.evaluate(0.0, 0.0)
+    st = axle.kinematics.evaluate(0.0, 0.0) if static_state is None else static_state
     J = np.asarray(st.spring_jacobian, float).reshape(2, 2)
     k = np.diag([axle.springs[0].rate_N_per_m, axle.springs[1].rate_N_per_m])
     Ks = J.T @ k @ J
