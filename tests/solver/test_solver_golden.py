@@ -96,3 +96,38 @@ def test_corners_state_the_pressure_their_tyre_saw():
     r = fourdof.solve(lin, ay=5.0, radius=40.0)
     assert all(r.corners[c]["pressure_Pa"] is None for c in r.corners)
     assert np.isfinite(r.body["steer_deg"])
+
+
+def test_methods_agree_on_random_plausible_linear_cars():
+    """Newton and fixed point both converge or both fail, and agree when they converge."""
+    from fourdof.vehicle.loader import with_overrides
+
+    base = fourdof.load_vehicle(REPO / "tests/data/fixed_point_slow_car.toml")
+    rng = np.random.default_rng(11)
+    both = 0
+    for _ in range(40):
+        ov = {"mass.total_kg": rng.uniform(400, 1800),
+              "mass.front_weight_fraction": rng.uniform(0.35, 0.6),
+              "mass.cg_height_m": rng.uniform(0.2, 0.5),
+              "front.spring.rate_N_per_m": 10 ** rng.uniform(4, 6),
+              "rear.spring.rate_N_per_m": 10 ** rng.uniform(4, 6),
+              "front.bar.bench_rate_N_per_m": 10 ** rng.uniform(3, 5.5),
+              "rear.bar.bench_rate_N_per_m": 10 ** rng.uniform(3, 5.5),
+              "front.kinematics.roll_centre_height_m": rng.uniform(-0.02, 0.15),
+              "rear.kinematics.roll_centre_height_m": rng.uniform(-0.02, 0.15),
+              "chassis.torsional_stiffness_N_m_per_deg": 10 ** rng.uniform(3, 6)}
+        v = with_overrides(base, ov)
+        radius = rng.uniform(30, 300) * rng.choice([-1.0, 1.0])
+        ay = rng.uniform(0.1, 3.0) * G * np.sign(radius)
+        a = fourdof.solve(v, ay=ay, radius=radius, raise_on_failure=False)
+        b = fourdof.solve(v, ay=ay, radius=radius, method="fixed-point", raise_on_failure=False)
+        assert a.converged == b.converged, (ov, ay, radius, a.convergence.message,
+                                            b.convergence.message)
+        if a.converged:
+            both += 1
+            s = np.r_[np.ones(6), np.full(4, v.weight_N / 4)]
+            assert np.max(np.abs(a.state - b.state) / s) < 1e-6
+        else:
+            assert a.limit_causes or a.convergence.message
+            assert b.limit_causes or b.convergence.message
+    assert both >= 10  # the sample reaches both sides of the limit

@@ -234,7 +234,11 @@ class IndependentAxle(AxleKinematics):
         self.static_camber_rad = static_camber_rad
         self.static_toe_in_rad = static_toe_in_rad
         self.roll_centre_method = left.roll_centre_method
-        self._pairable = left.pairable_table and right.pairable_table
+        self._pair = None  # both corners' coefficients, where they can be evaluated as a pair
+        if left.pairable_table and right.pairable_table:
+            from .table import pair_coefficients
+
+            self._pair = pair_coefficients(left, right)
         s0l, s0r = left.evaluate(0.0), right.evaluate(0.0)
         self._camber_shift = (
             0.0 if static_camber_rad[0] is None else static_camber_rad[0] - float(s0l.camber_rad),
@@ -283,10 +287,10 @@ class IndependentAxle(AxleKinematics):
     def evaluate_channels(self, travel_left, travel_right) -> AxleChannels:
         """Both corners' raw channels stacked; the matrices are diagonal (independent corners)."""
         v = None
-        if self._pairable:
+        if self._pair is not None:
             from .table import pair_raw
 
-            v = pair_raw(self.left, self.right, travel_left, travel_right)
+            v = pair_raw(self.left, self.right, travel_left, travel_right, self._pair)
         if v is None:
             v = np.stack(np.broadcast_arrays(self.left.raw(travel_left),
                                              self.right.raw(travel_right)), -2)

@@ -435,30 +435,30 @@ def write_table_csv(path: str | Path, curves: CornerCurves, *, side: float) -> P
     return write_atomic(path, "\n".join(lines) + "\n")
 
 
-_PAIR_CACHE: dict[tuple[int, int], tuple] = {}
+def pair_coefficients(left: TableCorner, right: TableCorner):
+    """The two corners' stacked polynomial coefficients for ``pair_raw``, or None.
+
+    None where they are not plain tables on the same travel grid (then the corners are
+    evaluated one by one). Computed once by the axle that pairs them.
+    """
+    ok = (type(left).evaluate is TableCorner.evaluate
+          and type(right).evaluate is TableCorner.evaluate
+          and left._pp.x.shape == right._pp.x.shape and np.array_equal(left._pp.x, right._pp.x)
+          and left._pp.order == right._pp.order)
+    return np.stack([left._pp.c[..., :8], right._pp.c[..., :8]]) if ok else None
 
 
-def pair_raw(left: TableCorner, right: TableCorner, travel_left, travel_right):
+def pair_raw(left: TableCorner, right: TableCorner, travel_left, travel_right, c=None):
     """Both corners' solver channels (..., 2, 8) from one polynomial evaluation, or None.
 
     Used by ``IndependentAxle.evaluate_channels`` when the two corners are tables on the same
     travel grid (every hardpoint axle): one search and one gather for the pair instead of two.
-    Returns None (the caller evaluates the corners one by one) when they are not, or when a
+    ``c`` is ``pair_coefficients(left, right)`` (computed here when not given). Returns None
+    (the caller evaluates the corners one by one) when they are not pairable, or when a
     travel is outside the table (so range errors and extrapolation stay in one place).
     """
-    key = (id(left), id(right))
-    hit = _PAIR_CACHE.get(key)
-    if hit is None or hit[0] is not left or hit[1] is not right:
-        ok = (type(left).evaluate is TableCorner.evaluate
-              and type(right).evaluate is TableCorner.evaluate
-              and left._pp.x.shape == right._pp.x.shape and np.array_equal(left._pp.x, right._pp.x)
-              and left._pp.order == right._pp.order)
-        c = np.stack([left._pp.c[..., :8], right._pp.c[..., :8]]) if ok else None
-        hit = (left, right, c)
-        if len(_PAIR_CACHE) > 256:
-            _PAIR_CACHE.clear()
-        _PAIR_CACHE[key] = hit
-    c = hit[2]
+    if c is None:
+        c = pair_coefficients(left, right)
     if c is None:
         return None
     s = np.stack(np.broadcast_arrays(np.asarray(travel_left, float),

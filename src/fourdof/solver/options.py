@@ -8,8 +8,8 @@ from dataclasses import dataclass, field
 from ..errors import InputError
 
 MAX_TOLERANCE = 1e-3
-"""Largest accepted tolerance on the scaled residuals: a looser one would pass starting
-estimates (which are off by a few per cent of the weight) as converged."""
+"""Largest accepted tolerance on the scaled residuals: a looser one can pass a starting
+estimate (off by up to some per cent of the weight) as converged."""
 
 MAX_SPEED_M_S = 1000.0
 """Largest accepted speed [m/s] (no car on tyres goes near it; it keeps V^2 finite)."""
@@ -69,8 +69,7 @@ class SolveOptions:
             raise InputError(f"kinematics '{self.kinematics}' is not known", key="kinematics")
         if not (isinstance(self.tolerance, int | float) and 0.0 < self.tolerance <= MAX_TOLERANCE):
             raise InputError(f"tolerance {self.tolerance} is outside (0, {MAX_TOLERANCE:g}]: "
-                             "the scaled residuals of a starting estimate are already about "
-                             "1e-2, so a looser tolerance would pass them unsolved",
+                             "a looser tolerance can pass a starting estimate as converged",
                              key="tolerance")
         mi = self.max_iterations
         if mi is not None and (isinstance(mi, bool) or not isinstance(mi, int)
