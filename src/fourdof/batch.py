@@ -14,20 +14,11 @@ import numpy as np
 from .conventions import G0
 from .errors import InputError
 from .solver.assembly import get_assembly
+from .solver.core import ArrayPoint as _ArrayPoint
 from .solver.options import SolveOptions
 from .state import STATE
 
 N_STATES = STATE.size
-
-
-@dataclass(frozen=True)
-class _ArrayPoint:
-    lateral_acceleration_m_s2: np.ndarray
-    speed_m_s: np.ndarray
-
-    @property
-    def yaw_rate_rad_s(self):
-        return self.lateral_acceleration_m_s2 / self.speed_m_s
 
 
 @dataclass

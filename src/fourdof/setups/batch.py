@@ -25,6 +25,8 @@ from ..errors import FourDofError, InputError, KinematicsError
 from ..registry import KINEMATICS_TYPES, TIRE_TYPES
 from ..result import SolveResult, diagnose_limit
 from ..solver.assembly import Assembly
+from ..solver.core import ArrayPoint as _ArrayPoint
+from ..solver.core import newton_stacked
 from ..solver.options import ConvergenceRecord, OperatingPoint, SolveOptions
 from ..state import STATE
 from .stack import SetupStack
@@ -244,7 +246,7 @@ def solve_setups(vehicle, overrides: Mapping[str, object], *, ay=None, speed=Non
     for i, a in enumerate(members):
         for j in range(m):
             X0[i, j] = a.initial_state(OperatingPoint(float(A[j]), float(V[j]), float(Rad[j])))
-    X, norm, iters, msgs, travel = _newton(stack, members, A, V, X0, options)
+    X, norm, iters, msgs, travel = newton_stacked(stack, members, A, V, X0, options)
     conv = norm < options.tolerance
     records = [[ConvergenceRecord(method="newton", tolerance=options.tolerance,
                                   iterations=int(iters[i, j]), converged=bool(conv[i, j]),
@@ -316,182 +318,3 @@ def _columns(stack: SetupStack, res: SetupBatchResult, d) -> dict[str, np.ndarra
             cols["lateral_load_transfer_front_share"] = np.where(
                 np.abs(tf + tr) > 1e-9, tf / (tf + tr), np.nan)
     return cols
-
-
-@dataclass(frozen=True)
-class _ArrayPoint:
-    """Operating points as (N, B) arrays (the stack's residual calls)."""
-
-    lateral_acceleration_m_s2: np.ndarray
-    speed_m_s: np.ndarray
-
-    @property
-    def yaw_rate_rad_s(self):
-        return self.lateral_acceleration_m_s2 / self.speed_m_s
-
-
-_MAX_STALLS = 3
-_NEAR_CONVERGED = 1e-4
-
-
-def _newton(stack: SetupStack, members, A, V, X0, options: SolveOptions):
-    """Newton over (N, M) problems, each following the single solve's steps.
-
-    The control flow is ``fourdof.solver.core.newton``'s, per problem and vectorised:
-    the same step limit, backtracking, Broyden update near the answer and stall stop, so
-    each member lands where its single solve lands. Returns (X, norm, iterations,
-    messages, travel-limit texts).
-    """
-    n, m, ns = X0.shape
-    tol = options.tolerance
-    max_it = options.max_iterations or 60
-    hs = np.broadcast_to(np.full(ns, 1e-7), (n, ns)).copy()
-    hs[:, STATE.loads] = 1e-7 * stack.W.reshape(n, 1)
-    eye = np.eye(ns)
-    msgs = [["" for _ in range(m)] for _ in range(n)]
-    travel: list[list[str | None]] = [[None for _ in range(m)] for _ in range(n)]
-    scale = stack.scale.reshape(n, 1, ns)
-    ops = {}
-
-    def point(k):
-        if k not in ops:
-            ops[k] = _ArrayPoint(np.repeat(A, k)[None, :].repeat(n, 0),
-                                 np.repeat(V, k)[None, :].repeat(n, 0))
-        return ops[k]
-
-    def resid(Xs, k, rows=None):
-        """Scaled residuals at Xs (n, m, k, ns); a problem outside its tables gets inf."""
-        try:
-            R = stack.evaluate(Xs.reshape(n, m * k, ns), point(k))
-            return (R / scale).reshape(n, m, k, ns), None
-        except KinematicsError:
-            pass
-        out = np.full((n, m, k, ns), np.inf)
-        err = {}
-        idx = zip(*np.nonzero(rows), strict=True) if rows is not None else np.ndindex(n, m)
-        for i, j in idx:
-            a = members[i]
-            opj = OperatingPoint(float(A[j]), float(V[j]), float(V[j] ** 2 / A[j]))
-            try:
-                out[i, j] = a.evaluate(Xs[i, j], opj) / a.scale
-            except KinematicsError as exc:
-                err[(i, j)] = str(exc)
-        return out, err
-
-    def with_jacobian(Xs, rows=None):
-        Xb = np.empty((n, m, ns + 1, ns))
-        Xb[:, :, 0] = Xs
-        Xb[:, :, 1:] = Xs[:, :, None, :] + (eye[None] * hs[:, None, :])[:, None]
-        Rb, err = resid(Xb, ns + 1, rows)
-        R0 = Rb[:, :, 0]
-        with np.errstate(invalid="ignore"):  # inf rows (outside the tables) stay non-finite
-            J = np.swapaxes(Rb[:, :, 1:] - R0[:, :, None, :], -1, -2) / hs[:, None, None, :]
-        return R0, J, err
-
-    X = X0.copy()
-    R, J, err = with_jacobian(X)
-    if err:  # the start put a wheel outside its tables: those start from static attitude
-        for (i, j), text in err.items():
-            msgs[i][j] = f"start moved to static attitude ({text})"
-            X[i, j, STATE.attitude] = 0.0
-            X[i, j, STATE.loads] = members[i].Fz_static
-        rows = np.zeros((n, m), bool)
-        for i, j in err:
-            rows[i, j] = True
-        R2, J2, _ = with_jacobian(X, rows)
-        R, J = np.where(rows[..., None], R2, R), np.where(rows[..., None, None], J2, J)
-    norm = np.max(np.abs(R), -1)
-    iters = np.zeros((n, m), int)
-    stalls = np.zeros((n, m), int)
-    active = np.isfinite(norm) & (norm >= tol)
-    for i, j in zip(*np.nonzero(~np.isfinite(norm)), strict=True):
-        msgs[i][j] = "residual became non-finite"
-    for it in range(max_it + 1):
-        if it == max_it:
-            for i, j in zip(*np.nonzero(active), strict=True):
-                msgs[i][j] = f"no convergence in {max_it} Newton iterations"
-            break
-        if not active.any():
-            break
-        Jr = np.where(active[..., None, None], J, eye)
-        Rr = np.where(active[..., None], R, 0.0)
-        try:
-            dx = np.linalg.solve(Jr, -Rr[..., None])[..., 0]
-        except np.linalg.LinAlgError:
-            dx = np.zeros_like(X)
-            for i, j in zip(*np.nonzero(active), strict=True):
-                try:
-                    dx[i, j] = np.linalg.solve(J[i, j], -R[i, j])
-                except np.linalg.LinAlgError:
-                    dx[i, j] = np.linalg.lstsq(J[i, j], -R[i, j], rcond=None)[0]
-        big = np.max(np.abs(dx[..., STATE.balance]), -1)
-        dx = np.where((big > 0.05)[..., None], dx * (0.05 / np.where(big > 0.05, big, 1.0))[..., None],
-                      dx)
-        final_guess = norm < _NEAR_CONVERGED
-        t = np.ones((n, m))
-        pending = active.copy()
-        Xn, Rn, Jn, nn = X.copy(), R.copy(), J.copy(), norm.copy()
-        has_j = np.zeros((n, m), bool)
-        terr: dict = {}
-        while pending.any():
-            Xt = np.where(pending[..., None], X + t[..., None] * dx, X)
-            Rt, e1 = resid(Xt[:, :, None, :], 1, pending)
-            Rt = Rt[:, :, 0]
-            nt = np.max(np.abs(Rt), -1)
-            Jt = J.copy()
-            jt = np.zeros((n, m), bool)
-            # which trials carry their Jacobian, as the single solve decides
-            broyden = pending & final_guess & (nt >= tol) & (nt < 0.1 * norm)
-            need = pending & ((final_guess & ~(nt < tol) & ~broyden) | (~final_guess & (t == 1.0)))
-            need &= np.isfinite(nt)
-            if broyden.any():
-                step = Xt - X
-                num = Rt - R - np.einsum("...ij,...j->...i", J, step)
-                den = np.einsum("...i,...i->...", step, step)
-                upd = J + num[..., :, None] * step[..., None, :] / np.where(den > 0, den, 1.0
-                                                                            )[..., None, None]
-                Jt = np.where(broyden[..., None, None], upd, Jt)
-                jt |= broyden
-            if need.any():
-                Rj, Jj, e2 = with_jacobian(Xt, need)
-                Rt = np.where(need[..., None], Rj, Rt)
-                nt = np.where(need, np.max(np.abs(Rj), -1), nt)
-                Jt = np.where(need[..., None, None], Jj, Jt)
-                jt |= need
-                for key, text in (e2 or {}).items():
-                    terr[key] = text
-            jt |= pending & final_guess & (nt < tol)
-            for key, text in (e1 or {}).items():
-                terr[key] = text
-            ok = np.isfinite(nt) & (nt < (1 - 1e-4 * t) * norm)
-            take = pending & (ok | (t < 1.0 / 64))
-            Xn[take], Rn[take], nn[take] = Xt[take], Rt[take], nt[take]
-            Jn[take] = Jt[take]
-            has_j[take] = jt[take]
-            pending &= ~take
-            t = np.where(pending, 0.5 * t, t)
-        iters[active] += 1
-        bad = active & ~np.isfinite(nn)
-        for i, j in zip(*np.nonzero(bad), strict=True):
-            text = terr.get((i, j))
-            msgs[i][j] = f"wheel travel limit: {text}" if text else "residual became non-finite"
-            travel[i][j] = text
-        no_descent = active & ~bad & (nn > 0.999 * norm)
-        stalls = np.where(no_descent, stalls + 1, np.where(active & ~bad, 0, stalls))
-        stop = no_descent & (stalls >= _MAX_STALLS)
-        for i, j in zip(*np.nonzero(stop), strict=True):
-            msgs[i][j] = (f"Newton stalled: {_MAX_STALLS} steps in a row cut the residual by "
-                          f"less than 0.1 % (largest scaled residual {norm[i, j]:.1e})")
-        move = active & ~bad & ~stop
-        late = move & ~has_j  # accepted after backtracking: the exact Jacobian at the new point
-        if late.any():
-            Rl, Jl, _ = with_jacobian(Xn, late)
-            Rn = np.where(late[..., None], Rl, Rn)
-            Jn = np.where(late[..., None, None], Jl, Jn)
-            nn = np.where(late, np.max(np.abs(Rl), -1), nn)
-        X[move], R[move], J[move], norm[move] = Xn[move], Rn[move], Jn[move], nn[move]
-        norm = np.where(bad, np.inf, norm)
-        active = move & (norm >= tol)
-        for i, j in zip(*np.nonzero(move & ~np.isfinite(norm)), strict=True):
-            msgs[i][j] = "residual became non-finite"
-    return X, norm, iters, msgs, travel
