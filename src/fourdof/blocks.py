@@ -85,4 +85,6 @@ def ownership_table() -> str:
     for b in BLOCKS:
         lines.append(f"{b.name:24s} {', '.join(b.gives)}")
         lines.append(f"{'':24s} takes: {', '.join(b.takes)}")
+        if b.functions:
+            lines.append(f"{'':24s} functions ({b.module}): {', '.join(b.functions)}")
     return "\n".join(lines)

@@ -110,3 +110,24 @@ def test_setups_name_the_member_with_a_bad_value():
     with pytest.raises(InputError, match="setup 1"):
         fourdof.solve_setups(v, {"front.spring.rate_N_per_m": [50000.0, -1.0]}, ay=5.0,
                              radius=40.0)
+
+
+def test_setups_with_a_kinematic_key_on_a_hardpoint_car():
+    # static camber is set through the kinematics: the setups fall into two kinematics groups
+    v = fourdof.load_vehicle(REPO / "examples/formula_ford_a/vehicle.toml")
+    ov = {"front.static_camber_deg": np.array([-1.0, -2.0, -1.0]),
+          "rear.tire_pressure_kPa": np.array([140.0, 150.0, 160.0])}
+    res = fourdof.solve_setups(v, ov, ay=9.0, radius=50.0)
+    assert res.converged.all()
+    for i in range(3):
+        vi = with_overrides(v, {k: float(a[i]) for k, a in ov.items()})
+        single = fourdof.solve(vi, ay=9.0, radius=50.0)
+        member = res.result(i, 0)
+        for c in single.corners:
+            assert member.corners[c]["camber_deg"] == pytest.approx(
+                single.corners[c]["camber_deg"], rel=1e-9)
+            assert member.corners[c]["normal_load_N"] == pytest.approx(
+                single.corners[c]["normal_load_N"], rel=1e-9)
+    # more negative front static camber: more negative front camber under load
+    cam = [res.result(i, 0).corners["FR"]["camber_deg"] for i in range(2)]
+    assert cam[1] < cam[0]

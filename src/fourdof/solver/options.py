@@ -28,8 +28,11 @@ class SolveOptions:
     """How to solve, and which blocks are connected (the convergence ladder switches them).
 
     method : "newton" (default) or "fixed-point"
-    tolerance : on the scaled residuals (forces / weight, moments / (weight * wheelbase))
-    max_iterations : iteration cap (default 60 Newton, 2000 fixed-point)
+    tolerance : on the scaled residuals (forces / weight, moments / (weight * wheelbase)),
+                in (0, 1e-3]
+    max_iterations : iteration cap, 1..100000 (default 60 Newton, 2000 fixed-point); Newton
+                     also stops after 3 steps in a row that cut the residual by < 0.1 %, the
+                     fixed-point loop after 100 iterations that cut it by < 1 %
     relaxation : fixed-point relaxation factor in (0, 1]
     loads : "full" (roll/load-transfer block), "rigid_split" (axle load transfer =
             axle lateral force x CG height / track, no roll model) or "static"
