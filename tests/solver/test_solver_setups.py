@@ -23,6 +23,8 @@ def _setups(v):
         ov["front.bar.bench_rate_N_per_m"] = np.array([1.0, 0.3, 5.0]) * v.front.bar.bench_rate_N_per_m
     if v.front.kinematics_type == "linear":  # a kinematic key: the setups' kinematics differ
         ov["front.kinematics.roll_centre_height_m"] = np.array([0.03, 0.06, 0.03])
+    if v.front.tires[0].name.startswith("linear"):  # a tyre key: the setups' tyres differ
+        ov["front.tire.cornering_stiffness_N_per_deg"] = np.array([500.0, 450.0, 550.0])
     if v.front.pressure_Pa[0] is not None:
         ov["front.tire_pressure_kPa"] = np.array([0.9, 1.0, 1.1]) * v.front.pressure_Pa[0] / 1e3
     return ov

@@ -31,16 +31,6 @@ from ..solver.options import ConvergenceRecord, OperatingPoint, SolveOptions
 from ..state import STATE
 from .stack import SetupStack
 
-# keys that can only change numbers the kinematics block does not see
-_NOT_KINEMATIC = re.compile(
-    r"^(mass|aero|chassis|steering)\."
-    r"|^(front|rear)\.(tire_pressure_kPa|tire_vertical_rate_N_per_m|ride_height_m)(\.|$)"
-    r"|^(front|rear)\.bump_stop\."
-    r"|^(front|rear)\.spring\.((left|right)\.)?rate_N_per_m$"
-    r"|^(front|rear)\.bar\.(bench_rate_N_per_m|torsional_rate_N_m_per_deg|diameter_m"
-    r"|inner_diameter_m|active_length_m|arm_length_m|shear_modulus_GPa)$")
-# keys that can change a tyre model
-_TYRE = re.compile(r"^(front|rear)\.tire\.")
 # keys that change the car's structure (which model, which file): refused
 _STRUCTURAL = re.compile(r"(^|\.)(type|file|hardpoints|steered|driven|mirror_right_tire|name"
                          r"|description|extrapolate|table)$|_file$")
@@ -206,15 +196,24 @@ def _members(vehicle, arrays: dict[str, np.ndarray], n: int, options: SolveOptio
     return members
 
 
-def _groups(arrays: dict[str, np.ndarray], n: int, pattern, *, invert: bool) -> list[np.ndarray]:
-    """Setups that agree on every key that can change the block (match/no match of pattern)."""
-    keys = [k for k in arrays if bool(pattern.search(k)) != invert]
-    if not keys:
-        return [np.arange(n)]
-    table = np.stack([arrays[k] for k in keys], -1)
-    _, inverse = np.unique(table, axis=0, return_inverse=True)
-    inverse = np.asarray(inverse).reshape(-1)
-    return [np.nonzero(inverse == g)[0] for g in range(int(inverse.max()) + 1)]
+def _groups_by_identity(keys: list[tuple]) -> list[np.ndarray]:
+    """Members whose models are the very same objects (the builds they share), in groups.
+
+    Inside ``reusing_builds`` a model built again from the same table is the same object,
+    so this groups exactly the setups whose kinematics (or tyres) are the same.
+    """
+    reps: list[tuple] = []
+    which = []
+    for key in keys:
+        for g, rep in enumerate(reps):
+            if all(x is y for x, y in zip(key, rep, strict=True)):
+                which.append(g)
+                break
+        else:
+            reps.append(key)
+            which.append(len(reps) - 1)
+    w = np.array(which)
+    return [np.nonzero(w == g)[0] for g in range(len(reps))]
 
 
 # -- the solve ------------------------------------------------------------------------------
@@ -239,9 +238,10 @@ def solve_setups(vehicle, overrides: Mapping[str, object], *, ay=None, speed=Non
     A, V, Rad = _points(ay, speed, radius)
     m = A.size
     members = _members(vehicle, arrays, n, options)
-    kin_groups = _groups(arrays, n, _NOT_KINEMATIC, invert=True)
-    tyre_groups = _groups(arrays, n, _TYRE, invert=False)
-    stack = SetupStack(members, (kin_groups, kin_groups), tyre_groups)
+    kin_groups = tuple(_groups_by_identity([(a.axles[ax].kinematics,) for a in members])
+                       for ax in range(2))
+    tyre_groups = _groups_by_identity([tuple(g.tire for g in a.tire_groups) for a in members])
+    stack = SetupStack(members, kin_groups, tyre_groups)
     X0 = np.empty((n, m, STATE.size))
     for i, a in enumerate(members):
         for j in range(m):
