@@ -70,6 +70,10 @@ class SolveOptions:
                              "'combined'", key="drive")
         if self.kinematics not in ("full", "static"):
             raise InputError(f"kinematics '{self.kinematics}' is not known", key="kinematics")
+        if self.kinematics == "static" and self.loads == "full":
+            raise InputError("kinematics 'static' needs loads 'static' or 'rigid_split': with the "
+                             "roll model on, the springs act through the kinematics, and frozen "
+                             "kinematics leave the body without stiffness", key="kinematics")
         if not (isinstance(self.tolerance, int | float) and 0.0 < self.tolerance <= MAX_TOLERANCE):
             raise InputError(f"tolerance {self.tolerance} is outside (0, {MAX_TOLERANCE:g}]: "
                              "a looser tolerance can pass a starting estimate as converged",
