@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from types import SimpleNamespace
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import FourDofError, InputError, KinematicsError
 from ..registry import KINEMATICS_TYPES, TIRE_TYPES
@@ -217,7 +218,8 @@ def _groups_by_identity(keys: list[tuple]) -> list[np.ndarray]:
 
 
 # -- the solve ------------------------------------------------------------------------------
-def solve_setups(vehicle, overrides: Mapping[str, object], *, ay=None, speed=None, radius=None,
+def solve_setups(vehicle, overrides: Mapping[str, ArrayLike], *, ay: ArrayLike | None = None,
+                 speed: ArrayLike | None = None, radius: ArrayLike | None = None,
                  options: SolveOptions | None = None) -> SetupBatchResult:
     """Solve N setups of ``vehicle`` at M operating points as one array problem.
 

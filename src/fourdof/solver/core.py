@@ -252,7 +252,13 @@ def fixed_point(asm: Assembly, op, X0, rec: ConvergenceRecord):
         R0 = asm.scaled(Xs, op)
         J = _fd_jacobian(asm, Xs, op, R0)
         nfev += 2
-        Kb_inv = np.linalg.inv(J[body, body])
+        try:
+            Kb_inv = np.linalg.inv(J[body, body])
+        except np.linalg.LinAlgError:
+            rec.message = ("the roll/load-transfer block's static stiffness is singular (no "
+                           "stiffness against heave or roll): the fixed-point loop cannot step")
+            rec.function_evaluations = nfev
+            return X, None
     try:
         asm.scaled(X, op)
     except KinematicsError as exc:
