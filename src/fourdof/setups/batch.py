@@ -3,12 +3,13 @@
 Each setup is the car rebuilt from its file with its own values of the
 overridden keys (``fourdof.vehicle.loader.with_overrides``, so every value is
 validated exactly as ``--set`` validates it). The setups' assemblies are
-stacked (``SetupStack``) and a vectorised Newton method solves all N × M
-problems together: every iteration is one residual call on an array of shape
-(N, M × (1 + STATE.size), STATE.size) that carries each problem's trial point
-and its forward-difference Jacobian perturbations. Each problem keeps its own
-line search, stall count and stop, so one member's failure leaves the others
-untouched; a member that fails carries the cause the single solve would give.
+stacked (``SetupStack``) and a vectorised Newton method
+(``fourdof.solver.core.newton_stacked``) solves all N × M problems together:
+each residual call evaluates every problem at once, a Jacobian call every
+problem with its forward-difference perturbations, as an array of shape
+(N, M × k, STATE.size). Each problem keeps its own line search, stall count and
+stop, so one member's failure leaves the others untouched; a member that fails
+carries the cause the single solve would give.
 """
 
 from __future__ import annotations
