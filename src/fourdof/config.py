@@ -82,7 +82,9 @@ class Section:
         return f"{self.path}.{name}" if self.path else name
 
     def error(self, name: str | None, message: str) -> InputError:
-        return InputError(message, file=self.file, key=self.key(name) if name else self.path or None)
+        key = self.key(name) if name else self.path or None
+        return InputError(one_line(message), file=self.file, key=None if key is None else
+                          one_line(key))
 
     def has(self, name: str) -> bool:
         return name in self.data
@@ -149,7 +151,7 @@ class Section:
         if choices is not None and raw not in choices:
             raise self.error(
                 name,
-                f"found '{raw}', expected one of {', '.join(sorted(choices))}"
+                f"found {show_value(raw)}, expected one of {', '.join(sorted(choices))}"
                 + did_you_mean(raw, choices),
             )
         return raw
@@ -188,7 +190,11 @@ class Section:
         if not p.is_absolute():
             p = self.base_dir / p
         if not p.exists():
-            raise self.error(name, f"file '{raw}' not found (looked for {p})")
+            raise self.error(name, f"file {show_value(raw)} not found (looked for {p})")
+        if not p.is_file():
+            what = "a directory" if p.is_dir() else "a special file (a FIFO or a device)"
+            raise self.error(name, f"found {show_value(raw)}, which is {what}, expected a "
+                             "regular file")
         return p
 
     def section(self, name: str, default: Any = _MISSING) -> Section | None:
@@ -229,6 +235,13 @@ def _fmt_range(b: Bound, unit: str) -> str:
     lo, hi = from_si(b.lo, unit), from_si(b.hi, unit)
     u = "" if unit == "1" else f" {unit}"
     return f"a value from {lo:g} to {hi:g}{u}"
+
+
+def one_line(text: str) -> str:
+    """``text`` with line breaks and other control characters written as escapes."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 def show_value(raw: Any, limit: int = 60) -> str:

@@ -113,7 +113,7 @@ def mutations(draw):
             tab = data
             for p in tp:
                 tab = tab[p]
-            key = draw(st.sampled_from(["extra_key", "trak_m", "rate_N_per_m", "left",
+            key = draw(st.sampled_from(["extra_key", "trak_m", "rate_N_per_m", "left", "bad\nkey",
                                         "type", "preload_N"]))
             tab[key] = draw(wrong_values())
             done.append(f"add {'.'.join((*tp, key))}")

@@ -242,3 +242,26 @@ def test_a_file_that_is_not_utf8_is_refused(capsys, tmp_path):
     p.write_bytes(MINIMAL.read_bytes().replace(b"minimal", b"min\xe9mal"))
     rc, _, err = _check(capsys, p)
     assert rc == 2 and "not UTF-8" in err, err
+
+
+# -- messages stay on one line -------------------------------------------------------------------
+def test_a_value_with_a_line_break_is_shown_escaped(capsys):
+    rc, _, err = _check(capsys, MINIMAL, "--set", 'rear.tire.type="lin\\near"')
+    assert rc == 2 and err.count("\n") == 1 and "'lin\\near'" in err, err
+
+
+def test_a_key_with_a_line_break_is_shown_escaped(capsys, tmp_path):
+    p = tmp_path / "car.toml"
+    p.write_text(MINIMAL.read_text().replace("[geometry]", '[geometry]\n"wheel\\nbase_m" = 2'))
+    rc, _, err = _check(capsys, p)
+    assert rc == 2 and err.count("\n") == 1 and "geometry.wheel\\nbase_m" in err, err
+
+
+def test_a_referenced_file_that_is_a_directory_fifo_or_device_is_refused(capsys, tmp_path):
+    fifo = tmp_path / "tyre.fifo"
+    os.mkfifo(fifo)
+    for target, says in (("", "a directory"), (str(tmp_path), "a directory"),
+                         (str(fifo), "special file"), ("/dev/zero", "special file")):
+        err = _refused(capsys, [MINIMAL, "--set", "front.tire.type=tir", "--set",
+                                f'front.tire.file="{target}"'], "front.tire.file")
+        assert says in err and str(MINIMAL) in err, err

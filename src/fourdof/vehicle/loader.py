@@ -25,8 +25,8 @@ from typing import Any
 
 import numpy as np
 
-from ..config import Section
-from ..errors import FourDofError, InputError, KinematicsError
+from ..config import Section, show_value
+from ..errors import FourDofError, InputError, KinematicsError, did_you_mean
 from ..kinematics import builders as _kinematics_builders  # noqa: F401  (registers them)
 from ..kinematics.base import AxleContext, AxleKinematics
 from ..registry import KINEMATICS_TYPES, TIRE_TYPES, Registry
@@ -243,10 +243,10 @@ def _builder(registry: Registry, sec: Section) -> tuple[str, Callable[..., Any]]
     name = sec.data["type"]
     if not isinstance(name, str):
         raise sec.error("type", f"found {name!r}, expected one of {', '.join(registry.names())}")
-    try:
-        return name, registry.get(name)
-    except KeyError as exc:
-        raise sec.error("type", f"found '{name}': {exc.args[0]}") from None
+    if name not in registry.names():
+        raise sec.error("type", f"found {show_value(name)}, expected one of "
+                        f"{', '.join(registry.names())}" + did_you_mean(name, registry.names()))
+    return name, registry.get(name)
 
 
 def _call(fn: Callable[..., Any], sec: Section, **kw: Any) -> Any:
