@@ -22,7 +22,11 @@ solver's balance report):
 Each of these holds to the solver's tolerance (residuals scaled by the weight,
 moments by weight × wheelbase) plus a rounding allowance of 1e-12 of the
 forces involved. A point that does not converge must say why. A car that is
-symmetric gives, in a right turn, the mirror image of its left turn.
+symmetric gives, in a right turn, the mirror image of its left turn, to 1e-9
+relative when both are solved to a scaled residual of 1e-12: at the default
+1e-9 the two turns may stop one Newton step apart (one side's first step
+already lands just inside the tolerance), and then differ by about the
+tolerance, 1.2e-9 relative in the slip angles of one car found.
 """
 
 from __future__ import annotations
@@ -32,7 +36,7 @@ import math
 import pytest
 from carfactory import LinearFixtureTire, make_car
 from fuzzhelpers import FAST, LARGE
-from hypothesis import event, given, settings
+from hypothesis import event, example, given, settings
 from hypothesis import strategies as st
 
 from fourdof.solver import solve
@@ -42,6 +46,7 @@ RHO_AIR = 1.225  # kg/m^3, the Aero default (ISA sea level)
 TOLERANCE = 1e-9  # the solver's default, on scaled residuals
 ROUNDING = 1e-12  # relative rounding allowance on sums of four corner forces
 CORNERS = ("FL", "FR", "RL", "RR")
+MIRROR_TOLERANCE = 1e-12  # both turns solved this tightly, so that their stopping points agree
 FP_ITERATIONS = 300  # bounds the fixed-point solve (the test's time limit, by design)
 
 
@@ -160,8 +165,9 @@ def check_methods_agree(kw: dict, point) -> None:
 def check_mirror(kw: dict, point) -> None:
     ay, radius = abs(point[0]), abs(point[1])
     car = build(kw)
-    left = solve(car, ay=ay, radius=radius, raise_on_failure=False)
-    right = solve(car, ay=-ay, radius=-radius, raise_on_failure=False)
+    left = solve(car, ay=ay, radius=radius, tolerance=MIRROR_TOLERANCE, raise_on_failure=False)
+    right = solve(car, ay=-ay, radius=-radius, tolerance=MIRROR_TOLERANCE,
+                  raise_on_failure=False)
     assert left.converged == right.converged
     if not left.converged:
         return
@@ -184,8 +190,19 @@ def test_random_cars_keep_the_balance_invariants(kw, point):
     check_invariants(kw, point)
 
 
+#: a car on which the two turns stop one Newton step apart at the default tolerance
+_STOPS_APART = dict(
+    mass=998.0, front_frac=0.5, h=0.23375617789465772, L=2.0, tf=1.6875, tr=1.6875, muf=20.0,
+    mur=74.0, huf=0.3125, hur=0.28125, kf=219990.0, kr=22165.0, irf=0.6640625, irr=0.5,
+    barf=23755.0, barr=37051.0, bar_irf=0.640625, bar_irr=0.328125, rcf=0.091796875,
+    rcr=0.029296875, camber_gain_f=-0.1875, camber_gain_r=0.0,
+    bump_steer_f=0.003321766587231524, bump_steer_r=0.0, kch=math.inf, ktyre=math.inf,
+    clA=0.0, front_share=0.5, cf=85127.0, cr=53200.0, cgf=500.0, cgr=0.0)
+
+
 @settings(parent=FAST, max_examples=60)
 @given(cars(symmetric=True), operating_points())
+@example(_STOPS_APART, (13.560758203125, 90.0))
 def test_a_symmetric_random_car_mirrors_in_a_right_turn(kw, point):
     check_mirror(kw, point)
 
