@@ -18,7 +18,7 @@ import pytest
 from fourdof.cli import main
 from fourdof.config import Section
 from fourdof.errors import InputError
-from fourdof.units import from_si
+from fourdof.units import from_si, parse_unit
 from fourdof.vehicle.bounds import VEHICLE_BOUNDS, key_unit, normalise_key
 from fourdof.vehicle.loader import load_vehicle, load_vehicle_data
 
@@ -156,6 +156,23 @@ def test_the_docs_list_every_bound_in_the_keys_own_unit():
         # the page gives 6 significant figures
         assert lo == pytest.approx(from_si(b.lo, u), rel=1e-5, abs=1e-12), key
         assert hi == pytest.approx(from_si(b.hi, u), rel=1e-5, abs=1e-12), key
+
+
+def test_the_docs_list_the_ranges_by_kind_of_quantity():
+    text = (REPO / "docs" / "vehicle_file.md").read_text(encoding="utf-8")
+    part = text.split("## Ranges", 1)[1].split("\n## ", 1)[0]
+    units = {"a length (m)": "m", "an angle (rad)": "rad", "a pure number": "1",
+             "a mass (kg)": "kg", "a force (N)": "N", "a rate (N/m)": "N/m"}
+    rows = {}
+    for line in part.splitlines():
+        m = re.match(r"^\| (a [^|]+?|an [^|]+?) \| (\S+) \| (\S+) \|$", line)
+        if m:
+            rows[units[m.group(1)]] = (float(m.group(2)), float(m.group(3)))
+    assert len(rows) == len(VEHICLE_BOUNDS.by_dimension)
+    for unit, (lo, hi) in rows.items():
+        b = VEHICLE_BOUNDS.by_dimension[parse_unit(unit)[1]]
+        assert (lo, hi) == (pytest.approx(b.lo, rel=1e-5), pytest.approx(b.hi, rel=1e-5)), unit
+    assert f"magnitude of {VEHICLE_BOUNDS.generic.hi:g} in SI" in part
 
 
 def test_keys_are_normalised_for_side_and_axle():
