@@ -18,7 +18,7 @@ import pytest
 from fourdof.cli import main
 from fourdof.config import Section
 from fourdof.errors import InputError
-from fourdof.units import from_si
+from fourdof.units import from_si, parse_unit
 from fourdof.vehicle.bounds import VEHICLE_BOUNDS, key_unit, normalise_key
 from fourdof.vehicle.loader import load_vehicle, load_vehicle_data
 
@@ -158,6 +158,23 @@ def test_the_docs_list_every_bound_in_the_keys_own_unit():
         assert hi == pytest.approx(from_si(b.hi, u), rel=1e-5, abs=1e-12), key
 
 
+def test_the_docs_list_the_ranges_by_kind_of_quantity():
+    text = (REPO / "docs" / "vehicle_file.md").read_text(encoding="utf-8")
+    part = text.split("## Ranges", 1)[1].split("\n## ", 1)[0]
+    units = {"a length (m)": "m", "an angle (rad)": "rad", "a pure number": "1",
+             "a mass (kg)": "kg", "a force (N)": "N", "a rate (N/m)": "N/m"}
+    rows = {}
+    for line in part.splitlines():
+        m = re.match(r"^\| (a [^|]+?|an [^|]+?) \| (\S+) \| (\S+) \|$", line)
+        if m:
+            rows[units[m.group(1)]] = (float(m.group(2)), float(m.group(3)))
+    assert len(rows) == len(VEHICLE_BOUNDS.by_dimension)
+    for unit, (lo, hi) in rows.items():
+        b = VEHICLE_BOUNDS.by_dimension[parse_unit(unit)[1]]
+        assert (lo, hi) == (pytest.approx(b.lo, rel=1e-5), pytest.approx(b.hi, rel=1e-5)), unit
+    assert f"magnitude of {VEHICLE_BOUNDS.generic.hi:g} in SI" in part
+
+
 def test_keys_are_normalised_for_side_and_axle():
     assert normalise_key("front.spring.left.rate_N_per_m") == "axle.spring.rate_N_per_m"
     assert normalise_key("rear.static_camber_deg.right") == "axle.static_camber_deg"
@@ -242,3 +259,26 @@ def test_a_file_that_is_not_utf8_is_refused(capsys, tmp_path):
     p.write_bytes(MINIMAL.read_bytes().replace(b"minimal", b"min\xe9mal"))
     rc, _, err = _check(capsys, p)
     assert rc == 2 and "not UTF-8" in err, err
+
+
+# -- messages stay on one line -------------------------------------------------------------------
+def test_a_value_with_a_line_break_is_shown_escaped(capsys):
+    rc, _, err = _check(capsys, MINIMAL, "--set", 'rear.tire.type="lin\\near"')
+    assert rc == 2 and err.count("\n") == 1 and "'lin\\near'" in err, err
+
+
+def test_a_key_with_a_line_break_is_shown_escaped(capsys, tmp_path):
+    p = tmp_path / "car.toml"
+    p.write_text(MINIMAL.read_text().replace("[geometry]", '[geometry]\n"wheel\\nbase_m" = 2'))
+    rc, _, err = _check(capsys, p)
+    assert rc == 2 and err.count("\n") == 1 and "geometry.wheel\\nbase_m" in err, err
+
+
+def test_a_referenced_file_that_is_a_directory_fifo_or_device_is_refused(capsys, tmp_path):
+    fifo = tmp_path / "tyre.fifo"
+    os.mkfifo(fifo)
+    for target, says in (("", "a directory"), (str(tmp_path), "a directory"),
+                         (str(fifo), "special file"), ("/dev/zero", "special file")):
+        err = _refused(capsys, [MINIMAL, "--set", "front.tire.type=tir", "--set",
+                                f'front.tire.file="{target}"'], "front.tire.file")
+        assert says in err and str(MINIMAL) in err, err
