@@ -11,7 +11,8 @@ solver's balance report):
 * ΣFy (vehicle frame) = m a cos β;
 * ΣMz about the CG = 0;
 * each axle's load transfer, ½[(F_z,out − F_z,out,static) − (F_z,in − …)], equals
-  the sum of its geometric, elastic and unsprung parts;
+  the sum of its geometric, elastic and unsprung parts, and the two axles
+  together (load transfer times track) move load to the outside wheels;
 * converged means the scaled residuals are below the stated tolerance;
 * where Newton converges, the fixed-point method (capped at a few hundred
   iterations) converges too, to the same answer: wheel loads within 10 times
@@ -130,15 +131,19 @@ def check_invariants(kw: dict, point) -> None:
 
     f = kw["front_frac"]
     static = {"FL": W * f / 2, "FR": W * f / 2, "RL": W * (1 - f) / 2, "RR": W * (1 - f) / 2}
-    for axle, (left, right) in (("front", ("FL", "FR")), ("rear", ("RL", "RR"))):
+    overturning = 0.0  # sum over the axles of load transfer x track [N m]
+    for axle, (left, right), t in (("front", ("FL", "FR"), kw["tf"]),
+                                   ("rear", ("RL", "RR"), kw["tr"])):
         total = 0.5 * ((c[right]["normal_load_N"] - static[right])
                        - (c[left]["normal_load_N"] - static[left]))
         lt = res.axles[axle]["load_transfer_N"]
         assert total == pytest.approx(lt["total"], abs=ROUNDING * W)
         parts = lt["geometric"] + lt["elastic"] + lt["unsprung"]
         assert abs(total - parts) <= 2 * TOLERANCE * W + ROUNDING * W
-        # in a left turn load goes to the right (outside) wheels
-        assert math.copysign(1.0, total) == math.copysign(1.0, ay) or abs(total) < 1e-6 * W
+        overturning += total * t
+    # the car as a whole moves load to the outside wheels (right in a left turn); one axle
+    # alone need not (a roll centre below the ground on a soft axle)
+    assert math.copysign(1.0, overturning) == math.copysign(1.0, ay)
 
     assert res.convergence.max_scaled_residual < res.convergence.tolerance == TOLERANCE
     return res

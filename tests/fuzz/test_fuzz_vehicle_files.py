@@ -155,7 +155,8 @@ def check_mutation(cars: dict[str, Path], case) -> None:
         assert "Traceback" not in err, f"{what}: {err}"
         lines = err.strip("\n").split("\n")
         assert len(lines) == 1, f"{what}: not one line: {err}"
-        assert str(car) in err, f"{what}: the message does not name the file: {err}"
+        # the vehicle file, or the file of its own that it refers to (a hardpoint file, say)
+        assert str(car.parent.parent) in err, f"{what}: the message names no file: {err}"
         return
     assert not _NON_FINITE.search(out), f"{what}: accepted, and the summary shows: {out}"
     summary = vehicle_summary(load_vehicle(car))
