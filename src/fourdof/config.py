@@ -82,9 +82,7 @@ class Section:
         return f"{self.path}.{name}" if self.path else name
 
     def error(self, name: str | None, message: str) -> InputError:
-        key = self.key(name) if name else self.path or None
-        return InputError(one_line(message), file=self.file, key=None if key is None else
-                          one_line(key))
+        return InputError(message, file=self.file, key=self.key(name) if name else self.path or None)
 
     def has(self, name: str) -> bool:
         return name in self.data
@@ -235,13 +233,6 @@ def _fmt_range(b: Bound, unit: str) -> str:
     lo, hi = from_si(b.lo, unit), from_si(b.hi, unit)
     u = "" if unit == "1" else f" {unit}"
     return f"a value from {lo:g} to {hi:g}{u}"
-
-
-def one_line(text: str) -> str:
-    """``text`` with line breaks and other control characters written as escapes."""
-    if text.isprintable():
-        return text
-    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 def show_value(raw: Any, limit: int = 60) -> str:

@@ -41,7 +41,7 @@ class InputError(FourDofError, ValueError):
         if key is not None:
             where.append(f"key '{key}'")
         prefix = ": ".join([" ".join(where)]) + ": " if where else ""
-        super().__init__(prefix + message)
+        super().__init__(one_line(prefix + message))
 
 
 class KinematicsError(FourDofError):
@@ -62,6 +62,13 @@ class LimitExceededError(ConvergenceError):
 
 class ScopeError(FourDofError):
     """The question needs what a steady-state four-DOF model does not have."""
+
+
+def one_line(text: str) -> str:
+    """``text`` with line breaks and other control characters written as escapes (``\\n``)."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 def did_you_mean(word: str, choices: Iterable[str]) -> str:

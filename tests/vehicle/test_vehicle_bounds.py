@@ -282,3 +282,10 @@ def test_a_referenced_file_that_is_a_directory_fifo_or_device_is_refused(capsys,
         err = _refused(capsys, [MINIMAL, "--set", "front.tire.type=tir", "--set",
                                 f'front.tire.file="{target}"'], "front.tire.file")
         assert says in err and str(MINIMAL) in err, err
+
+
+def test_a_per_side_key_with_a_line_break_is_shown_escaped(capsys, tmp_path):
+    p = tmp_path / "car.toml"
+    p.write_text(MINIMAL.read_text().replace("[front.tire]", '[front.tire]\n"bad\\nkey" = {left = 1}'))
+    rc, _, err = _check(capsys, p)
+    assert rc == 2 and err.count("\n") == 1 and "front.tire.bad\\nkey" in err, err
