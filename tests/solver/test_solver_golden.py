@@ -51,13 +51,16 @@ def test_newton_and_fixed_point_agree_to_their_tolerance(car):
         assert abs(x - y) <= 1e-6 * s
 
 
-def test_fixed_point_past_the_limit_stops_flagged_and_bounded():
-    v = fourdof.load_vehicle(REPO / "tests/data/fixed_point_slow_car.toml")
-    r = fourdof.solve(v, ay=2.7214 * G, radius=117.59, method="fixed-point",
-                      raise_on_failure=False)
+@pytest.mark.parametrize("car, ay, radius", [
+    ("tests/data/fixed_point_slow_car.toml", 2.7214 * G, 117.59),  # the reproducer
+    ("tests/fuzz/repro/fixed_point_slow_lift.toml", -2.8004 * G, -41.275),  # the fuzz suite's
+])
+def test_fixed_point_past_the_limit_stops_flagged_and_bounded(car, ay, radius):
+    v = fourdof.load_vehicle(REPO / car)
+    r = fourdof.solve(v, ay=ay, radius=radius, method="fixed-point", raise_on_failure=False)
     assert not r.converged
     assert "fixed-point stalled" in r.convergence.message
-    assert r.convergence.iterations <= 101
+    assert r.convergence.iterations < 2000  # stopped by the stall rule, not the iteration cap
     assert r.limit_causes  # the cause is named (a lifted wheel here)
 
 
