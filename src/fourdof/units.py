@@ -13,6 +13,7 @@ Conversion factors: NIST SP 811 (2008), Appendix B.
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 
@@ -73,8 +74,13 @@ def _short(text: str, limit: int = 40) -> str:
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
+@functools.lru_cache(maxsize=4096)
 def parse_unit(text: str) -> tuple[float, Dim]:
-    """Parse a unit expression (``"lbf/in"``, ``"N*m/deg"``, ``"kg/m^3"``) to (factor to SI, dim)."""
+    """Parse a unit expression (``"lbf/in"``, ``"N*m/deg"``, ``"kg/m^3"``) to (factor to SI, dim).
+
+    Cached: a car's files name a few dozen units, read again for every key (and for every
+    member of a batch of setups); a unit that cannot be read raises each time.
+    """
     expr = text.strip()
     for a, b in _ALIASES.items():
         expr = expr.replace(a, b)
@@ -144,6 +150,7 @@ _SUFFIXES: list[tuple[str, str]] = sorted(
 )
 
 
+@functools.lru_cache(maxsize=4096)
 def unit_of_key(key: str) -> str | None:
     """The unit a key's name carries (``"rate_N_per_m"`` -> ``"N/m"``), or None if it has none."""
     for suffix, unit in _SUFFIXES:

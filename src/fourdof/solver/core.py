@@ -112,6 +112,33 @@ def _record(rec: ConvergenceRecord, it: int, norm: float, tol: float, max_it: in
     return False
 
 
+_PREFETCH_FROM = 0.25
+"""When the line search has rejected the full and the half step, every remaining trial (step
+fractions 1/4 down to 1/128) is evaluated in one batched call: past the limit the search runs
+to its end at every iteration, and one call of six rows costs little more than one point."""
+
+_TRIALS = tuple(0.5 ** k for k in range(2, 8))
+
+
+def _prefetch(asm: Assembly, X, dx, op) -> dict[float, np.ndarray]:
+    """Physical residuals at X + t dx for the remaining line-search fractions ``_TRIALS``, in
+    one batched evaluation (row for row the numbers a single evaluation gives); empty when a
+    trial leaves the kinematic tables (the trials are then evaluated one by one)."""
+    t = np.array(_TRIALS)
+    try:
+        Rb = asm.evaluate(X[None, :] + t[:, None] * dx[None, :], op)
+    except KinematicsError:
+        return {}
+    return {tk: Rb[k] for k, tk in enumerate(_TRIALS)}
+
+
+def _accepted(nn: float, norm: float, t: float) -> bool:
+    """The line search keeps a trial of step fraction ``t`` whose largest scaled residual is
+    ``nn`` (``norm`` at the current point): a finite residual with sufficient decrease, or the
+    last trial (t < 1/64)."""
+    return bool(np.isfinite(nn) and (nn < (1 - 1e-4 * t) * norm or t < 1.0 / 64))
+
+
 def newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
     """Newton's method with a backtracking line search.
 
@@ -160,37 +187,44 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
         # close to the answer a Newton step lands inside the tolerance: try the point alone
         # before paying for its Jacobian
         final_guess = norm < _NEAR_CONVERGED
+        pre: dict[float, np.ndarray] = {}
         while True:
             Xn = X + t * dx
+            if t == _PREFETCH_FROM:
+                pre = _prefetch(asm, X, dx, op)
             try:
-                if final_guess:
-                    Rpn, detn = asm.evaluate(Xn, op, full=True)
+                if final_guess or t < 1.0:
+                    # the point alone (or its row of the prefetched trials: the same numbers);
+                    # its details are fetched only if it is kept (``detn`` None until then)
+                    if t in pre:
+                        Rpn, detn = pre[t], None
+                    else:
+                        Rpn, detn = asm.evaluate(Xn, op, full=True)
+                        detn = _BatchRow(detn)
                     Rn = Rpn / asm.scale
+                    Jn = None  # a backtracking trial: its Jacobian is only wanted if it is kept
+                if final_guess:
                     nn = float(np.max(np.abs(Rn)))
-                    detn = _BatchRow(detn)
                     if nn < o.tolerance:
                         Jn = J  # converged: the Jacobian is not needed again
                     elif nn < 0.1 * norm:
                         # still converging fast: carry the Jacobian by Broyden's update
                         step = Xn - X
                         Jn = J + np.outer(Rn - R - J @ step, step) / float(step @ step)
-                    else:
+                    elif _accepted(nn, norm, t):
+                        # the batch's row 0 is this very evaluation (bit for bit): pay for the
+                        # Jacobian only for a trial the line search keeps
                         Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
                         n_jac += 1
                         nfev += 1
-                elif t < 1.0:
-                    # a backtracking trial: its Jacobian is only wanted if it is accepted
-                    Rpn, detn = asm.evaluate(Xn, op, full=True)
-                    Rn = Rpn / asm.scale
-                    Jn = None
-                else:
+                elif t >= 1.0:
                     Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
                     n_jac += 1
                 nn = float(np.max(np.abs(Rn)))
             except KinematicsError as exc:  # a trial point outside the kinematic tables
                 travel_error, nn = str(exc), math.inf
             nfev += 1
-            if np.isfinite(nn) and (nn < (1 - 1e-4 * t) * norm or t < 1.0 / 64):
+            if _accepted(nn, norm, t):
                 break
             if t < 1.0 / 64:
                 break
@@ -213,6 +247,10 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
         if Jn is None:  # accepted after backtracking: the exact Jacobian at the new point
             Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
             n_jac += 1
+            nfev += 1
+        elif detn is None:  # kept from the prefetched rows: its details, the same numbers
+            Rpn, detn = asm.evaluate(Xn, op, full=True)
+            detn = _BatchRow(detn)
             nfev += 1
         X, R, J, Rp, det = Xn, Rn, Jn, Rpn, detn
         rec.iterations = it + 1

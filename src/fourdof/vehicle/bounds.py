@@ -21,6 +21,7 @@ and the axle name becomes ``axle`` (``axle.spring.rate_N_per_m``).
 
 from __future__ import annotations
 
+import functools
 import math
 
 from ..config import Bound, BoundsTable
@@ -31,6 +32,7 @@ _SIDES = ("left", "right")
 _AXLES = ("front", "rear")
 
 
+@functools.lru_cache(maxsize=4096)
 def normalise_key(key: str) -> str:
     """``front.spring.left.rate_N_per_m`` -> ``axle.spring.rate_N_per_m`` (the table's form)."""
     parts = [p for p in key.split(".") if p not in _SIDES]

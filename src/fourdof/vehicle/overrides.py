@@ -76,10 +76,26 @@ def _split_sides(value: Any) -> dict[str, Any]:
     return {"left": copy.deepcopy(value), "right": copy.deepcopy(value)}
 
 
+_ATOMS = (str, int, float, bool, type(None))
+
+
+def _copy_tree(value: Any) -> Any:
+    """A deep copy of parsed TOML (tables and arrays copied, numbers and strings shared as the
+    immutable values they are; anything else through ``copy.deepcopy``). The same result as
+    ``copy.deepcopy`` at a fraction of its cost, which a batch of setups pays per member."""
+    if isinstance(value, dict):
+        return {k: _copy_tree(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_copy_tree(v) for v in value]
+    if isinstance(value, _ATOMS):
+        return value
+    return copy.deepcopy(value)
+
+
 def apply_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any] | None,
                     *, source: str | None = None) -> dict[str, Any]:
     """A deep copy of ``data`` with every dotted key in ``overrides`` set (tables created)."""
-    out = copy.deepcopy(dict(data))
+    out = _copy_tree(dict(data))
     for dotted, value in (overrides or {}).items():
         if not isinstance(dotted, str) or not _KEY.match(dotted):
             raise InputError(f"override key {dotted!r} is not a dotted key such as "
