@@ -138,13 +138,14 @@ def axle_capacity(asm, alpha, gamma, fz, sign: float) -> np.ndarray:
     return ax.max(0)
 
 
-def _axle_slopes(asm, d, h: float = 1e-5) -> np.ndarray:
+def axle_slopes(asm, d, h: float = 1e-5) -> np.ndarray:
     """d(Fy)/d(alpha) per axle [N/rad], vehicle frame, at the point's details ``d`` (one-sided
-    difference of step ``h`` [rad])."""
+    difference of step ``h`` [rad]): (..., 2), front and rear, for details of shape (..., 4)
+    (one point, or a stack of them with a stacked assembly)."""
     fz = np.maximum(d["Fz"], 0.0)
     fy1 = asm.lateral_forces(d["alpha"] + h, d["gamma"], fz, d.get("kappa"))
     slope = (fy1 - d["fy"]) / h * np.cos(d["steer"])
-    return np.array([slope[0] + slope[1], slope[2] + slope[3]])
+    return np.stack([slope[..., 0] + slope[..., 1], slope[..., 2] + slope[..., 3]], -1)
 
 
 def diagnose(asm, ay_m_s2: float, result, converged: bool | None = None) -> list[LimitCause]:
@@ -169,7 +170,7 @@ def diagnose(asm, ay_m_s2: float, result, converged: bool | None = None) -> list
                                      corner=name, load_N=float(Fz[i])))
     if converged:
         # a solution on the far side of an axle's peak is not a holdable steady state
-        slopes = _axle_slopes(asm, d)
+        slopes = axle_slopes(asm, d)
         for ax, name in enumerate(AXLES):
             s = float(slopes[ax])
             if s >= 0.0:
@@ -231,7 +232,7 @@ def axle_margins(vehicle, res, options=None) -> dict[str, dict[str, float]]:
     sgn = 1.0 if res.lateral_acceleration_m_s2 >= 0 else -1.0
     # minus dFy/dalpha: positive below the peak for a left and a right turn alike; the
     # one-sided step goes toward more slip in either turn, so a right turn mirrors a left one
-    stiff = -_axle_slopes(asm, d, -sgn * 1e-5)
+    stiff = -axle_slopes(asm, d, -sgn * 1e-5)
     cap = axle_capacity(asm, d["alpha"], d["gamma"], fz, sgn)
     out = {}
     for i, name in enumerate(AXLES):

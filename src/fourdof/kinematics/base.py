@@ -315,3 +315,18 @@ class IndependentAxle(AxleKinematics):
     def describe(self) -> dict:
         return {"type": "independent", "left": self.left.describe(), "right": self.right.describe(),
                 "roll_centre_method": self.roll_centre_method}
+
+
+def static_state(kin) -> AxleState:
+    """``kin.evaluate(0.0, 0.0)``: the axle at static ride, kept on the model after the first
+    call (the built models are immutable; a batch of setups shares one model across its
+    members and asks for this state several times per member)."""
+    st = getattr(kin, "_static_state_memo", None)
+    if st is None:
+        st = kin.evaluate(0.0, 0.0)
+        try:
+            kin._static_state_memo = st
+        except AttributeError:  # pragma: no cover - a model without an instance dict
+            pass
+    return st
+

@@ -33,6 +33,7 @@ from .. import balance, chassis, roll, springs
 from ..conventions import CORNERS, G0, SIDE_SIGN
 from ..errors import InputError
 from ..kinematics import wheel
+from ..kinematics.base import static_state
 from ..state import STATE
 from ..tire.base import MirroredTire, TireForces
 from .options import OperatingPoint, SolveOptions
@@ -147,7 +148,7 @@ class Assembly:
         fzs = v.static_loads_N
         self.x_cg = float(np.sum(fzs * self.x) / np.sum(fzs))
         self.y_cg = v.mass.cg_y_m
-        st0 = [k.evaluate(0.0, 0.0) for k in self.kin]
+        st0 = [static_state(k) for k in self.kin]
         self.static_kin = st0
         self.y0 = np.array([float(st0[0].left.cp_y_m), float(st0[0].right.cp_y_m),
                             float(st0[1].left.cp_y_m), float(st0[1].right.cp_y_m)])
@@ -162,7 +163,7 @@ class Assembly:
         self.Q_static = q_s
         # the axles' own (not frozen) kinematics at static, for the springs block
         st_axle = (st0 if not o.freeze_motion_ratio
-                   else [a.kinematics.evaluate(0.0, 0.0) for a in self.axles])
+                   else [static_state(a.kinematics) for a in self.axles])
         self.preload = [springs.spring_preloads(a, q_s[2 * i:2 * i + 2], st_axle[i])
                         for i, a in enumerate(self.axles)]
         self.Q0_gen = [np.asarray(self.preload[i], float)

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..kinematics.base import AxleState
+from ..kinematics.base import static_state as _static
 
 BUMP_STOP_SMOOTHING_M = 5e-4
 
@@ -161,7 +162,7 @@ def spring_preloads(axle, static_sprung_loads_N, static_state: AxleState | None 
     Solves ``J(0)^T F = N`` with the static installation Jacobian (``static_state``: the
     axle's kinematic state at static, if already evaluated).
     """
-    st = axle.kinematics.evaluate(0.0, 0.0) if static_state is None else static_state
+    st = _static(axle.kinematics) if static_state is None else static_state
     J = np.asarray(st.spring_jacobian, float).reshape(2, 2)
     return np.linalg.solve(J.T, np.asarray(static_sprung_loads_N, float))
 
@@ -216,7 +217,7 @@ def roll_stiffness(axle, ch) -> dict:
 
 def axle_static_generalised(axle, preload_N) -> np.ndarray:
     """Generalised spring wheel forces at static travel [N] (left, right)."""
-    st = axle.kinematics.evaluate(0.0, 0.0)
+    st = _static(axle.kinematics)
     J = np.asarray(st.spring_jacobian, float).reshape(2, 2)
     return np.asarray(preload_N, float) @ J
 
@@ -231,7 +232,7 @@ def static_rates(axle, static_state: AxleState | None = None) -> dict:
     """
     from ..kinematics.base import channels_from_state
 
-    st = axle.kinematics.evaluate(0.0, 0.0) if static_state is None else static_state
+    st = _static(axle.kinematics) if static_state is None else static_state
     J = np.asarray(st.spring_jacobian, float).reshape(2, 2)
     k = np.diag([axle.springs[0].rate_N_per_m, axle.springs[1].rate_N_per_m])
     Ks = J.T @ k @ J

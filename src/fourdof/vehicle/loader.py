@@ -28,7 +28,7 @@ import numpy as np
 from ..config import Section, show_value
 from ..errors import FourDofError, InputError, KinematicsError, did_you_mean
 from ..kinematics import builders as _kinematics_builders  # noqa: F401  (registers them)
-from ..kinematics.base import AxleContext, AxleKinematics
+from ..kinematics.base import AxleContext, AxleKinematics, static_state
 from ..registry import KINEMATICS_TYPES, TIRE_TYPES, Registry
 from ..tire import builders as _tire_builders  # noqa: F401  (registers them)
 from ..tire.base import TireModel
@@ -459,7 +459,7 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
 def _check_static_kinematics(kin: AxleKinematics, ksec: Section) -> None:
     """Evaluate the kinematics at static ride: it must assemble and give finite ratios."""
     try:
-        st = kin.evaluate(0.0, 0.0)
+        st = static_state(kin)
     except FourDofError:
         raise
     except (ValueError, ArithmeticError) as exc:
