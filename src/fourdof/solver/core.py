@@ -78,20 +78,38 @@ class _BatchRow:
         self.row = row
 
 
-def _row0(obj, n: int):
-    """The first batch row of every array inside ``obj`` (dicts, tuples, lists, dataclasses)."""
+class _LazyRow(_BatchRow):
+    """Row ``k`` of a batched evaluation's details, cut out only when it is asked for."""
+
+    __slots__ = ("_src",)
+
+    def __init__(self, det, n: int, k: int) -> None:
+        self._src = (det, n, k)
+
+    @property
+    def row(self):  # type: ignore[override]
+        return _row(*self._src)
+
+
+def _row(obj, n: int, k: int = 0):
+    """Batch row ``k`` of every array inside ``obj`` (dicts, tuples, lists, dataclasses)."""
     import dataclasses
 
     if isinstance(obj, np.ndarray):
-        return obj[0] if obj.ndim and obj.shape[0] == n else obj
+        return obj[k] if obj.ndim and obj.shape[0] == n else obj
     if isinstance(obj, dict):
-        return {k: _row0(v, n) for k, v in obj.items()}
+        return {key: _row(v, n, k) for key, v in obj.items()}
     if isinstance(obj, list | tuple):
-        return type(obj)(_row0(v, n) for v in obj)
+        return type(obj)(_row(v, n, k) for v in obj)
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        return dataclasses.replace(obj, **{f.name: _row0(getattr(obj, f.name), n)
+        return dataclasses.replace(obj, **{f.name: _row(getattr(obj, f.name), n, k)
                                            for f in dataclasses.fields(obj) if f.init})
     return obj
+
+
+def _row0(obj, n: int):
+    """The first batch row of every array inside ``obj``."""
+    return _row(obj, n, 0)
 
 
 def _record(rec: ConvergenceRecord, it: int, norm: float, tol: float, max_it: int,
@@ -112,24 +130,39 @@ def _record(rec: ConvergenceRecord, it: int, norm: float, tol: float, max_it: in
     return False
 
 
-_PREFETCH_FROM = 0.25
-"""When the line search has rejected the full and the half step, every remaining trial (step
-fractions 1/4 down to 1/128) is evaluated in one batched call: past the limit the search runs
-to its end at every iteration, and one call of six rows costs little more than one point."""
+_PREFETCH_FROM = 0.5
+"""When the line search has rejected the full step, every remaining trial (step fractions 1/2
+down to 1/128) is evaluated in one batched call, together with the Jacobian perturbations of
+the last trial (kept whenever no earlier one is: the search's end, which a point past the
+limit reaches at every iteration). One call of 20 rows costs about what two points cost."""
 
-_TRIALS = tuple(0.5 ** k for k in range(2, 8))
+_TRIALS = tuple(0.5 ** k for k in range(1, 8))
+_LAST = _TRIALS[-1]
 
 
-def _prefetch(asm: Assembly, X, dx, op) -> dict[float, np.ndarray]:
-    """Physical residuals at X + t dx for the remaining line-search fractions ``_TRIALS``, in
-    one batched evaluation (row for row the numbers a single evaluation gives); empty when a
-    trial leaves the kinematic tables (the trials are then evaluated one by one)."""
+def _prefetch(asm: Assembly, X, dx, op):
+    """The remaining line-search trials X + t dx (``_TRIALS``) and the last one's Jacobian, in
+    one batched evaluation: ({t: (physical residuals, details)}, (scaled R, J, physical R,
+    details) at the last trial), row for row the numbers single evaluations and
+    ``_batch_with_jacobian`` give. ({}, None) when a row leaves the kinematic tables (the
+    trials are then evaluated one by one)."""
     t = np.array(_TRIALS)
+    h = _fd_steps(asm)
+    nt = len(_TRIALS)
+    Xb = np.empty((nt + N_STATES, N_STATES))
+    Xb[:nt] = X[None, :] + t[:, None] * dx[None, :]
+    Xl = X + _LAST * dx
+    Xb[nt:] = Xl[None, :] + np.diag(h)
+    n = Xb.shape[0]
     try:
-        Rb = asm.evaluate(X[None, :] + t[:, None] * dx[None, :], op)
+        Rb, det = asm.evaluate(Xb, op, full=True)
     except KinematicsError:
-        return {}
-    return {tk: Rb[k] for k, tk in enumerate(_TRIALS)}
+        return {}, None
+    pre = {tk: (Rb[k], _LazyRow(det, n, k)) for k, tk in enumerate(_TRIALS)}
+    Rs = Rb / asm.scale
+    k = nt - 1
+    J = (Rs[nt:] - Rs[k][None, :]).T / h[None, :]
+    return pre, (Rs[k], J, Rb[k], pre[_LAST][1])
 
 
 def _accepted(nn: float, norm: float, t: float) -> bool:
@@ -139,7 +172,16 @@ def _accepted(nn: float, norm: float, t: float) -> bool:
     return bool(np.isfinite(nn) and (nn < (1 - 1e-4 * t) * norm or t < 1.0 / 64))
 
 
-def newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
+def _outside_tables(asm: Assembly, X, op) -> bool:
+    """True when the point X alone puts a wheel outside its kinematic tables."""
+    try:
+        asm.evaluate(X, op)
+    except KinematicsError:
+        return True
+    return False
+
+
+def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
     """Newton's method with a backtracking line search.
 
     Every trial point is evaluated together with the forward-difference
@@ -148,6 +190,8 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
     answer (scaled residual < 1e-4) the point is evaluated alone and the
     Jacobian updated by Broyden's rank-one formula, refreshed by a batch as
     soon as a step fails to cut the residual tenfold.
+    ``restart`` (optional, a callable giving a new start) replaces a start X0 that is itself
+    outside the kinematic tables.
     Returns (X, (physical residuals, details) at X).
     """
     o = asm.options
@@ -156,11 +200,22 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
     try:
         R, J, Rp, det = _batch_with_jacobian(asm, X, op)
     except KinematicsError as exc:
-        # the start put a wheel outside its kinematic tables: start from static attitude
-        rec.message = f"start moved to static attitude ({exc})"
-        X[STATE.attitude] = 0.0
-        X[STATE.loads] = asm.Fz_static
-        R, J, Rp, det = _batch_with_jacobian(asm, X, op)
+        err: KinematicsError | None = exc
+        if restart is not None and _outside_tables(asm, X, op):
+            # the start itself is outside the tables (not only a perturbation of it): the
+            # new start, as if it had been given
+            X = np.array(restart(), float)
+            try:
+                R, J, Rp, det = _batch_with_jacobian(asm, X, op)
+                err = None
+            except KinematicsError as exc2:
+                err = exc2
+        if err is not None:
+            # the start put a wheel outside its kinematic tables: start from static attitude
+            rec.message = f"start moved to static attitude ({err})"
+            X[STATE.attitude] = 0.0
+            X[STATE.loads] = asm.Fz_static
+            R, J, Rp, det = _batch_with_jacobian(asm, X, op)
     nfev = 1
     n_jac = 1
     if float(np.max(np.abs(R))) < o.tolerance:  # already converged (a continuation start)
@@ -187,17 +242,17 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
         # close to the answer a Newton step lands inside the tolerance: try the point alone
         # before paying for its Jacobian
         final_guess = norm < _NEAR_CONVERGED
-        pre: dict[float, np.ndarray] = {}
+        pre: dict = {}
+        jac_last = None
         while True:
             Xn = X + t * dx
             if t == _PREFETCH_FROM:
-                pre = _prefetch(asm, X, dx, op)
+                pre, jac_last = _prefetch(asm, X, dx, op)
             try:
                 if final_guess or t < 1.0:
-                    # the point alone (or its row of the prefetched trials: the same numbers);
-                    # its details are fetched only if it is kept (``detn`` None until then)
+                    # the point alone (or its row of the prefetched trials: the same numbers)
                     if t in pre:
-                        Rpn, detn = pre[t], None
+                        Rpn, detn = pre[t]
                     else:
                         Rpn, detn = asm.evaluate(Xn, op, full=True)
                         detn = _BatchRow(detn)
@@ -214,9 +269,12 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
                     elif _accepted(nn, norm, t):
                         # the batch's row 0 is this very evaluation (bit for bit): pay for the
                         # Jacobian only for a trial the line search keeps
-                        Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
+                        if t == _LAST and jac_last is not None:
+                            Rn, Jn, Rpn, detn = jac_last
+                        else:
+                            Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
+                            nfev += 1
                         n_jac += 1
-                        nfev += 1
                 elif t >= 1.0:
                     Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
                     n_jac += 1
@@ -245,13 +303,12 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
         else:
             stalls = 0
         if Jn is None:  # accepted after backtracking: the exact Jacobian at the new point
-            Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
+            if t == _LAST and jac_last is not None:
+                Rn, Jn, Rpn, detn = jac_last
+            else:
+                Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
+                nfev += 1
             n_jac += 1
-            nfev += 1
-        elif detn is None:  # kept from the prefetched rows: its details, the same numbers
-            Rpn, detn = asm.evaluate(Xn, op, full=True)
-            detn = _BatchRow(detn)
-            nfev += 1
         X, R, J, Rp, det = Xn, Rn, Jn, Rpn, detn
         rec.iterations = it + 1
     rec.function_evaluations = nfev

@@ -48,14 +48,17 @@ def solve(vehicle, ay: float | None = None, speed: float | None = None,
     else:
         X0 = np.array(initial, float)
     rec = ConvergenceRecord(method=options.method, tolerance=options.tolerance)
-    if initial is not None:
-        try:
-            asm.evaluate(X0, op)
-        except KinematicsError:
-            X0 = asm.initial_state(op)
     if options.method == "newton":
-        X, det = newton(asm, op, X0, rec)
+        # a start outside the kinematic tables is replaced by the start estimate; Newton's
+        # first evaluation shows it (and checks the start alone only when that one fails)
+        restart = (lambda: asm.initial_state(op)) if initial is not None else None
+        X, det = newton(asm, op, X0, rec, restart=restart)
     else:
+        if initial is not None:
+            try:
+                asm.evaluate(X0, op)
+            except KinematicsError:
+                X0 = asm.initial_state(op)
         X, det = fixed_point(asm, op, X0, rec)
     rec.wall_time_s = time.perf_counter() - t0
     result = SolveResult.build(asm, op, X, rec, details=det)  # records the final residuals

@@ -86,8 +86,8 @@ def load_vehicle_data(data: Mapping[str, Any], *, source: str, base_dir: str | P
     """
     base = Path(base_dir)
     src = Path(source)
-    try:
-        same_dir = src.parent.resolve() == base.resolve()
+    try:  # the same folder spelled the same way needs no look at the file system
+        same_dir = src.parent == base or src.parent.resolve() == base.resolve()
     except OSError:  # pragma: no cover
         same_dir = False
     file = str(src) if same_dir else str(base / src.name)
