@@ -138,17 +138,21 @@ limit reaches at every iteration). One call of 20 rows costs about what two poin
 
 _TRIALS = tuple(0.5 ** k for k in range(1, 8))
 _LAST = _TRIALS[-1]
+_ALL_TRIALS = (1.0,) + _TRIALS
+"""After an iteration whose line search ran to its end, the next one's full step is prefetched
+with the rest (a point past the limit ends there every time)."""
 
 
-def _prefetch(asm: Assembly, X, dx, op):
-    """The remaining line-search trials X + t dx (``_TRIALS``) and the last one's Jacobian, in
+def _prefetch(asm: Assembly, X, dx, op, trials: tuple[float, ...] = _TRIALS):
+    """The line-search trials X + t dx (``trials``, ending at ``_LAST``) and the last one's
+    Jacobian, in
     one batched evaluation: ({t: (physical residuals, details)}, (scaled R, J, physical R,
     details) at the last trial), row for row the numbers single evaluations and
     ``_batch_with_jacobian`` give. ({}, None) when a row leaves the kinematic tables (the
     trials are then evaluated one by one)."""
-    t = np.array(_TRIALS)
+    t = np.array(trials)
     h = _fd_steps(asm)
-    nt = len(_TRIALS)
+    nt = len(trials)
     Xb = np.empty((nt + N_STATES, N_STATES))
     Xb[:nt] = X[None, :] + t[:, None] * dx[None, :]
     Xl = X + _LAST * dx
@@ -158,7 +162,7 @@ def _prefetch(asm: Assembly, X, dx, op):
         Rb, det = asm.evaluate(Xb, op, full=True)
     except KinematicsError:
         return {}, None
-    pre = {tk: (Rb[k], _LazyRow(det, n, k)) for k, tk in enumerate(_TRIALS)}
+    pre = {tk: (Rb[k], _LazyRow(det, n, k)) for k, tk in enumerate(trials)}
     Rs = Rb / asm.scale
     k = nt - 1
     J = (Rs[nt:] - Rs[k][None, :]).T / h[None, :]
@@ -226,6 +230,7 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
         return X, (Rp, _row0(det, N_STATES + 1))
     travel_error = None
     stalls = 0
+    at_end = False  # the last iteration's line search ran to its end
     for it in range(max_it + 1):
         norm = float(np.max(np.abs(R)))
         if _record(rec, it, norm, o.tolerance, max_it, "Newton"):
@@ -246,10 +251,12 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
         jac_last = None
         while True:
             Xn = X + t * dx
-            if t == _PREFETCH_FROM:
+            if t == 1.0 and at_end:
+                pre, jac_last = _prefetch(asm, X, dx, op, _ALL_TRIALS)
+            elif t == _PREFETCH_FROM and not pre:
                 pre, jac_last = _prefetch(asm, X, dx, op)
             try:
-                if final_guess or t < 1.0:
+                if final_guess or t < 1.0 or t in pre:
                     # the point alone (or its row of the prefetched trials: the same numbers)
                     if t in pre:
                         Rpn, detn = pre[t]
@@ -275,7 +282,9 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
                             Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
                             nfev += 1
                         n_jac += 1
-                elif t >= 1.0:
+                elif t >= 1.0 and (t not in pre or _accepted(float(np.max(np.abs(Rn))), norm, t)):
+                    # the full step with its Jacobian (a prefetched one only when it is kept:
+                    # the Jacobian's perturbations may leave the tables, which rejects it)
                     Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
                     n_jac += 1
                 nn = float(np.max(np.abs(Rn)))
@@ -310,6 +319,7 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
                 nfev += 1
             n_jac += 1
         X, R, J, Rp, det = Xn, Rn, Jn, Rpn, detn
+        at_end = t == _LAST
         rec.iterations = it + 1
     rec.function_evaluations = nfev
     rec.jacobian_evaluations = n_jac
