@@ -29,6 +29,9 @@ from ..errors import KinematicsError
 from ..state import STATE
 from .assembly import Assembly
 from .options import ConvergenceRecord, OperatingPoint
+from .rows import BatchRow as _BatchRow
+from .rows import LazyRow as _LazyRow
+from .rows import row0 as _row0
 
 N_STATES = STATE.size
 
@@ -67,49 +70,6 @@ _MAX_STALLS = 3
 _NEAR_CONVERGED = 1e-4
 """Scaled residual below which the next Newton point is evaluated on its own (its Jacobian
 then carried by Broyden's update while the residual keeps falling tenfold a step)."""
-
-
-class _BatchRow:
-    """Details of a single (not batched) evaluation, marked so they are not sliced again."""
-
-    __slots__ = ("row",)
-
-    def __init__(self, row) -> None:
-        self.row = row
-
-
-class _LazyRow(_BatchRow):
-    """Row ``k`` of a batched evaluation's details, cut out only when it is asked for."""
-
-    __slots__ = ("_src",)
-
-    def __init__(self, det, n: int, k: int) -> None:
-        self._src = (det, n, k)
-
-    @property
-    def row(self):  # type: ignore[override]
-        return _row(*self._src)
-
-
-def _row(obj, n: int, k: int = 0):
-    """Batch row ``k`` of every array inside ``obj`` (dicts, tuples, lists, dataclasses)."""
-    import dataclasses
-
-    if isinstance(obj, np.ndarray):
-        return obj[k] if obj.ndim and obj.shape[0] == n else obj
-    if isinstance(obj, dict):
-        return {key: _row(v, n, k) for key, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return type(obj)(_row(v, n, k) for v in obj)
-    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        return dataclasses.replace(obj, **{f.name: _row(getattr(obj, f.name), n, k)
-                                           for f in dataclasses.fields(obj) if f.init})
-    return obj
-
-
-def _row0(obj, n: int):
-    """The first batch row of every array inside ``obj``."""
-    return _row(obj, n, 0)
 
 
 def _record(rec: ConvergenceRecord, it: int, norm: float, tol: float, max_it: int,
