@@ -29,6 +29,9 @@ from ..errors import KinematicsError
 from ..state import STATE
 from .assembly import Assembly
 from .options import ConvergenceRecord, OperatingPoint
+from .rows import BatchRow as _BatchRow
+from .rows import LazyRow as _LazyRow
+from .rows import row0 as _row0
 
 N_STATES = STATE.size
 
@@ -69,31 +72,6 @@ _NEAR_CONVERGED = 1e-4
 then carried by Broyden's update while the residual keeps falling tenfold a step)."""
 
 
-class _BatchRow:
-    """Details of a single (not batched) evaluation, marked so they are not sliced again."""
-
-    __slots__ = ("row",)
-
-    def __init__(self, row) -> None:
-        self.row = row
-
-
-def _row0(obj, n: int):
-    """The first batch row of every array inside ``obj`` (dicts, tuples, lists, dataclasses)."""
-    import dataclasses
-
-    if isinstance(obj, np.ndarray):
-        return obj[0] if obj.ndim and obj.shape[0] == n else obj
-    if isinstance(obj, dict):
-        return {k: _row0(v, n) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return type(obj)(_row0(v, n) for v in obj)
-    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        return dataclasses.replace(obj, **{f.name: _row0(getattr(obj, f.name), n)
-                                           for f in dataclasses.fields(obj) if f.init})
-    return obj
-
-
 def _record(rec: ConvergenceRecord, it: int, norm: float, tol: float, max_it: int,
             method: str) -> bool:
     """Log iteration ``it``'s largest scaled residual; True when the iteration must stop."""
@@ -112,7 +90,62 @@ def _record(rec: ConvergenceRecord, it: int, norm: float, tol: float, max_it: in
     return False
 
 
-def newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
+_PREFETCH_FROM = 0.5
+"""When the line search has rejected the full step, every remaining trial (step fractions 1/2
+down to 1/128) is evaluated in one batched call, together with the Jacobian perturbations of
+the last trial (kept whenever no earlier one is: the search's end, which a point past the
+limit reaches at every iteration). One call of 20 rows costs about what two points cost."""
+
+_TRIALS = tuple(0.5 ** k for k in range(1, 8))
+_LAST = _TRIALS[-1]
+_ALL_TRIALS = (1.0,) + _TRIALS
+"""After an iteration whose line search ran to its end, the next one's full step is prefetched
+with the rest (a point past the limit ends there every time)."""
+
+
+def _prefetch(asm: Assembly, X, dx, op, trials: tuple[float, ...] = _TRIALS):
+    """The line-search trials X + t dx (``trials``, ending at ``_LAST``) and the last one's
+    Jacobian, in
+    one batched evaluation: ({t: (physical residuals, details)}, (scaled R, J, physical R,
+    details) at the last trial), row for row the numbers single evaluations and
+    ``_batch_with_jacobian`` give. ({}, None) when a row leaves the kinematic tables (the
+    trials are then evaluated one by one)."""
+    t = np.array(trials)
+    h = _fd_steps(asm)
+    nt = len(trials)
+    Xb = np.empty((nt + N_STATES, N_STATES))
+    Xb[:nt] = X[None, :] + t[:, None] * dx[None, :]
+    Xl = X + _LAST * dx
+    Xb[nt:] = Xl[None, :] + np.diag(h)
+    n = Xb.shape[0]
+    try:
+        Rb, det = asm.evaluate(Xb, op, full=True)
+    except KinematicsError:
+        return {}, None
+    pre = {tk: (Rb[k], _LazyRow(det, n, k)) for k, tk in enumerate(trials)}
+    Rs = Rb / asm.scale
+    k = nt - 1
+    J = (Rs[nt:] - Rs[k][None, :]).T / h[None, :]
+    return pre, (Rs[k], J, Rb[k], pre[_LAST][1])
+
+
+def _accepted(nn: float, norm: float, t: float) -> bool:
+    """The line search keeps a trial of step fraction ``t`` whose largest scaled residual is
+    ``nn`` (``norm`` at the current point): a finite residual with sufficient decrease, or the
+    last trial (t < 1/64)."""
+    return bool(np.isfinite(nn) and (nn < (1 - 1e-4 * t) * norm or t < 1.0 / 64))
+
+
+def _outside_tables(asm: Assembly, X, op) -> bool:
+    """True when the point X alone puts a wheel outside its kinematic tables."""
+    try:
+        asm.evaluate(X, op)
+    except KinematicsError:
+        return True
+    return False
+
+
+def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
     """Newton's method with a backtracking line search.
 
     Every trial point is evaluated together with the forward-difference
@@ -121,6 +154,8 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
     answer (scaled residual < 1e-4) the point is evaluated alone and the
     Jacobian updated by Broyden's rank-one formula, refreshed by a batch as
     soon as a step fails to cut the residual tenfold.
+    ``restart`` (optional, a callable giving a new start) replaces a start X0 that is itself
+    outside the kinematic tables.
     Returns (X, (physical residuals, details) at X).
     """
     o = asm.options
@@ -129,11 +164,22 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
     try:
         R, J, Rp, det = _batch_with_jacobian(asm, X, op)
     except KinematicsError as exc:
-        # the start put a wheel outside its kinematic tables: start from static attitude
-        rec.message = f"start moved to static attitude ({exc})"
-        X[STATE.attitude] = 0.0
-        X[STATE.loads] = asm.Fz_static
-        R, J, Rp, det = _batch_with_jacobian(asm, X, op)
+        err: KinematicsError | None = exc
+        if restart is not None and _outside_tables(asm, X, op):
+            # the start itself is outside the tables (not only a perturbation of it): the
+            # new start, as if it had been given
+            X = np.array(restart(), float)
+            try:
+                R, J, Rp, det = _batch_with_jacobian(asm, X, op)
+                err = None
+            except KinematicsError as exc2:
+                err = exc2
+        if err is not None:
+            # the start put a wheel outside its kinematic tables: start from static attitude
+            rec.message = f"start moved to static attitude ({err})"
+            X[STATE.attitude] = 0.0
+            X[STATE.loads] = asm.Fz_static
+            R, J, Rp, det = _batch_with_jacobian(asm, X, op)
     nfev = 1
     n_jac = 1
     if float(np.max(np.abs(R))) < o.tolerance:  # already converged (a continuation start)
@@ -144,6 +190,7 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
         return X, (Rp, _row0(det, N_STATES + 1))
     travel_error = None
     stalls = 0
+    at_end = False  # the last iteration's line search ran to its end
     for it in range(max_it + 1):
         norm = float(np.max(np.abs(R)))
         if _record(rec, it, norm, o.tolerance, max_it, "Newton"):
@@ -160,37 +207,51 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
         # close to the answer a Newton step lands inside the tolerance: try the point alone
         # before paying for its Jacobian
         final_guess = norm < _NEAR_CONVERGED
+        pre: dict = {}
+        jac_last = None
         while True:
             Xn = X + t * dx
+            if t == 1.0 and at_end:
+                pre, jac_last = _prefetch(asm, X, dx, op, _ALL_TRIALS)
+            elif t == _PREFETCH_FROM and not pre:
+                pre, jac_last = _prefetch(asm, X, dx, op)
             try:
-                if final_guess:
-                    Rpn, detn = asm.evaluate(Xn, op, full=True)
+                if final_guess or t < 1.0 or t in pre:
+                    # the point alone (or its row of the prefetched trials: the same numbers)
+                    if t in pre:
+                        Rpn, detn = pre[t]
+                    else:
+                        Rpn, detn = asm.evaluate(Xn, op, full=True)
+                        detn = _BatchRow(detn)
                     Rn = Rpn / asm.scale
+                    Jn = None  # a backtracking trial: its Jacobian is only wanted if it is kept
+                if final_guess:
                     nn = float(np.max(np.abs(Rn)))
-                    detn = _BatchRow(detn)
                     if nn < o.tolerance:
                         Jn = J  # converged: the Jacobian is not needed again
                     elif nn < 0.1 * norm:
                         # still converging fast: carry the Jacobian by Broyden's update
                         step = Xn - X
                         Jn = J + np.outer(Rn - R - J @ step, step) / float(step @ step)
-                    else:
-                        Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
+                    elif _accepted(nn, norm, t):
+                        # the batch's row 0 is this very evaluation (bit for bit): pay for the
+                        # Jacobian only for a trial the line search keeps
+                        if t == _LAST and jac_last is not None:
+                            Rn, Jn, Rpn, detn = jac_last
+                        else:
+                            Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
+                            nfev += 1
                         n_jac += 1
-                        nfev += 1
-                elif t < 1.0:
-                    # a backtracking trial: its Jacobian is only wanted if it is accepted
-                    Rpn, detn = asm.evaluate(Xn, op, full=True)
-                    Rn = Rpn / asm.scale
-                    Jn = None
-                else:
+                elif t >= 1.0 and (t not in pre or _accepted(float(np.max(np.abs(Rn))), norm, t)):
+                    # the full step with its Jacobian (a prefetched one only when it is kept:
+                    # the Jacobian's perturbations may leave the tables, which rejects it)
                     Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
                     n_jac += 1
                 nn = float(np.max(np.abs(Rn)))
             except KinematicsError as exc:  # a trial point outside the kinematic tables
                 travel_error, nn = str(exc), math.inf
             nfev += 1
-            if np.isfinite(nn) and (nn < (1 - 1e-4 * t) * norm or t < 1.0 / 64):
+            if _accepted(nn, norm, t):
                 break
             if t < 1.0 / 64:
                 break
@@ -211,10 +272,14 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord):
         else:
             stalls = 0
         if Jn is None:  # accepted after backtracking: the exact Jacobian at the new point
-            Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
+            if t == _LAST and jac_last is not None:
+                Rn, Jn, Rpn, detn = jac_last
+            else:
+                Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
+                nfev += 1
             n_jac += 1
-            nfev += 1
         X, R, J, Rp, det = Xn, Rn, Jn, Rpn, detn
+        at_end = t == _LAST
         rec.iterations = it + 1
     rec.function_evaluations = nfev
     rec.jacobian_evaluations = n_jac

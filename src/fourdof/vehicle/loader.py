@@ -28,7 +28,7 @@ import numpy as np
 from ..config import Section, show_value
 from ..errors import FourDofError, InputError, KinematicsError, did_you_mean
 from ..kinematics import builders as _kinematics_builders  # noqa: F401  (registers them)
-from ..kinematics.base import AxleContext, AxleKinematics
+from ..kinematics.base import AxleContext, AxleKinematics, static_state
 from ..registry import KINEMATICS_TYPES, TIRE_TYPES, Registry
 from ..tire import builders as _tire_builders  # noqa: F401  (registers them)
 from ..tire.base import TireModel
@@ -86,8 +86,8 @@ def load_vehicle_data(data: Mapping[str, Any], *, source: str, base_dir: str | P
     """
     base = Path(base_dir)
     src = Path(source)
-    try:
-        same_dir = src.parent.resolve() == base.resolve()
+    try:  # the same folder spelled the same way needs no look at the file system
+        same_dir = src.parent == base or src.parent.resolve() == base.resolve()
     except OSError:  # pragma: no cover
         same_dir = False
     file = str(src) if same_dir else str(base / src.name)
@@ -459,7 +459,7 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
 def _check_static_kinematics(kin: AxleKinematics, ksec: Section) -> None:
     """Evaluate the kinematics at static ride: it must assemble and give finite ratios."""
     try:
-        st = kin.evaluate(0.0, 0.0)
+        st = static_state(kin)
     except FourDofError:
         raise
     except (ValueError, ArithmeticError) as exc:
