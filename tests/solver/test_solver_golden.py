@@ -67,7 +67,7 @@ def test_fixed_point_past_the_limit_stops_flagged_and_bounded():
     ({"tolerance": 1e10}, "tolerance"),
     ({"tolerance": 0.0}, "tolerance"),
     ({"tolerance": float("nan")}, "tolerance"),
-    ({"kinematics": "static"}, "kinematics 'static' needs loads"),
+    ({"kinematics": "static"}, "found kinematics 'static' with loads 'full', expected loads"),
 ])
 def test_degenerate_solve_options_are_refused(kw, words):
     with pytest.raises(InputError, match=words):

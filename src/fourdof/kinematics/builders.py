@@ -455,6 +455,9 @@ def build_solid_axle(section: Section, *, context: AxleContext) -> AxleKinematic
                                                   max=1.0)
     bar_base = section.number("bar_base_m", None, positive=True)
     rng = section.number_list("travel_range_m", 2, None)
+    if rng is not None and not rng[0] < 0.0 < rng[1]:
+        raise section.error("travel_range_m", f"found [{rng[0]:g}, {rng[1]:g}], expected "
+                            "[droop, bump] with droop < 0 < bump")
     section.finish()
     irs = context.spring_installation_ratio
     return SolidAxle(track_m=t, spring_base_m=b, locating=loc,
@@ -464,4 +467,5 @@ def build_solid_axle(section: Section, *, context: AxleContext) -> AxleKinematic
                                         _or(context.static_camber_rad[1], 0.0)),
                      static_toe_in_rad=(_or(context.static_toe_in_rad[0], 0.0),
                                         _or(context.static_toe_in_rad[1], 0.0)),
-                     travel_range_m=tuple(rng) if rng else (-0.15, 0.15), **kw)
+                     travel_range_m=tuple(rng) if rng else (-0.15, 0.15),
+                     name=f"{context.axle} solid axle", **kw)

@@ -45,6 +45,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..errors import KinematicsError
 from .base import AxleKinematics, AxleState, CornerState
 
 
@@ -64,6 +65,9 @@ class SolidAxle(AxleKinematics):
     spring_ir : IR of each spring relative to the axle's motion at the spring [-]
     bar_base_m, bar_ir : the bar's arm-end base [m] and IR (None: no bar, IR 1 at spring base)
     static_camber_rad, static_toe_in_rad : per side (left, right) [rad]
+    travel_range_m : wheel travels (droop, bump) [m] the axle is valid over; a travel outside
+        it is a ``KinematicsError`` naming the axle (as a table's default ``extrapolate``)
+    name : the axle's name in messages
     """
 
     roll_centre_method = "solid_axle"
@@ -77,7 +81,8 @@ class SolidAxle(AxleKinematics):
                  bar_base_m: float | None = None, bar_ir: float = 1.0,
                  static_camber_rad: tuple[float, float] = (0.0, 0.0),
                  static_toe_in_rad: tuple[float, float] = (0.0, 0.0),
-                 travel_range_m: tuple[float, float] = (-0.15, 0.15)) -> None:
+                 travel_range_m: tuple[float, float] = (-0.15, 0.15),
+                 name: str = "solid axle") -> None:
         if locating not in ("panhard", "watts"):
             raise ValueError(f"locating must be 'panhard' or 'watts', got {locating!r}")
         if panhard_body_side not in ("left", "right"):
@@ -99,7 +104,10 @@ class SolidAxle(AxleKinematics):
         self.bar_ir = float(bar_ir)
         self.c0 = (float(static_camber_rad[0]), float(static_camber_rad[1]))
         self.toe0 = (float(static_toe_in_rad[0]), float(static_toe_in_rad[1]))
-        self._range = travel_range_m
+        self._range = (float(travel_range_m[0]), float(travel_range_m[1]))
+        if not self._range[0] < 0.0 < self._range[1]:
+            raise ValueError("travel_range_m must be (droop, bump) with droop < 0 < bump")
+        self.name = name
 
     @property
     def travel_range_m(self) -> tuple[float, float]:
@@ -120,10 +128,22 @@ class SolidAxle(AxleKinematics):
         h = z_ax + tan * (0.0 - y_a)
         return h, tan
 
+    def _check_range(self, sl: np.ndarray, sr: np.ndarray) -> None:
+        """Raise KinematicsError for a wheel travel outside ``travel_range_m``."""
+        lo, hi = self._range
+        tol = 1e-9
+        for side, s in (("left", sl), ("right", sr)):
+            if s.size and not (s.min() >= lo - tol and s.max() <= hi + tol):
+                bad = s[~((s >= lo - tol) & (s <= hi + tol))].flat[0]
+                raise KinematicsError(f"{self.name}: {side} wheel travel {bad * 1e3:.1f} mm is "
+                                      f"outside the axle's travel range {lo * 1e3:g}.."
+                                      f"{hi * 1e3:g} mm (travel_range_m)")
+
     def evaluate(self, travel_left: ArrayLike, travel_right: ArrayLike,
                  rack_m: ArrayLike = 0.0) -> AxleState:
         sl, sr = np.broadcast_arrays(np.asarray(travel_left, float),
                                      np.asarray(travel_right, float))
+        self._check_range(sl, sr)
         t, half = self.t, 0.5 * self.t
         z_a = 0.5 * (sl + sr)
         psi = (sl - sr) / t
