@@ -98,3 +98,18 @@ def test_solid_axle_bad_input():
     with pytest.raises(InputError, match="spring_base_m"):
         build({**PANHARD, "spring_base_m": 2.0})
     assert isinstance(build(PANHARD), SolidAxle)
+
+
+def test_travel_outside_the_declared_range_is_a_kinematics_error():
+    from fourdof.errors import KinematicsError
+
+    ax = build({**PANHARD, "travel_range_m": [-0.08, 0.10]})
+    assert ax.travel_range_m == (-0.08, 0.10)
+    ax.evaluate(np.array([-0.08, 0.10]), np.array([0.10, -0.08]))  # the ends are inside
+    with pytest.raises(KinematicsError, match=r"rear solid axle: right wheel travel -85\.0 mm "
+                                              r"is outside the axle's travel range -80\.\.100 mm"):
+        ax.evaluate(0.0, -0.085)
+    with pytest.raises(KinematicsError, match=r"left wheel travel 101\.0 mm"):
+        ax.evaluate_channels(np.array([0.0, 0.101]), 0.0)
+    with pytest.raises(InputError, match=r"travel_range_m.*droop < 0 < bump"):
+        build({**PANHARD, "travel_range_m": [0.01, 0.10]})
