@@ -330,6 +330,11 @@ def test_evaluate_and_packed_channels_agree_on_every_channel(case):
             np.testing.assert_allclose(packed, full, rtol=0, atol=1e-12, err_msg=name)
     np.testing.assert_allclose(ch.roll_centre_height_m, st.roll_centre_height_m, atol=1e-12)
     np.testing.assert_allclose(ch.roll_centre_lateral_m, st.roll_centre_lateral_m, atol=1e-12)
+    # a scalar travel on one side broadcasts against an array on the other
+    one = c.axle.evaluate_channels(sl[:, 0], 0.0)
+    assert one.values.shape == (sl.shape[0], 2, len(RAW_CHANNELS))
+    np.testing.assert_array_equal(one.values,
+                                  c.axle.evaluate_channels(sl[:, 0], 0.0 * sl[:, 0]).values)
 
 
 @pytest.mark.parametrize("frozen", [False, True], ids=["active", "frozen"])
