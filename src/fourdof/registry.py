@@ -8,6 +8,7 @@ so choosing a model is never a guess from which keys happen to be present.
 from __future__ import annotations
 
 import json
+import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any
@@ -23,7 +24,7 @@ class Registry:
         self._builders: dict[str, Callable[..., Any]] = {}
         self._docs: dict[str, str] = {}
         self._traits: dict[str, dict[str, Any]] = {}
-        self._reuse: dict[str, Any] | None = None
+        self._local = threading.local()  # the reuse memo of ``reusing_builds``, per thread
 
     def register(self, name: str, doc: str = "", **traits: Any
                  ) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
@@ -49,7 +50,8 @@ class Registry:
     def get(self, name: str) -> Callable[..., Any]:
         try:
             fn = self._builders[name]
-            return fn if self._reuse is None else self._reusing(name, fn)
+            memo = getattr(self._local, "reuse", None)
+            return fn if memo is None else self._reusing(name, fn, memo)
         except KeyError:
             raise KeyError(
                 f"unknown {self.role} type '{name}', expected one of {', '.join(self.names())}"
@@ -65,23 +67,22 @@ class Registry:
         path) and the same keywords returns the model it built the first time.
 
         For rebuilding one car many times with other setup values (``fourdof.setups``):
-        the built models are immutable, so the cars can share them.
+        the built models are immutable, so the cars can share them. The memo belongs to the
+        calling thread and lives only as long as the block, so threads (Dask workers in one
+        process) never see each other's builds, and a later build reads its files afresh.
         """
-        outer = self._reuse
-        self._reuse = {} if outer is None else outer
+        outer = getattr(self._local, "reuse", None)
+        self._local.reuse = {} if outer is None else outer
         try:
             yield
         finally:
-            self._reuse = outer
+            self._local.reuse = outer
 
-    def _reusing(self, name: str, fn: Callable[..., Any]) -> Callable[..., Any]:
-        memo = self._reuse
-
+    def _reusing(self, name: str, fn: Callable[..., Any], memo: dict[str, Any]
+                 ) -> Callable[..., Any]:
         def build(section: Any, **kw: Any) -> Any:
             key = json.dumps([name, str(section.file), section.path, section.data,
                               {k: repr(v) for k, v in kw.items()}], sort_keys=True, default=repr)
-            if memo is None:  # pragma: no cover - only called inside reusing_builds
-                return fn(section, **kw)
             if key not in memo:
                 memo[key] = fn(section, **kw)
             return memo[key]
