@@ -143,6 +143,7 @@ class SolveResult:
         }
         if v.steering.steering_ratio:
             body["steering_wheel_deg"] = body["steer_deg"] * v.steering.steering_ratio
+        body.update(_rack_and_steering_wheel(asm, x["steer"]))
         beta = x["body_slip"]
         a = op.lateral_acceleration_m_s2
         drag = float(v.aero.drag_N(op.speed_m_s))
@@ -224,6 +225,20 @@ class SolveResult:
 
     def summary(self) -> str:
         return force_path_summary(self)
+
+
+def _rack_and_steering_wheel(asm, delta_rad: float) -> dict:
+    """``rack_travel_m`` [m] and ``steering_wheel_angle_deg`` where the front wheels steer
+    through the linkage (empty otherwise): the rack travel that gives the road-wheel angle,
+    and the steering-wheel angle from the rack's travel per revolution (or the steering
+    ratio)."""
+    if not asm.linkage_steer[0]:
+        return {}
+    st = asm.kin[0].steer_summary(delta_rad, asm.vehicle.steering.steering_ratio)
+    out = {"rack_travel_m": st["rack_travel_m"]}
+    if st["steering_wheel_angle_rad"] is not None:
+        out["steering_wheel_angle_deg"] = st["steering_wheel_angle_rad"] * 180.0 / math.pi
+    return out
 
 
 def flatten(res: SolveResult) -> dict:
@@ -308,6 +323,11 @@ def force_path_summary(res: SolveResult) -> str:
     lines.append(f"  steer {res.body['steer_deg']:.3f} deg (road wheel), body slip "
                  f"{res.body['body_slip_deg']:.3f} deg, drive force to hold speed "
                  f"{b['drive_force_N']:.0f} N (drag {b['drag_N']:.0f} N)")
+    if "rack_travel_m" in res.body:
+        sw = res.body.get("steering_wheel_angle_deg")
+        lines.append(f"  rack travel {res.body['rack_travel_m'] * 1e3:.2f} mm (front wheels steer "
+                     "through the linkage)" + ("" if sw is None else
+                                               f", steering wheel {sw:.1f} deg"))
     lines.append(f"  ΣFz = {b['sum_normal_load_N']:.1f} N = weight + downforce "
                  f"{b['weight_plus_downforce_N']:.1f} N")
     lines.append("")

@@ -98,7 +98,7 @@ def test_ladder_and_audit_use_the_sweeps_limit(name):
     assert ladder(name).limit_g == lim == audit(name).limit_g
     assert ladder(name).radius_m == audit(name).radius_m == 50.0
     # the headline figure, as the README gives it
-    headline = {"formula_ford_a": 1.353, "winston_cup": 1.187}[name]
+    headline = {"formula_ford_a": 1.353, "winston_cup": 1.188}[name]
     assert round(lim, 3) == headline
 
 

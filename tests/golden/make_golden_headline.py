@@ -16,10 +16,11 @@ from fourdof.analyses.sweep import sweep
 REPO = Path(__file__).resolve().parents[2]
 CARS = ("formula_ford_a", "formula_ford_b", "cart_indy", "imsa_gts", "winston_cup")
 G = 9.80665
+PARAMETRIC = {"front.kinematics.steer": "parametric"}
 
 
-def headline(car: str) -> dict:
-    v = fourdof.load_vehicle(REPO / "examples" / car / "vehicle.toml")
+def headline(car: str, overrides: dict | None = None) -> dict:
+    v = fourdof.load_vehicle(REPO / "examples" / car / "vehicle.toml", overrides=overrides)
     sw = sweep(v, radius_m=50.0)
     g = sw.gradients
     it = []
@@ -48,6 +49,13 @@ def main() -> None:
                       "roll_front_deg_per_g": 5e-4, "roll_rear_deg_per_g": 5e-4,
                       "front_lt_share": 5e-4},
         "cars": {car: headline(car) for car in CARS},
+        "parametric_note": (
+            "The same figures with the front wheels steered by the parametric Ackermann form "
+            "(front.kinematics.steer = \"parametric\"), as every car was solved before the "
+            "solver steered double-wishbone fronts through the rack: these must not move. "
+            "The 'cars' figures of the hardpoint cars moved when the front wheels began to "
+            "steer through the linkage (Ackermann and steer camber from the tie rods)."),
+        "cars_parametric_steer": {car: headline(car, PARAMETRIC) for car in CARS},
     }
     out = REPO / "tests" / "data" / "golden_headline.json"
     out.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")

@@ -18,9 +18,21 @@ G = 9.80665
 
 @pytest.mark.parametrize("car", sorted(GOLDEN["cars"]))
 def test_headline_table_is_unchanged(car):
-    want = GOLDEN["cars"][car]
+    _check_headline(fourdof.load_vehicle(REPO / "examples" / car / "vehicle.toml"),
+                    GOLDEN["cars"][car])
+
+
+@pytest.mark.parametrize("car", sorted(GOLDEN["cars_parametric_steer"]))
+def test_parametric_steer_gives_the_headline_from_before_the_rack(car):
+    """With the parametric Ackermann form the figures are those every car had before the
+    front wheels steered through the linkage (stored beside the new ones, not moved)."""
+    v = fourdof.load_vehicle(REPO / "examples" / car / "vehicle.toml",
+                             overrides={"front.kinematics.steer": "parametric"})
+    _check_headline(v, GOLDEN["cars_parametric_steer"][car])
+
+
+def _check_headline(v, want):
     tol = GOLDEN["tolerance"]
-    v = fourdof.load_vehicle(REPO / "examples" / car / "vehicle.toml")
     sw = sweep(v, radius_m=50.0)
     assert sw.limit["lateral_acceleration_g"] == pytest.approx(want["limit_g"], abs=tol["limit_g"])
     assert sw.limit["cause"] == want["limit_cause"]

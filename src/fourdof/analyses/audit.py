@@ -213,7 +213,10 @@ def kinematic_recompute(vehicle, res: SolveResult) -> dict[str, dict[str, float]
 
     Travel = tyre deflection change − (axle heave + static contact-patch y · sin roll);
     camber to road = camber(body) − side · roll; steer = kinematic steer + steer input
-    (Ackermann split) at steered corners.
+    (Ackermann split) at steered corners. Where a steered axle steers through its linkage
+    (hardpoint corners and a rack) the corners are evaluated at the rack travel that gives
+    the road-wheel angle instead: their steer is then the whole wheel steer (Ackermann,
+    steer camber and bump steer at steer from the geometry), and no split is added.
     """
     out = {}
     delta = math.radians(res.body["steer_deg"])
@@ -234,10 +237,13 @@ def kinematic_recompute(vehicle, res: SolveResult) -> dict[str, dict[str, float]
             # a loaded tyre compresses: its wheel drops by (Fz - Fz_static) / k_tyre
             travel.append(-comp * (res.corners[CORNERS[i]]["normal_load_N"] - fz0[i])
                           - (z + y0[j] * math.sin(phi)))
-        st = axle.kinematics.evaluate(travel[0], travel[1])
+        linkage = axle.steered and axle.kinematics.steers_through_linkage
+        rack = float(axle.kinematics.rack_for_road_wheel_angle(delta)) if linkage else 0.0
+        st = axle.kinematics.evaluate(travel[0], travel[1], rack)
         for j, cs in enumerate((st.left, st.right)):
             i = 2 * ax + j
-            steer = float(cs.steer_rad) + ((dl, dr)[j] if axle.steered else 0.0)
+            parametric = axle.steered and not linkage
+            steer = float(cs.steer_rad) + ((dl, dr)[j] if parametric else 0.0)
             out[CORNERS[i]] = {"travel_m": travel[j],
                                "camber_deg": math.degrees(float(cs.camber_rad) - SIDE_SIGN[i] * phi),
                                "steer_deg": math.degrees(steer)}

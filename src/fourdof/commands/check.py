@@ -183,7 +183,10 @@ def format_summary(s: dict[str, Any], overrides: dict[str, Any] | None = None) -
           f"CD·A {ae['drag_area_m2']:.3f} m², air {ae['air_density_kg_per_m3']:.3f} kg/m³")
     stg = s["steering"]
     ratio = "-" if stg["steering_ratio"] is None else f"{stg['steering_ratio']:.1f}"
-    w(f"steering: Ackermann {stg['ackermann']:.2f}, ratio {ratio}")
+    if stg.get("front_steer") == "linkage":
+        w(f"steering: front wheels through the tie rods (rack travel), ratio {ratio}")
+    else:
+        w(f"steering: Ackermann {stg['ackermann']:.2f}, ratio {ratio}")
     if s["notes"]:
         w("")
         w("notes")

@@ -335,7 +335,7 @@ def build_double_wishbone(section: Section, *, context: AxleContext) -> AxleKine
                              f"{cp[1] * 1e3:.1f} mm (track {2e3 * abs(cp[1]):.0f} mm) but the "
                              f"axle's track is {context.track_m * 1e3:.0f} mm", file=where)
         corners.append(c)
-    if context.steered:
+    if steer_kw.pop("steer", "parametric") == "linkage":
         from .steer import SteeredAxle
 
         return SteeredAxle(corners[0], corners[1], context.static_camber_rad,
@@ -345,14 +345,21 @@ def build_double_wishbone(section: Section, *, context: AxleContext) -> AxleKine
 
 
 def _steer_keys(section: Section, context: AxleContext) -> dict:
-    """``rack_range_mm``, ``rack_step_mm`` and ``rack_travel_per_rev_mm`` of a steered axle."""
-    keys = [k for k in ("rack_range_mm", "rack_range_m", "rack_step_mm", "rack_step_m",
+    """``steer``, ``rack_range_mm``, ``rack_step_mm`` and ``rack_travel_per_rev_mm`` of a
+    steered axle.
+
+    ``steer = "linkage"`` (the default) steers each wheel through its tie rod from one rack
+    travel (:class:`~fourdof.kinematics.steer.SteeredAxle`); ``steer = "parametric"`` keeps
+    the travel-only corners and the parametric Ackermann of ``[steering]`` (for comparison).
+    """
+    keys = [k for k in ("steer", "rack_range_mm", "rack_range_m", "rack_step_mm", "rack_step_m",
                         "rack_travel_per_rev_mm", "rack_travel_per_rev_m") if section.has(k)]
     if not context.steered:
         if keys:
             raise section.error(keys[0], f"the {context.axle} axle is not steered; rack keys "
                                 "belong on a steered axle")
         return {}
+    mode = section.string("steer", "linkage", choices=("linkage", "parametric"))
     rng = (-0.03, 0.03)
     for k in ("rack_range_mm", "rack_range_m"):
         if section.has(k):
@@ -369,7 +376,8 @@ def _steer_keys(section: Section, context: AxleContext) -> dict:
     if per_rev is not None and per_rev > 1.0:
         raise section.error("rack_travel_per_rev_mm", f"found {per_rev * 1e3:g} mm, expected at "
                             "most 1000 mm of rack travel per steering-wheel revolution")
-    return {"rack_range_m": rng, "rack_step_m": rstep, "rack_travel_per_rev_m": per_rev}
+    return {"steer": mode, "rack_range_m": rng, "rack_step_m": rstep,
+            "rack_travel_per_rev_m": per_rev}
 
 
 _CORNER_CACHE: dict[bytes, object] = {}

@@ -180,15 +180,29 @@ class SteeredAxle(IndependentAxle):
             self._grids["pair"] = np.stack([gl.c[..., :8], gr.c[..., :8]]) if same else None
         return self
 
-    def _fix_channels(self, v: np.ndarray, s: np.ndarray, i: int) -> np.ndarray:
-        """Corner ``i``'s spring/bar channels where they are not the linkage's, and the shims."""
+    def _fix_channels(self, v: np.ndarray, s: np.ndarray, i: int, rack=None) -> np.ndarray:
+        """Corner ``i``'s spring/bar channels where they are not the linkage's, and the shims.
+
+        A frozen corner (installation ratios held at static) keeps its frozen travel tables
+        plus the spring and bar travel the rack itself gives at that wheel travel (the
+        steer's jacking from castor and kingpin inclination is geometry, not a ratio).
+        """
         corner = (self.left, self.right)[i]
         if not corner.has_spring or not corner.has_bar or corner._frozen:
             v1 = corner.raw(s)
+            steer_travel = None
+            if corner._frozen and rack is not None and np.any(rack):
+                g = self._grids[("left", "right")[i]]
+                steer_travel = v[..., [4, 6]] - g(s, np.zeros_like(s))[..., [4, 6]]
             if not corner.has_spring or corner._frozen:
                 v[..., 4:6] = v1[..., 4:6]
             if not corner.has_bar or corner._frozen:
                 v[..., 6:8] = v1[..., 6:8]
+            if steer_travel is not None:
+                if corner.has_spring:
+                    v[..., 4] += steer_travel[..., 0]
+                if corner.has_bar:
+                    v[..., 6] += steer_travel[..., 1]
         v[..., 0] += self._camber_shift[i]
         v[..., 1] += self._steer_shift[i]
         return v
@@ -197,7 +211,7 @@ class SteeredAxle(IndependentAxle):
         self.prepare()
         v = self._grids[("left", "right")[i]](travel, rack)
         s = np.broadcast_to(np.asarray(travel, float), v.shape[:-1])
-        return self._fix_channels(v, s, i)
+        return self._fix_channels(v, s, i, np.broadcast_to(np.asarray(rack, float), s.shape))
 
     def evaluate_channels_at_rack(self, travel_left: ArrayLike, travel_right: ArrayLike,
                                   rack_m: ArrayLike) -> AxleChannels:
@@ -224,7 +238,7 @@ class SteeredAxle(IndependentAxle):
             i, j, t, u = g.locate(s, r)
             v = _horner2(pair[_PAIR, i, j], t, u)
             for k in range(2):
-                self._fix_channels(v[..., k, :], s[..., k], k)
+                self._fix_channels(v[..., k, :], s[..., k], k, r[..., k])
         h, y, _par = roll_centre_from_lines(v[..., 0, 2], v[..., 0, 3], v[..., 1, 2],
                                             v[..., 1, 3])
         return AxleChannels(values=v, spring_jacobian=None, bar_jacobian=None,
@@ -275,16 +289,21 @@ class SteeredAxle(IndependentAxle):
                                   " mm; reduce rack_range_mm")
         sign = 1.0 if d[0] > 0 else -1.0
         order = slice(None) if sign > 0 else slice(None, None, -1)
+        f = CubicSpline(r, delta)
+        # where static ride (travel 0) is a travel node of both grids, the grid's road-wheel
+        # angle along the rack is exactly this 1-D spline (the same not-a-knot spline through
+        # the same node values), so the inverse can iterate on it cheaply
+        exact = bool(np.any(gl.s == 0.0) and np.any(gr.s == 0.0))
         return {"delta": delta, "rack": r, "sign": sign,
                 "rack_of_delta": CubicSpline(delta[order], r[order]),
-                "delta_of_rack": CubicSpline(r, delta)}
+                "delta_of_rack": f, "slope_of_rack": f.derivative(), "exact_1d": exact,
+                "range": (float(delta.min()), float(delta.max()))}
 
     @property
     def road_wheel_range_rad(self) -> tuple[float, float]:
         """Road-wheel angles [rad] the rack range covers (lowest, highest)."""
         self.prepare()
-        d = self._grids["map"]["delta"]
-        return float(d.min()), float(d.max())
+        return self._grids["map"]["range"]
 
     def rack_for_road_wheel_angle(self, delta_rad: ArrayLike) -> np.ndarray:
         """Rack travel [m] that gives the road-wheel angle [rad] (mean of both wheels' steer
@@ -300,9 +319,10 @@ class SteeredAxle(IndependentAxle):
                 f"mm gives ({math.degrees(lo):.2f}..{math.degrees(hi):.2f} deg)")
         m = self._grids["map"]
         r = m["rack_of_delta"](d)  # the spline inverse, then Newton on the grid's own angle
-        dd = m["delta_of_rack"].derivative()
+        dd = m["slope_of_rack"]
+        angle = m["delta_of_rack"] if m["exact_1d"] else self.road_wheel_angle
         for _ in range(3):
-            r = r - (self.road_wheel_angle(r) - d) / dd(r)
+            r = r - (angle(r) - d) / dd(r)
         return r
 
     def road_wheel_angle(self, rack_m: ArrayLike) -> np.ndarray:
@@ -324,6 +344,28 @@ class SteeredAxle(IndependentAxle):
         self.prepare()
         sign = self._grids["map"]["sign"]
         return sign * 2.0 * math.pi * np.asarray(rack_m, float) / self.rack_travel_per_rev_m
+
+    def evaluate_channels_at_road_wheel_angle(self, travel_left: ArrayLike,
+                                              travel_right: ArrayLike,
+                                              delta_rad: ArrayLike) -> AxleChannels:
+        """Both corners' solver channels at their travels [m] and the rack travel that gives
+        the road-wheel angle ``delta_rad`` [rad] (:meth:`rack_for_road_wheel_angle`); the
+        steer channel is each wheel's whole steer (see :meth:`evaluate_channels_at_rack`)."""
+        return self.evaluate_channels_at_rack(travel_left, travel_right,
+                                              self.rack_for_road_wheel_angle(delta_rad))
+
+    def steer_summary(self, delta_rad: float, steering_ratio: float | None = None) -> dict:
+        """Rack travel [m] and steering-wheel angle [rad] at road-wheel angle ``delta_rad``.
+
+        The steering-wheel angle comes from the rack's travel per revolution where the car
+        file gives it, else from ``steering_ratio`` x road-wheel angle, else None.
+        """
+        rack = float(self.rack_for_road_wheel_angle(delta_rad))
+        sw = self.steering_wheel_angle(rack)
+        if sw is None and steering_ratio:
+            sw = steering_ratio * float(delta_rad)
+        return {"rack_travel_m": rack,
+                "steering_wheel_angle_rad": None if sw is None else float(sw)}
 
     def frozen_motion_ratio(self) -> SteeredAxle:
         return SteeredAxle(self.left.frozen_motion_ratio(), self.right.frozen_motion_ratio(),

@@ -33,9 +33,20 @@ class _GroupedAxleKinematics:
         self.n = n
 
     def evaluate_channels(self, travel_left, travel_right) -> AxleChannels:
+        return self._gathered("evaluate_channels", travel_left, travel_right)
+
+    def evaluate_channels_at_road_wheel_angle(self, travel_left, travel_right,
+                                              delta_rad) -> AxleChannels:
+        """Each group's steered channels (linkage steer) at its setups' road-wheel angles."""
+        delta = np.broadcast_to(delta_rad, travel_left.shape)
+        return self._gathered("evaluate_channels_at_road_wheel_angle", travel_left,
+                              travel_right, delta)
+
+    def _gathered(self, method: str, travel_left, travel_right, *more) -> AxleChannels:
         if len(self.groups) == 1:
-            return self.groups[0][0].evaluate_channels(travel_left, travel_right)
-        parts = [(members, kin.evaluate_channels(travel_left[members], travel_right[members]))
+            return getattr(self.groups[0][0], method)(travel_left, travel_right, *more)
+        parts = [(members, getattr(kin, method)(travel_left[members], travel_right[members],
+                                                *(m[members] for m in more)))
                  for kin, members in self.groups]
         first = parts[0][1]
         shape = travel_left.shape
@@ -74,6 +85,7 @@ class SetupStack(Assembly):
         self.options = m0.options
         self.rigid = m0.rigid
         self.steered = m0.steered
+        self.linkage_steer, self.parametric_steer = m0.linkage_steer, m0.parametric_steer
         self._drive_corners = None
         self.axles = m0.axles
 

@@ -31,7 +31,7 @@ import numpy as np
 
 from .. import balance, chassis, roll, springs
 from ..conventions import CORNERS, G0, SIDE_SIGN
-from ..errors import InputError
+from ..errors import InputError, KinematicsError
 from ..kinematics import wheel
 from ..state import STATE
 from ..tire.base import MirroredTire, TireForces
@@ -140,6 +140,8 @@ class Assembly:
         self.axles = (v.front, v.rear)
         self.aero = v.aero
         self.steered = (v.front.steered, v.rear.steered)
+        self.linkage_steer, self.parametric_steer = linkage_steer(self.kin, self.steered,
+                                                                  v.source_file)
         self.ackermann = v.steering.ackermann
         self.cg_height = v.mass.cg_height_m
         self.x = np.array([v.front.x_m, v.front.x_m, v.rear.x_m, v.rear.x_m])
@@ -235,10 +237,29 @@ class Assembly:
         """Fy and Mz of the four corners (..., 4) in each tyre's ISO-W frame."""
         return group_tire_forces(self.tire_groups, alpha, gamma, fz, self.options.aligning_moment)
 
-    def axle_channels(self, travel):
-        """The kinematics block of each axle at the corners' travel (..., 4): AxleChannels."""
-        return [self.kin[i].evaluate_channels(travel[..., 2 * i], travel[..., 2 * i + 1])
-                for i in range(2)]
+    def axle_channels(self, travel, delta=None, static: bool = False):
+        """The kinematics block of each axle at the corners' travel (..., 4): AxleChannels.
+
+        An axle that steers through its linkage (``linkage_steer``) is evaluated at the rack
+        travel of the road-wheel angle ``delta`` [rad]: its steer channel is then each
+        wheel's whole steer (Ackermann, steer camber and bump steer from the geometry).
+        With ``static`` (kinematics "static": camber and force lines held at static) such an
+        axle keeps every channel at static ride and rack 0 except the wheels' steer, which
+        still comes from the rack through the tie rods.
+        """
+        out = []
+        for i in range(2):
+            tl, tr = travel[..., 2 * i], travel[..., 2 * i + 1]
+            if not self.linkage_steer[i]:
+                out.append(self.kin[i].evaluate_channels(tl, tr))
+                continue
+            ch = self.kin[i].evaluate_channels_at_road_wheel_angle(tl, tr, delta)
+            if static:
+                steer = ch.values[..., 1]
+                ch = self.kin[i].evaluate_channels(tl, tr)
+                ch.values[..., 1] = steer
+            out.append(ch)
+        return out
 
     def elastic_forces(self, i: int, ch, travel):
         """The springs & bars block of axle ``i``: total elastic wheel force change [N] (..., 2)."""
@@ -278,12 +299,12 @@ class Assembly:
         phic = phi[..., _AXLE_OF_CORNER]
         travel = wheel.wheel_travel(zc, phic, Fz, self.Fz_static, self.y0, self.compliance)
         travel_k = travel if kin_on else np.zeros_like(travel)
-        chs = self.axle_channels(travel_k)
+        chs = self.axle_channels(travel_k, delta, static=not kin_on)
         kv = np.concatenate([chs[0].values, chs[1].values], -2)  # (..., 4 corners, 8 channels)
         y_cp = kv[..., 2]
         # balance block: each wheel's steer and slip angle
         steer = balance.wheel_steer(delta, kv[..., 1], self.track[..., 0], self.L,
-                                    self.ackermann, *self.steered)
+                                    self.ackermann, *self.parametric_steer)
         camber = wheel.road_camber(kv[..., 0], phic if body_on else np.zeros_like(phic),
                                    SIDE_SIGN)
         gamma = wheel.inclination(camber, SIDE_SIGN)
@@ -512,6 +533,25 @@ class Assembly:
         beta = alpha_ax[1] + self.L / op.radius_m
         X[STATE.body_slip] = beta
         X[STATE.steer] = beta - alpha_ax[0]
+
+
+def linkage_steer(kin, steered, source_file=None) -> tuple[tuple, tuple]:
+    """Per axle, (steers through its linkage, steers by the parametric Ackermann form).
+
+    A steered axle whose kinematics steer each wheel through its tie rod
+    (``steers_through_linkage``, hardpoint corners) has its travel x rack grid built here,
+    once per assembly; every other steered axle keeps ``balance.wheel_steer_front``.
+    """
+    link = tuple(bool(steered[i] and getattr(kin[i], "steers_through_linkage", False))
+                 for i in range(2))
+    for i in range(2):
+        if link[i]:
+            try:
+                kin[i].prepare()
+            except KinematicsError as exc:  # the geometry cannot reach the rack range
+                raise InputError(f"the steer grid cannot be built: {exc}", file=source_file,
+                                 key=f"{('front', 'rear')[i]}.kinematics.rack_range_mm") from None
+    return link, tuple(bool(steered[i] and not link[i]) for i in range(2))
 
 
 def get_assembly(vehicle, options: SolveOptions) -> Assembly:

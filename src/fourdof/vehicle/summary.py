@@ -158,6 +158,9 @@ def vehicle_summary(v: Vehicle) -> dict[str, Any]:
                  "front_share": v.aero.front_share, "drag_area_m2": v.aero.drag_area_m2,
                  "air_density_kg_per_m3": v.aero.air_density_kg_per_m3},
         "steering": {"ackermann": v.steering.ackermann,
-                     "steering_ratio": v.steering.steering_ratio},
+                     "steering_ratio": v.steering.steering_ratio,
+                     "front_steer": ("linkage" if v.front.steered
+                                     and v.front.kinematics.steers_through_linkage
+                                     else "parametric")},
         "notes": [n for n in v.notes.split("\n") if n],
     }
