@@ -8,8 +8,8 @@ from dataclasses import dataclass, field
 from ..errors import InputError
 
 MAX_TOLERANCE = 1e-3
-"""Largest accepted tolerance on the scaled residuals: a looser one would pass starting
-estimates (which are off by a few per cent of the weight) as converged."""
+"""Largest accepted tolerance on the scaled residuals: a looser one can pass a starting
+estimate (off by up to some per cent of the weight) as converged."""
 
 MAX_SPEED_M_S = 1000.0
 """Largest accepted speed [m/s] (no car on tyres goes near it; it keeps V^2 finite)."""
@@ -28,8 +28,11 @@ class SolveOptions:
     """How to solve, and which blocks are connected (the convergence ladder switches them).
 
     method : "newton" (default) or "fixed-point"
-    tolerance : on the scaled residuals (forces / weight, moments / (weight * wheelbase))
-    max_iterations : iteration cap (default 60 Newton, 2000 fixed-point)
+    tolerance : on the scaled residuals (forces / weight, moments / (weight * wheelbase)),
+                in (0, 1e-3]
+    max_iterations : iteration cap, 1..100000 (default 60 Newton, 2000 fixed-point); Newton
+                     also stops after 3 steps in a row that cut the residual by < 0.1 %, the
+                     fixed-point loop after 100 iterations that cut it by < 1 %
     relaxation : fixed-point relaxation factor in (0, 1]
     loads : "full" (roll/load-transfer block), "rigid_split" (axle load transfer =
             axle lateral force x CG height / track, no roll model) or "static"
@@ -67,10 +70,13 @@ class SolveOptions:
                              "'combined'", key="drive")
         if self.kinematics not in ("full", "static"):
             raise InputError(f"kinematics '{self.kinematics}' is not known", key="kinematics")
+        if self.kinematics == "static" and self.loads == "full":
+            raise InputError("kinematics 'static' needs loads 'static' or 'rigid_split': with the "
+                             "roll model on, the springs act through the kinematics, and frozen "
+                             "kinematics leave the body without stiffness", key="kinematics")
         if not (isinstance(self.tolerance, int | float) and 0.0 < self.tolerance <= MAX_TOLERANCE):
             raise InputError(f"tolerance {self.tolerance} is outside (0, {MAX_TOLERANCE:g}]: "
-                             "the scaled residuals of a starting estimate are already about "
-                             "1e-2, so a looser tolerance would pass them unsolved",
+                             "a looser tolerance can pass a starting estimate as converged",
                              key="tolerance")
         mi = self.max_iterations
         if mi is not None and (isinstance(mi, bool) or not isinstance(mi, int)
