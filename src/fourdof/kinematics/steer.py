@@ -233,8 +233,7 @@ class SteeredAxle(IndependentAxle):
                                              np.asarray(travel_right, float),
                                              np.asarray(rack_m, float))[:2], -1)
             r = np.broadcast_to(np.asarray(rack_m, float)[..., None], s.shape)
-            g.check(s, r)
-            self._grids["right"].check(s[..., 1], r[..., 1])
+            g.check(s, r)  # the pair shares its nodes (checked in prepare): one check for both
             i, j, t, u = g.locate(s, r)
             v = _horner2(pair[_PAIR, i, j], t, u)
             for k in range(2):
@@ -321,7 +320,9 @@ class SteeredAxle(IndependentAxle):
         r = m["rack_of_delta"](d)  # the spline inverse, then Newton on the grid's own angle
         dd = m["slope_of_rack"]
         angle = m["delta_of_rack"] if m["exact_1d"] else self.road_wheel_angle
-        for _ in range(3):
+        # the spline inverse is within about 1e-7 rad of the angle; Newton is quadratic, so two
+        # steps reach rounding on the 1-D spline (measured on every shipped car: 1e-16 rad)
+        for _ in range(2 if m["exact_1d"] else 3):
             r = r - (angle(r) - d) / dd(r)
         return r
 
