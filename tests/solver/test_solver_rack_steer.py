@@ -206,6 +206,8 @@ def test_solve_batch_and_solve_setups_equal_single_solves(cars, hairpin):
                                        rtol=1e-9, atol=1e-12)
             assert member.body["rack_travel_m"] == pytest.approx(single.body["rack_travel_m"],
                                                                  rel=1e-9, abs=1e-12)
+            assert sets.columns["rack_travel_m"][i, j] == pytest.approx(
+                single.body["rack_travel_m"], rel=1e-9, abs=1e-12)
             for c in ("FL", "FR"):
                 for k in ("steer_deg", "camber_deg", "normal_load_N"):
                     assert member.corners[c][k] == pytest.approx(single.corners[c][k],

@@ -301,6 +301,8 @@ def _columns(stack: SetupStack, res: SetupBatchResult, d) -> dict[str, np.ndarra
             "steer_deg": X[..., STATE.steer] * deg, "body_slip_deg": X[..., STATE.body_slip] * deg,
             "roll_front_deg": X[..., STATE.roll_front] * deg,
             "roll_rear_deg": X[..., STATE.roll_rear] * deg}
+    if stack.linkage_steer[0]:  # front wheels steered through the tie rods
+        cols["rack_travel_m"] = stack.kin[0].rack_travel_m(X[..., STATE.steer])
     loads = X[..., STATE.loads]
     for k, c in enumerate(("FL", "FR", "RL", "RR")):
         cols[f"{c}_normal_load_N"] = loads[..., k]

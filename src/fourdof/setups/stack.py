@@ -42,6 +42,17 @@ class _GroupedAxleKinematics:
         return self._gathered("evaluate_channels_at_road_wheel_angle", travel_left,
                               travel_right, delta)
 
+    def rack_travel_m(self, delta_rad) -> np.ndarray:
+        """Rack travel [m] (N, B) at the setups' road-wheel angles (linkage steer); NaN where
+        an angle is beyond what a setup's rack range gives (only unconverged points)."""
+        out = np.full(np.shape(delta_rad), np.nan)
+        for kin, members in self.groups:
+            d = np.asarray(delta_rad)[members]
+            lo, hi = kin.road_wheel_range_rad
+            ok = (d >= lo) & (d <= hi)
+            out[members] = np.where(ok, kin.rack_for_road_wheel_angle(np.clip(d, lo, hi)), np.nan)
+        return out
+
     def _gathered(self, method: str, travel_left, travel_right, *more) -> AxleChannels:
         if len(self.groups) == 1:
             return getattr(self.groups[0][0], method)(travel_left, travel_right, *more)
