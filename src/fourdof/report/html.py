@@ -171,8 +171,10 @@ def car_section(vehicle) -> str:
         ["chassis", chs],
         ["aero", f"CL·A {fmt(ae['downforce_area_m2'], '.3f')} m², front share "
                  f"{100 * ae['front_share']:.1f} %, CD·A {fmt(ae['drag_area_m2'], '.3f')} m²"],
-        ["steering", f"Ackermann {fmt(st['ackermann'], '.2f')}, ratio "
-                     f"{fmt(st['steering_ratio'], '.1f')}"],
+        ["steering", ("front wheels through the tie rods (rack travel)"
+                      if st.get("front_steer") == "linkage"
+                      else f"Ackermann {fmt(st['ackermann'], '.2f')}")
+                     + f", ratio {fmt(st['steering_ratio'], '.1f')}"],
         ["front share of roll stiffness", "–" if s["roll_stiffness_front_share"] is None
          else f"{100 * s['roll_stiffness_front_share']:.1f} %"],
     ], numeric_from=99))
