@@ -232,3 +232,18 @@ def test_frozen_motion_ratio_keeps_the_spring_travel_the_rack_gives(cars):
     np.testing.assert_allclose(frz[:, 5], [float(st.spring_ir) for st in st0], rtol=0,
                                atol=1e-12)
     np.testing.assert_allclose(frz[:, :4], act[:, :4], rtol=0, atol=0)  # geometry unchanged
+
+
+@pytest.mark.parametrize("car, key, value, words", [
+    ("formula_ford_a", "front.kinematics.steer", "bogus", "expected one of linkage, parametric"),
+    ("formula_ford_a", "rear.kinematics.steer", "linkage", "not steered"),
+    ("minimal", "front.kinematics.steer", "linkage", "unknown key"),
+])
+def test_the_steer_key_is_checked(car, key, value, words, capsys):
+    from fourdof.cli import main
+
+    path = CAR.parents[1] / car / "vehicle.toml"
+    assert main(["solve", str(path), "--ay", "0.5", "--radius", "15",
+                 "--set", f"{key}={value}"]) == 2
+    err = capsys.readouterr().err
+    assert key in err and words in err and "Traceback" not in err
