@@ -123,10 +123,11 @@ class SolveResult:
                 "roll_centre_height_m": float(ch.roll_centre_height_m),
                 "roll_centre_lateral_m": float(ch.roll_centre_lateral_m),
                 "load_transfer_N": split,
+                "track_m": float(asm.axles[ax].track_m),
                 "downforce_N": float(d["downforce"][ax]),
             }
-        lt_f = axles["front"]["load_transfer_N"]["total"] * v.front.track_m
-        lt_r = axles["rear"]["load_transfer_N"]["total"] * v.rear.track_m
+        lt_f = axles["front"]["load_transfer_N"]["total"] * axles["front"]["track_m"]
+        lt_r = axles["rear"]["load_transfer_N"]["total"] * axles["rear"]["track_m"]
         share = lt_f / (lt_f + lt_r) if abs(lt_f + lt_r) > 1e-9 else float("nan")
         x = STATE.as_dict(X)
         phi_f, phi_r = x["roll_front"], x["roll_rear"]

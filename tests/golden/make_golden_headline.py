@@ -54,7 +54,11 @@ def main() -> None:
             "(front.kinematics.steer = \"parametric\"), as every car was solved before the "
             "solver steered double-wishbone fronts through the rack: these must not move. "
             "The 'cars' figures of the hardpoint cars moved when the front wheels began to "
-            "steer through the linkage (Ackermann and steer camber from the tie rods)."),
+            "steer through the linkage (Ackermann and steer camber from the tie rods). "
+            "front_lt_share is the linear-range slope ratio of the axles' load-transfer "
+            "moments (it was the mean of the per-point shares, which the steer's diagonal "
+            "jacking at zero a_y distorts; the change moved winston_cup 0.638 -> 0.640 and "
+            "no other car at 5e-4)."),
         "cars_parametric_steer": {car: headline(car, PARAMETRIC) for car in CARS},
     }
     out = REPO / "tests" / "data" / "golden_headline.json"

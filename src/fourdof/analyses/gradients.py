@@ -31,6 +31,13 @@ def _slope(x: np.ndarray, y: np.ndarray) -> float:
     return float(np.linalg.lstsq(A, y, rcond=None)[0][0])
 
 
+def _slope_share(x: np.ndarray, front: np.ndarray, rear: np.ndarray) -> float:
+    """d(front)/dx / (d(front)/dx + d(rear)/dx) by least squares (NaN where undefined)."""
+    sf, sr = _slope(x, front), _slope(x, rear)
+    total = sf + sr
+    return float(sf / total) if math.isfinite(total) and abs(total) > 1e-12 else float("nan")
+
+
 def _grad(y: np.ndarray, x: np.ndarray) -> np.ndarray:
     if x.size < 2:
         return np.full_like(y, np.nan)
@@ -51,6 +58,9 @@ def compute_gradients(sw, linear_fraction: float = 0.4) -> tuple[dict[str, Any],
     roll_r = np.array([p.body["roll_rear_deg"] for p in pts])
     slip = np.array([p.body["body_slip_deg"] for p in pts])
     share = np.array([p.balance["lateral_load_transfer_front_share"] for p in pts])
+    # each axle's load-transfer moment [N m]: its load transfer times its track
+    moment = {a: np.array([p.axles[a]["load_transfer_N"]["total"] * p.axles[a]["track_m"]
+                           for p in pts]) for a in ("front", "rear")}
     lim = abs(sw.limit["lateral_acceleration_g"])
     sel = np.abs(ay_g) <= linear_fraction * lim + 1e-12
     if sel.sum() < 3:
@@ -69,7 +79,11 @@ def compute_gradients(sw, linear_fraction: float = 0.4) -> tuple[dict[str, Any],
         "steer_deg_per_g": _slope(x, steer[sel]),
         "characteristic_speed_m_s": (math.sqrt(L * G0 / Kr) if Kr > 0 else None),
         "critical_speed_m_s": (math.sqrt(-L * G0 / Kr) if Kr < 0 else None),
-        "lateral_load_transfer_front_share": float(np.mean(share[sel])),
+        # the front axle's share of the load-transfer moment's growth with ay (slope ratio):
+        # a load transfer present at zero ay (diagonal jacking from steering a castored
+        # wheel at constant radius) is not lateral load transfer and does not count
+        "lateral_load_transfer_front_share": _slope_share(x, moment["front"][sel],
+                                                          moment["rear"][sel]),
         "linear_range_g": float(np.max(np.abs(x))),
         "linear_points": int(sel.sum()),
         "linear_fraction": linear_fraction,
