@@ -107,8 +107,11 @@ def test_serve_command_prints_its_loopback_address_and_serves(tmp_path):
 
     cmd = [sys.executable, "-c", "import sys; from fourdof.cli import main; sys.exit(main())",
            "serve", str(MINIMAL), "--port", "0"]
+    # a test run started in the background inherits SIGINT ignored; the server is given the
+    # default disposition back, as a terminal's foreground process has it
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            cwd=tmp_path)
+                            cwd=tmp_path,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         line = proc.stdout.readline()
         m = re.search(r"(http://127\.0\.0\.1:\d+/)", line)
