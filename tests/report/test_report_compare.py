@@ -69,7 +69,7 @@ def test_the_section_is_what_compare_says(reported):
             assert float(got[0]) == pytest.approx(b, abs=0.051)
             assert float(got[1]) == pytest.approx(c, abs=0.051)
             assert float(got[2]) == pytest.approx(c - b, abs=0.051)
-    share = rows["front share of lateral load transfer [%]"]
+    share = rows["front share of lateral LT [%]"]
     assert float(share[2]) > 0  # the stiffer front bar moves load transfer forward
     steer = rows["steer [deg] (road wheel)"]
     assert float(steer[0]) == pytest.approx(cmp.base_point.body["steer_deg"], abs=5e-4)

@@ -30,6 +30,21 @@ from ..result import SolveResult
 from .sweep import SweepResult, SweepSpec, _finite_dict, _num, num, solve_point, sweep
 
 PARTS = ("geometric", "elastic", "unsprung", "total")
+
+
+def point_rows() -> list[tuple[str, str, str, float]]:
+    """The reference-point rows of the audit table, in order: (label, metric key, format,
+    scale). The text table here and the report's comparison section both print these."""
+    rows = [(f"{a} {part} load transfer [N]", f"{a}_{part}_load_transfer_N", ".1f", 1.0)
+            for a in AXLES for part in PARTS]
+    rows += [("front share of lateral LT [%]", "lateral_load_transfer_front_share", ".2f", 100.0),
+             ("roll front [deg]", "roll_front_deg", ".3f", 1.0),
+             ("roll rear [deg]", "roll_rear_deg", ".3f", 1.0)]
+    rows += [(f"load {c} [N]", f"{c}_normal_load_N", ".0f", 1.0) for c in CORNERS]
+    rows += [("steer [deg] (road wheel)", "steer_deg", ".3f", 1.0),
+             ("understeer angle delta - L/R [deg]", "understeer_angle_deg", ".4f", 1.0),
+             ("body slip [deg]", "body_slip_deg", ".3f", 1.0)]
+    return rows
 #: understeer-angle changes smaller than this [deg] are "no measurable change"
 NO_CHANGE_DEG = 1e-4
 
@@ -142,21 +157,9 @@ class CompareResult:
                  + (f" ({self.reference_note})" if self.reference_note else ""), ""]
         lines.append(f"  {'':38s}{'base':>12s}{'changed':>12s}{'change':>12s}")
 
-        def row(label, key, fmt=".1f", scale=1.0):
+        for label, key, fmt, scale in point_rows():
             b, c = m["base"][key] * scale, m["changed"][key] * scale
             lines.append(f"  {label:38s}{b:>12{fmt}}{c:>12{fmt}}{c - b:>+12{fmt}}")
-
-        for a in AXLES:
-            for part in PARTS:
-                row(f"{a} {part} load transfer [N]", f"{a}_{part}_load_transfer_N")
-        row("front share of lateral LT [%]", "lateral_load_transfer_front_share", ".2f", 100)
-        row("roll front [deg]", "roll_front_deg", ".3f")
-        row("roll rear [deg]", "roll_rear_deg", ".3f")
-        for c in CORNERS:
-            row(f"load {c} [N]", f"{c}_normal_load_N", ".0f")
-        row("steer [deg] (road wheel)", "steer_deg", ".3f")
-        row("understeer angle delta - L/R [deg]", "understeer_angle_deg", ".4f")
-        row("body slip [deg]", "body_slip_deg", ".3f")
         gb, gc = self.base.gradients, self.changed.gradients
         b, c = gb["understeer_deg_per_g"], gc["understeer_deg_per_g"]
         lines.append(f"  {'understeer gradient [deg/g]':38s}{num(b, '.4f'):>12s}{num(c, '.4f'):>12s}"

@@ -9,10 +9,8 @@ both cars, the one-line verdict, and the two sweeps overlaid.
 
 from __future__ import annotations
 
-from ..conventions import AXLES, CORNERS
+from ..analyses.compare import point_rows
 from .html import cards, esc, figure_html, fmt, para, section, table
-
-PARTS = ("geometric", "elastic", "unsprung", "total")
 
 
 def _change(d: float, spec: str) -> str:
@@ -25,22 +23,9 @@ def _rows(cmp) -> list[list[str]]:
     m = cmp.metrics
     rows: list[list[str]] = []
 
-    def row(label: str, key: str, spec: str = ".1f", scale: float = 1.0) -> None:
+    for label, key, spec, scale in point_rows():
         b, c = m["base"][key] * scale, m["changed"][key] * scale
         rows.append([label, fmt(b, spec), fmt(c, spec), _change(c - b, spec)])
-
-    for a in AXLES:
-        for part in PARTS:
-            row(f"{a} {part} load transfer [N]", f"{a}_{part}_load_transfer_N")
-    row("front share of lateral load transfer [%]", "lateral_load_transfer_front_share", ".2f",
-        100.0)
-    row("roll front [deg]", "roll_front_deg", ".3f")
-    row("roll rear [deg]", "roll_rear_deg", ".3f")
-    for c in CORNERS:
-        row(f"load {c} [N]", f"{c}_normal_load_N", ".0f")
-    row("steer [deg] (road wheel)", "steer_deg", ".3f")
-    row("understeer angle δ − L/R [deg]", "understeer_angle_deg", ".4f")
-    row("body slip [deg]", "body_slip_deg", ".3f")
     gb, gc = cmp.base.gradients["understeer_deg_per_g"], cmp.changed.gradients["understeer_deg_per_g"]
     rows.append(["understeer gradient [deg/g] (linear range)", fmt(gb, ".4f"), fmt(gc, ".4f"),
                  _change(gc - gb, ".4f")])
