@@ -103,6 +103,14 @@ _ALL_TRIALS = (1.0,) + _TRIALS
 with the rest (a point past the limit ends there every time)."""
 
 
+def _kept_with_jacobian(asm, Xn, op, t: float, jac_last):
+    """A kept trial's (scaled R, J, physical R, details) and the residual calls it cost: the
+    last backtracking trial's come with the prefetched batch, any other is one batched call."""
+    if t == _LAST and jac_last is not None:
+        return jac_last, 0
+    return _batch_with_jacobian(asm, Xn, op), 1
+
+
 def _prefetch(asm: Assembly, X, dx, op, trials: tuple[float, ...] = _TRIALS):
     """The line-search trials X + t dx (``trials``, ending at ``_LAST``) and the last one's
     Jacobian, in
@@ -236,11 +244,8 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
                     elif _accepted(nn, norm, t):
                         # the batch's row 0 is this very evaluation (bit for bit): pay for the
                         # Jacobian only for a trial the line search keeps
-                        if t == _LAST and jac_last is not None:
-                            Rn, Jn, Rpn, detn = jac_last
-                        else:
-                            Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
-                            nfev += 1
+                        (Rn, Jn, Rpn, detn), calls = _kept_with_jacobian(asm, Xn, op, t, jac_last)
+                        nfev += calls
                         n_jac += 1
                 elif t >= 1.0 and (t not in pre or _accepted(float(np.max(np.abs(Rn))), norm, t)):
                     # the full step with its Jacobian (a prefetched one only when it is kept:
@@ -272,11 +277,8 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
         else:
             stalls = 0
         if Jn is None:  # accepted after backtracking: the exact Jacobian at the new point
-            if t == _LAST and jac_last is not None:
-                Rn, Jn, Rpn, detn = jac_last
-            else:
-                Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
-                nfev += 1
+            (Rn, Jn, Rpn, detn), calls = _kept_with_jacobian(asm, Xn, op, t, jac_last)
+            nfev += calls
             n_jac += 1
         X, R, J, Rp, det = Xn, Rn, Jn, Rpn, detn
         at_end = t == _LAST
