@@ -10,6 +10,17 @@ from fourdof.kinematics.hardpoints import Attachment, Hardpoints, Rocker
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "hardpoints"
 
+#: an exported kinematic table (curves vs travel, inverse motion ratio), shared by the table
+#: tests and the kinematics contract
+TABLE_CSV = """# exported table
+travel_mm,camber_deg,toe_deg,scrub_mm,jacking_angle_deg,spring_motion_ratio_wheel_per_spring
+-40,0.8,0.02,-1.0,5.0,1.5
+-20,0.4,0.01,-0.3,4.0,1.45
+0,0.0,0.0,0.0,3.0,1.4
+20,-0.45,-0.01,-0.2,2.0,1.35
+40,-0.9,-0.02,-0.9,1.0,1.3
+"""
+
 
 def A(*v: float) -> np.ndarray:
     return np.array(v, float)

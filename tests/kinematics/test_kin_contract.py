@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from kinhelpers import TABLE_CSV
 
 from fourdof.config import Section
 from fourdof.errors import KinematicsError
@@ -43,15 +44,6 @@ CH = {name: k for k, name in enumerate(RAW_CHANNELS)}
 #: channels that change sign under the mirror y -> -y (steer about z, lateral positions, slopes)
 ODD = ("steer_rad", "cp_y_m", "force_line_tan")
 
-#: a kinematic table (exported curves, inverse motion ratio; test_kin_table.py's CSV)
-TABLE_CSV = """# exported table
-travel_mm,camber_deg,toe_deg,scrub_mm,jacking_angle_deg,spring_motion_ratio_wheel_per_spring
--40,0.8,0.02,-1.0,5.0,1.5
--20,0.4,0.01,-0.3,4.0,1.45
-0,0.0,0.0,0.0,3.0,1.4
-20,-0.45,-0.01,-0.2,2.0,1.35
-40,-0.9,-0.02,-0.9,1.0,1.3
-"""
 
 
 @dataclass

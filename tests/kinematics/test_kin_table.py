@@ -7,7 +7,7 @@ import time
 
 import numpy as np
 import pytest
-from kinhelpers import parallel_hp
+from kinhelpers import TABLE_CSV, parallel_hp
 
 from fourdof.config import Section
 from fourdof.errors import InputError, KinematicsError
@@ -36,14 +36,7 @@ def write(tmp_path, name, text):
     return p
 
 
-CSV = """# exported table
-travel_mm,camber_deg,toe_deg,scrub_mm,jacking_angle_deg,spring_motion_ratio_wheel_per_spring
--40,0.8,0.02,-1.0,5.0,1.5
--20,0.4,0.01,-0.3,4.0,1.45
-0,0.0,0.0,0.0,3.0,1.4
-20,-0.45,-0.01,-0.2,2.0,1.35
-40,-0.9,-0.02,-0.9,1.0,1.3
-"""
+CSV = TABLE_CSV
 
 
 def test_table_columns_and_inverse_motion_ratio(tmp_path):
