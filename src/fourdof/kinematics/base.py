@@ -40,6 +40,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .pieces import flat, roll_centres
+
 FloatArray = NDArray[np.float64]
 
 
@@ -206,18 +208,14 @@ def roll_centre_from_lines(y_left, tan_left, y_right, tan_right, *, parallel_tol
     Returns (height [m], lateral position [m], parallel flag). Where the lines
     are parallel the intersection is at infinity; the height is then taken
     where the mean line crosses the centreline and the lateral position is 0.
+    (The compiled ``pieces._roll_centre``, which the packed axle evaluations use too.)
     """
-    yl, tl, yr, tr = (np.asarray(v, float) for v in (y_left, tan_left, y_right, tan_right))
-    den = tl - tr
-    parallel = np.abs(den) < parallel_tol
-    if not parallel.any():
-        y = (tl * yl - tr * yr) / den
-        return tl * (y - yl), y, parallel
-    safe = np.where(parallel, 1.0, den)
-    y = np.where(parallel, 0.0, (tl * yl - tr * yr) / safe)
-    z_par = 0.5 * (tl * (0.0 - yl) + tr * (0.0 - yr))
-    z = np.where(parallel, z_par, tl * (y - yl))
-    return z, y, parallel
+    args = [np.asarray(v, float) for v in (y_left, tan_left, y_right, tan_right)]
+    shape = np.broadcast_shapes(*(a.shape for a in args))
+    z, y, par = np.empty(shape), np.empty(shape), np.empty(shape)
+    roll_centres(*(flat(a, shape) for a in args), float(parallel_tol), z.reshape(-1),
+                 y.reshape(-1), par.reshape(-1))
+    return z, y, par.astype(bool)
 
 
 class IndependentAxle(AxleKinematics):
@@ -255,6 +253,9 @@ class IndependentAxle(AxleKinematics):
             0.0 if static_toe_in_rad[0] is None else -static_toe_in_rad[0] - float(s0l.steer_rad),
             0.0 if static_toe_in_rad[1] is None else static_toe_in_rad[1] - float(s0r.steer_rad),
         )
+        #: (2, 2): the shims added to each corner's (camber, steer) channels
+        self._shims = np.array([[self._camber_shift[0], self._steer_shift[0]],
+                                [self._camber_shift[1], self._steer_shift[1]]])
 
     @property
     def travel_range_m(self) -> tuple[float, float]:
@@ -292,19 +293,20 @@ class IndependentAxle(AxleKinematics):
 
     def evaluate_channels(self, travel_left, travel_right) -> AxleChannels:
         """Both corners' raw channels stacked; the matrices are diagonal (independent corners)."""
-        v = None
-        if self._pair is not None:
-            from .table import pair_raw
+        out = None
+        if self._pair is not None:  # tables on one travel grid: one compiled pass
+            from .table import pair_channels
 
-            v = pair_raw(self.left, self.right, travel_left, travel_right, self._pair)
-        if v is None:
+            out = pair_channels(self.left, self.right, travel_left, travel_right, self._pair,
+                                self._shims)
+        if out is None:
             v = np.stack(np.broadcast_arrays(self.left.raw(travel_left),
                                              self.right.raw(travel_right)), -2)
-        if self._camber_shift != (0.0, 0.0) or self._steer_shift != (0.0, 0.0):
-            v[..., :, 0] += self._camber_shift
-            v[..., :, 1] += self._steer_shift
-        h, y, _par = roll_centre_from_lines(v[..., 0, 2], v[..., 0, 3], v[..., 1, 2],
-                                            v[..., 1, 3])
+            v[..., :, :2] += self._shims
+            h, y, _par = roll_centre_from_lines(v[..., 0, 2], v[..., 0, 3], v[..., 1, 2],
+                                                v[..., 1, 3])
+        else:
+            v, h, y = out
         return AxleChannels(values=v, spring_jacobian=None, bar_jacobian=None,
                             jacking_matrix=None, roll_centre_height_m=h, roll_centre_lateral_m=y)
 

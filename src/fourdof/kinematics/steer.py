@@ -30,8 +30,7 @@ from scipy.interpolate import CubicSpline
 
 from ..errors import KinematicsError
 from .base import RAW_CHANNELS, AxleChannels, CornerState, IndependentAxle, roll_centre_from_lines
-
-_PAIR = np.array([0, 1])
+from .pieces import axle_pieces, evaluate_pieces, flat, invert_pieces, travel_layout
 
 #: channels of the grid: the solver's RAW_CHANNELS, then the instant centre
 GRID_CHANNELS = RAW_CHANNELS + ("ic_y_m", "ic_z_m")
@@ -42,16 +41,30 @@ class GridSpline:
 
     ``values`` (n_s, n_r, m) at the nodes ``travel_m`` (n_s,) x ``rack_m`` (n_r,), both
     strictly increasing with at least 4 nodes. Evaluation outside the grid is an error
-    naming the corner.
+    naming the corner. The coefficients are the layout (1, n_s - 1, n_r - 1, P, 4, m) of
+    :mod:`fourdof.kinematics.pieces` (P = 4; 5 once a travel-only quartic is laid in).
     """
 
     def __init__(self, travel_m: np.ndarray, rack_m: np.ndarray, values: np.ndarray,
                  name: str = "corner") -> None:
-        self.s, self.r, self.name = np.asarray(travel_m, float), np.asarray(rack_m, float), name
+        self.s = np.ascontiguousarray(travel_m, float)
+        self.r = np.ascontiguousarray(rack_m, float)
+        self.name = name
         cs = CubicSpline(self.s, values, axis=0)  # c: (4, n_s - 1, n_r, m)
         cr = CubicSpline(self.r, cs.c, axis=2)  # c: (4_r, n_r - 1, 4_s, n_s - 1, m)
-        self.c = np.ascontiguousarray(np.transpose(cr.c, (3, 1, 2, 0, 4)))  # (i, j, p_s, q_r, m)
-        self.s_inner, self.r_inner = self.s[1:-1].copy(), self.r[1:-1].copy()
+        self.c = np.ascontiguousarray(np.transpose(cr.c, (3, 1, 2, 0, 4))[None])
+
+    def lay_in(self, travel_c: np.ndarray, channels: list[int]) -> None:
+        """Replace ``channels`` by a travel-only piecewise polynomial on the same travel
+        nodes, ``travel_c`` (n_s - 1, order, m) (highest degree first): constant in rack."""
+        order = travel_c.shape[1]
+        P = max(order, self.c.shape[3])
+        c = np.zeros(self.c.shape[:3] + (P, 4, self.c.shape[-1]))
+        c[:, :, :, P - self.c.shape[3]:] = self.c
+        for k in channels:
+            c[..., k] = 0.0
+            c[0, :, :, P - order:, 3, k] = travel_c[:, None, :, k]
+        self.c = c
 
     def check(self, s: np.ndarray, r: np.ndarray) -> None:
         """Raise KinematicsError for a travel or rack outside the grid."""
@@ -66,31 +79,25 @@ class GridSpline:
                                   f"steer grid's range {self.r[0] * 1e3:g}..{self.r[-1] * 1e3:g} "
                                   "mm (set rack_range_mm on the axle's kinematics)")
 
-    def locate(self, s: np.ndarray, r: np.ndarray):
-        """Cell indices and local coordinates: (i, j, s - s_i, r - r_j)."""
-        i = np.searchsorted(self.s_inner, s, side="right")
-        j = np.searchsorted(self.r_inner, r, side="right")
-        return i, j, s - self.s[i], r - self.r[j]
-
     def __call__(self, travel_m: ArrayLike, rack_m: ArrayLike) -> np.ndarray:
         """Channels (..., m) at wheel travel [m] and rack travel [m] (broadcast)."""
-        s, r = np.broadcast_arrays(np.asarray(travel_m, float), np.asarray(rack_m, float))
-        self.check(s, r)
-        i, j, t, u = self.locate(s, r)
-        return _horner2(self.c[i, j], t, u)
+        s, r = np.asarray(travel_m, float), np.asarray(rack_m, float)
+        shape = np.broadcast_shapes(s.shape, r.shape)
+        sf, rf = flat(s, shape), flat(r, shape)
+        out = np.empty(shape + (self.c.shape[-1],))
+        if evaluate_pieces(self.c, self.s, self.r, sf.reshape(-1, 1), rf, 1e-9,
+                           out.reshape(sf.size, 1, -1)) >= 0:
+            self.check(sf, rf)
+        return out
 
 
-def _horner2(cc: np.ndarray, t: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """sum_pq cc[..., p, q, :] t^(3-p) u^(3-q): cc (..., 4, 4, m), t and u (...)."""
-    uu = u[..., None, None]
-    w = cc[..., 0, :]
-    for k in range(1, 4):  # Horner in rack, for each travel power
-        w = w * uu + cc[..., k, :]
-    tt = t[..., None]
-    v = w[..., 0, :]
-    for k in range(1, 4):  # Horner in travel
-        v = v * tt + w[..., k, :]
-    return v
+def _pad_p(c: np.ndarray, P: int) -> np.ndarray:
+    """A layout padded with leading zero coefficients in travel to degree P - 1."""
+    if c.shape[3] == P:
+        return c
+    out = np.zeros(c.shape[:3] + (P,) + c.shape[4:])
+    out[:, :, :, P - c.shape[3]:] = c
+    return out
 
 
 def rack_grid(rack_range_m: tuple[float, float], step_m: float) -> np.ndarray:
@@ -113,18 +120,24 @@ def build_corner_grid(corner, rack_m: np.ndarray, q_start: np.ndarray | None = N
     S, R = np.meshgrid(s, rack_m, indexing="ij")
     poses = corner.linkage.sweep(S, R, q_start=q_start)  # bar signed as in the corner's table
     st = _state_from_pose(poses, corner.roll_centre_method)
-    cols = []
-    for name in GRID_CHANNELS:
+    cols, own = [], []
+    for k, name in enumerate(GRID_CHANNELS):
         a = np.asarray(getattr(st, name), float)
-        if name in ("spring_ir", "spring_travel_m") and not corner.has_spring:
+        if ((name in ("spring_ir", "spring_travel_m") and not corner.has_spring)
+                or (name in ("bar_ir", "bar_travel_m") and not corner.has_bar)):
             a = np.zeros_like(a)  # replaced by the corner's own travel-only values
-        if name in ("bar_ir", "bar_travel_m") and not corner.has_bar:
-            a = np.zeros_like(a)
+            own.append(k)
         if name in ("ic_y_m", "ic_z_m") and not np.all(np.isfinite(a)):
             a = np.zeros_like(a)  # parallel wishbones: the instant centre is at infinity
         cols.append(a)
     values = np.stack(cols, -1).reshape(s.size, rack_m.size, len(GRID_CHANNELS))
-    return GridSpline(s, rack_m, values, name=corner.name), poses["q"]
+    grid = GridSpline(s, rack_m, values, name=corner.name)
+    if own:  # the table's own spring / bar curves (in its channel order: RAW_CHANNELS first)
+        if not np.array_equal(corner._pp.x, grid.s):
+            raise KinematicsError(f"{corner.name}: the steer grid's travel nodes are not the "
+                                  "table's")
+        grid.lay_in(corner._pp.c[..., :len(GRID_CHANNELS)], own)
+    return grid, poses["q"]
 
 
 def _is_mirror(left, right) -> bool:
@@ -177,41 +190,37 @@ class SteeredAxle(IndependentAxle):
             self._grids["map"] = self._road_wheel_map(r)
             gl, gr = self._grids["left"], self._grids["right"]
             same = (np.array_equal(gl.s, gr.s) and np.array_equal(gl.r, gr.r))
-            self._grids["pair"] = np.stack([gl.c[..., :8], gr.c[..., :8]]) if same else None
+            P = max(gl.c.shape[3], gr.c.shape[3])
+            self._grids["pair"] = (np.ascontiguousarray(np.concatenate(
+                [_pad_p(gl.c[..., :8], P), _pad_p(gr.c[..., :8], P)])) if same else None)
         return self
 
-    def _fix_channels(self, v: np.ndarray, s: np.ndarray, i: int, rack=None) -> np.ndarray:
-        """Corner ``i``'s spring/bar channels where they are not the linkage's, and the shims.
-
-        A frozen corner (installation ratios held at static) keeps its frozen travel tables
-        plus the spring and bar travel the rack itself gives at that wheel travel (the
-        steer's jacking from castor and kingpin inclination is geometry, not a ratio).
-        """
+    def _fix_frozen(self, v: np.ndarray, s: np.ndarray, i: int, rack: np.ndarray) -> None:
+        """A frozen corner ``i`` (installation ratios held at static), in place: its frozen
+        travel tables plus the spring and bar travel the rack itself gives at that wheel
+        travel (the steer's jacking from castor and kingpin inclination is geometry, not a
+        ratio)."""
         corner = (self.left, self.right)[i]
-        if not corner.has_spring or not corner.has_bar or corner._frozen:
-            v1 = corner.raw(s)
-            steer_travel = None
-            if corner._frozen and rack is not None and np.any(rack):
-                g = self._grids[("left", "right")[i]]
-                steer_travel = v[..., [4, 6]] - g(s, np.zeros_like(s))[..., [4, 6]]
-            if not corner.has_spring or corner._frozen:
-                v[..., 4:6] = v1[..., 4:6]
-            if not corner.has_bar or corner._frozen:
-                v[..., 6:8] = v1[..., 6:8]
-            if steer_travel is not None:
-                if corner.has_spring:
-                    v[..., 4] += steer_travel[..., 0]
-                if corner.has_bar:
-                    v[..., 6] += steer_travel[..., 1]
-        v[..., 0] += self._camber_shift[i]
-        v[..., 1] += self._steer_shift[i]
-        return v
+        v1 = corner.raw(s)
+        steer_travel = None
+        if np.any(rack):
+            g = self._grids[("left", "right")[i]]
+            steer_travel = v[..., [4, 6]] - g(s, np.zeros_like(s))[..., [4, 6]]
+        v[..., 4:8] = v1[..., 4:8]
+        if steer_travel is not None:
+            if corner.has_spring:
+                v[..., 4] += steer_travel[..., 0]
+            if corner.has_bar:
+                v[..., 6] += steer_travel[..., 1]
 
     def _corner_values(self, i: int, travel, rack) -> np.ndarray:
         self.prepare()
         v = self._grids[("left", "right")[i]](travel, rack)
-        s = np.broadcast_to(np.asarray(travel, float), v.shape[:-1])
-        return self._fix_channels(v, s, i, np.broadcast_to(np.asarray(rack, float), s.shape))
+        if (self.left, self.right)[i]._frozen:
+            self._fix_frozen(v, np.broadcast_to(np.asarray(travel, float), v.shape[:-1]), i,
+                             np.broadcast_to(np.asarray(rack, float), v.shape[:-1]))
+        v[..., :2] += self._shims[i]
+        return v
 
     def evaluate_channels_at_rack(self, travel_left: ArrayLike, travel_right: ArrayLike,
                                   rack_m: ArrayLike) -> AxleChannels:
@@ -227,19 +236,24 @@ class SteeredAxle(IndependentAxle):
             vl = self._corner_values(0, travel_left, rack_m)[..., :8]
             vr = self._corner_values(1, travel_right, rack_m)[..., :8]
             v = np.stack(np.broadcast_arrays(vl, vr), -2)
-        else:  # both corners in one search and one gather
-            g = self._grids["left"]
-            s = np.stack(np.broadcast_arrays(np.asarray(travel_left, float),
-                                             np.asarray(travel_right, float),
-                                             np.asarray(rack_m, float))[:2], -1)
-            r = np.broadcast_to(np.asarray(rack_m, float)[..., None], s.shape)
-            g.check(s, r)  # the pair shares its nodes (checked in prepare): one check for both
-            i, j, t, u = g.locate(s, r)
-            v = _horner2(pair[_PAIR, i, j], t, u)
-            for k in range(2):
-                self._fix_channels(v[..., k, :], s[..., k], k, r[..., k])
-        h, y, _par = roll_centre_from_lines(v[..., 0, 2], v[..., 0, 3], v[..., 1, 2],
-                                            v[..., 1, 3])
+            h, y, _par = roll_centre_from_lines(v[..., 0, 2], v[..., 0, 3], v[..., 1, 2],
+                                                v[..., 1, 3])
+        else:  # both corners, shims and roll centre in one compiled pass
+            tl, tr, rk = (np.asarray(a, float) for a in (travel_left, travel_right, rack_m))
+            shape = (tl.shape if tl.shape == tr.shape == rk.shape
+                     else np.broadcast_shapes(tl.shape, tr.shape, rk.shape))
+            s = np.empty(shape + (2,))
+            s[..., 0], s[..., 1] = tl, tr
+            r = flat(rk, shape)
+            n = r.size
+            v, h, y = np.empty(shape + (2, 8)), np.empty(shape), np.empty(shape)
+            g = self._grids["left"]  # the pair shares its nodes (checked in prepare)
+            if axle_pieces(pair, g.s, g.r, s.reshape(n, 2), r, 1e-9, self._shims,
+                           v.reshape(n, 2, 8), h.reshape(n), y.reshape(n)) >= 0:
+                g.check(s, r)
+            for k, corner in enumerate((self.left, self.right)):
+                if corner._frozen:
+                    self._fix_frozen(v[..., k, :], s[..., k], k, r.reshape(shape))
         return AxleChannels(values=v, spring_jacobian=None, bar_jacobian=None,
                             jacking_matrix=None, roll_centre_height_m=h, roll_centre_lateral_m=y)
 
@@ -288,14 +302,24 @@ class SteeredAxle(IndependentAxle):
                                   " mm; reduce rack_range_mm")
         sign = 1.0 if d[0] > 0 else -1.0
         order = slice(None) if sign > 0 else slice(None, None, -1)
-        f = CubicSpline(r, delta)
-        # where static ride (travel 0) is a travel node of both grids, the grid's road-wheel
-        # angle along the rack is exactly this 1-D spline (the same not-a-knot spline through
-        # the same node values), so the inverse can iterate on it cheaply
-        exact = bool(np.any(gl.s == 0.0) and np.any(gr.s == 0.0))
+        # the grid's own road-wheel angle along the rack at static ride, as one piecewise
+        # cubic in rack travel (each grid's bicubic at travel 0), with its slope
+        fwd = np.zeros((r.size - 1, 4))
+        for g in (gl, gr):
+            i0 = int(np.searchsorted(g.s[1:-1], 0.0, side="right"))
+            cq = g.c[0, i0, :, :, :, 1]  # (rack cells, P, 4)
+            b = cq[:, 0, :]
+            for p in range(1, cq.shape[1]):  # Horner in travel at t = 0 - s_i0
+                b = b * (0.0 - g.s[i0]) + cq[:, p, :]
+            fwd += 0.5 * b
+        fwd[:, 3] -= 0.5 * (gl(0.0, 0.0)[1] + gr(0.0, 0.0)[1])
+        slope = np.zeros_like(fwd)
+        slope[:, 1:] = fwd[:, :3] * (3.0, 2.0, 1.0)
+        inv = CubicSpline(delta[order], r[order])  # the start of Newton's iteration
         return {"delta": delta, "rack": r, "sign": sign,
-                "rack_of_delta": CubicSpline(delta[order], r[order]),
-                "delta_of_rack": f, "slope_of_rack": f.derivative(), "exact_1d": exact,
+                "inverse": (travel_layout(np.moveaxis(inv.c, 0, 1)[:, :, None]),
+                            np.ascontiguousarray(inv.x)),
+                "forward": (travel_layout(np.stack([fwd, slope], -1)), np.ascontiguousarray(r)),
                 "range": (float(delta.min()), float(delta.max()))}
 
     @property
@@ -310,21 +334,18 @@ class SteeredAxle(IndependentAxle):
         KinematicsError."""
         lo, hi = self.road_wheel_range_rad
         d = np.asarray(delta_rad, float)
-        if d.size and (d.min() < lo - 1e-12 or d.max() > hi + 1e-12):
+        m = self._grids["map"]
+        out = np.empty(d.shape)
+        # the spline inverse is within about 1e-7 rad of the angle; Newton is quadratic, so
+        # three steps on the grid's own angle reach rounding
+        if invert_pieces(*m["inverse"], *m["forward"], flat(d, d.shape), lo - 1e-12, hi + 1e-12,
+                         3, out.reshape(-1)) >= 0:
             raise KinematicsError(
                 f"{self.left.name} / {self.right.name}: road-wheel angle "
                 f"{math.degrees(float(d.flat[np.argmax(np.abs(d))])):.2f} deg is outside what "
                 f"the rack range {self.rack_range_m[0] * 1e3:g}..{self.rack_range_m[1] * 1e3:g} "
                 f"mm gives ({math.degrees(lo):.2f}..{math.degrees(hi):.2f} deg)")
-        m = self._grids["map"]
-        r = m["rack_of_delta"](d)  # the spline inverse, then Newton on the grid's own angle
-        dd = m["slope_of_rack"]
-        angle = m["delta_of_rack"] if m["exact_1d"] else self.road_wheel_angle
-        # the spline inverse is within about 1e-7 rad of the angle; Newton is quadratic, so two
-        # steps reach rounding on the 1-D spline (measured on every shipped car: 1e-16 rad)
-        for _ in range(2 if m["exact_1d"] else 3):
-            r = r - (angle(r) - d) / dd(r)
-        return r
+        return out
 
     def road_wheel_angle(self, rack_m: ArrayLike) -> np.ndarray:
         """Road-wheel angle [rad] at rack travel [m]: the mean of both wheels' steer change

@@ -33,6 +33,7 @@ from scipy.interpolate import CubicSpline, PPoly
 from ..errors import InputError, KinematicsError
 from ..units import to_si
 from .base import CornerKinematics, CornerState, FloatArray
+from .pieces import NO_RACK, axle_pieces, evaluate_pieces, flat, travel_layout
 
 #: channel order inside the combined piecewise polynomial
 CHANNELS = ("camber", "steer", "cp_y", "force_line_tan", "spring_travel", "spring_ir",
@@ -86,30 +87,32 @@ class _FastPoly:
     """A piecewise polynomial (cubic or quartic) with many channels, evaluated without scipy overhead.
 
     Same polynomial pieces and end extrapolation as ``scipy.interpolate.PPoly``; the
-    solver calls it thousands of times on small arrays, where scipy's per-call cost dominates.
+    solver calls it thousands of times on small arrays, where scipy's per-call cost dominates,
+    so it is evaluated by the block's compiled kernel (:mod:`fourdof.kinematics.pieces`).
     """
 
     def __init__(self, pp: PPoly) -> None:
         self.pp = pp
-        self.x = np.asarray(pp.x, float)
+        self.x = np.ascontiguousarray(pp.x, float)
         self.x_inner = self.x[1:-1].copy()
         c = np.asarray(pp.c, float)  # (4, n-1, m), highest degree first
         self.c = np.ascontiguousarray(np.moveaxis(c, 0, -2))  # (n-1, order, m)
+        self.layout = travel_layout(self.c)  # (1, n-1, 1, order, 1, m)
         self.order = c.shape[0]
         self.nseg = c.shape[1]
 
     def __call__(self, s):
         s = np.asarray(s, float)
-        i = np.searchsorted(self.x_inner, s, side="right")  # 0 .. nseg-1, ends extrapolate
-        t = (s - self.x[i])[..., None]
-        c = self.c[i]  # (..., order, m), highest degree first
-        v = c[..., 0, :]
-        for k in range(1, self.order):
-            v = v * t + c[..., k, :]
-        return v
+        out = np.empty((s.size, 1, self.c.shape[-1]))
+        evaluate_pieces(self.layout, self.x, NO_RACK, flat(s, s.shape).reshape(-1, 1), _ZERO,
+                        np.inf, out)
+        return out.reshape(s.shape + (self.c.shape[-1],))
 
     def derivative(self):
         return self.pp.derivative()
+
+
+_ZERO = np.zeros(1)
 
 
 class TableCorner(CornerKinematics):
@@ -446,42 +449,21 @@ def pair_coefficients(left: TableCorner, right: TableCorner):
     """The two corners' stacked polynomial coefficients for ``pair_raw``, or None.
 
     None where they are not plain tables on the same travel grid (then the corners are
-    evaluated one by one). Computed once by the axle that pairs them.
+    evaluated one by one). Computed once by the axle that pairs them: the layout
+    (2, segments, 1, order, 1, 8) of :mod:`fourdof.kinematics.pieces`.
     """
     ok = (left.pairable_table and right.pairable_table
           and left._pp.x.shape == right._pp.x.shape and np.array_equal(left._pp.x, right._pp.x)
           and left._pp.order == right._pp.order)
-    return np.stack([left._pp.c[..., :8], right._pp.c[..., :8]]) if ok else None
-
-
-def pair_raw(left: TableCorner, right: TableCorner, travel_left, travel_right, c=None):
-    """Both corners' solver channels (..., 2, 8) from one polynomial evaluation, or None.
-
-    Used by ``IndependentAxle.evaluate_channels`` when the two corners are tables on the same
-    travel grid (every hardpoint axle): one search and one gather for the pair instead of two.
-    ``c`` is ``pair_coefficients(left, right)`` (computed here when not given). Returns None
-    (the caller evaluates the corners one by one) when they are not pairable, or when a
-    travel is outside the table (so range errors and extrapolation stay in one place).
-    """
-    if c is None:
-        c = pair_coefficients(left, right)
-    if c is None:
+    if not ok:
         return None
-    s = np.stack(np.broadcast_arrays(np.asarray(travel_left, float),
-                                     np.asarray(travel_right, float)), -1)
-    lo, hi = left.travel_range_m
-    lo_r, hi_r = right.travel_range_m
-    tol = 1e-9
-    if s.size and (s.min() < max(lo, lo_r) - tol or s.max() > min(hi, hi_r) + tol):
-        return None
-    pp = left._pp
-    i = np.searchsorted(pp.x_inner, s, side="right")
-    t = (s - pp.x[i])[..., None]
-    cc = c[_PAIR_INDEX, i]  # (..., 2, order, 8)
-    v = cc[..., 0, :]
-    for k in range(1, pp.order):
-        v = v * t + cc[..., k, :]
-    for j, corner in enumerate((left, right)):
+    return np.ascontiguousarray(np.stack([left._pp.c[..., :8], right._pp.c[..., :8]])[:, :, None, :, None, :])
+
+
+def fix_frozen(v: np.ndarray, corners, s: np.ndarray) -> np.ndarray:
+    """Channels (..., 2, 8) of the frozen corners among ``corners`` with their spring and bar
+    IRs held at static (travel = IR0 * s), in place; ``s`` (..., 2) their travels [m]."""
+    for j, corner in enumerate(corners):
         if corner._frozen:
             v[..., j, 4] = corner.static_spring_ir * s[..., j]
             v[..., j, 5] = corner.static_spring_ir
@@ -490,4 +472,41 @@ def pair_raw(left: TableCorner, right: TableCorner, travel_left, travel_right, c
     return v
 
 
-_PAIR_INDEX = np.array([0, 1])
+def pair_channels(left: TableCorner, right: TableCorner, travel_left, travel_right, c,
+                  shift: np.ndarray):
+    """Both corners' solver channels (..., 2, 8), camber and steer shifted by ``shift`` (2, 2),
+    and the roll centre (height, lateral) [m], in one compiled pass; None outside the table.
+
+    ``c`` is ``pair_coefficients(left, right)``. None (the caller evaluates the corners one
+    by one) when a travel is outside the table, so range errors and extrapolation stay in
+    one place.
+    """
+    tl, tr = np.asarray(travel_left, float), np.asarray(travel_right, float)
+    shape = tl.shape if tl.shape == tr.shape else np.broadcast_shapes(tl.shape, tr.shape)
+    s = np.empty(shape + (2,))
+    s[..., 0], s[..., 1] = tl, tr
+    n = s.size // 2
+    v, h, y = np.empty(shape + (2, 8)), np.empty(shape), np.empty(shape)
+    bad = axle_pieces(c, left._pp.x, NO_RACK, s.reshape(n, 2), _ZERO, 1e-9, shift,
+                      v.reshape(n, 2, 8), h.reshape(n), y.reshape(n))
+    if bad >= 0:
+        return None
+    return fix_frozen(v, (left, right), s), h, y
+
+
+def pair_raw(left: TableCorner, right: TableCorner, travel_left, travel_right, c=None):
+    """Both corners' solver channels (..., 2, 8) from one polynomial evaluation, or None.
+
+    The channels of ``pair_channels`` without shims; ``c`` is ``pair_coefficients(left,
+    right)`` (computed here when not given). None when the corners are not pairable or a
+    travel is outside the table.
+    """
+    if c is None:
+        c = pair_coefficients(left, right)
+    if c is None:
+        return None
+    out = pair_channels(left, right, travel_left, travel_right, c, _NO_SHIFT)
+    return None if out is None else out[0]
+
+
+_NO_SHIFT = np.zeros((2, 2))

@@ -1,0 +1,158 @@
+"""Compiled evaluation of the kinematics block's piecewise polynomials (numba, cached).
+
+Every smooth curve of the block is one layout of coefficients, ``c`` of shape
+(K, NI, NJ, P, Q, M): K polynomial sets (the two corners of an axle, or one), NI cells in
+wheel travel ``s`` x NJ cells in rack travel ``r``, degree P - 1 in ``s`` and Q - 1 in ``r``
+(highest degree first, local coordinates ``t = s - s_i``, ``u = r - r_j``), M channels. A
+travel-only table is the layout with NJ = Q = 1; the steer grid's tensor-product bicubic has
+P = Q = 4 (P = 5 where a corner's travel-only quartic channels are laid into it).
+
+Each value is Horner in ``u`` for each power of ``t``, then Horner in ``t``, which is the
+arithmetic of a piecewise polynomial evaluated channel by channel (a zero-padded leading
+coefficient adds exact zeros), so the tables' values are those of their splines.
+
+The kernels are compiled once (``cache=True``: later processes load them from disk) for
+exactly the signatures below, so a scalar and a batch call run the same machine code;
+callers pass C-contiguous float64 arrays (``flat``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+#: parallel force lines: |tan_left - tan_right| below this [-]
+PARALLEL_TOL = 1e-9
+
+_C6 = "float64[:, :, :, :, :, ::1]"
+_F1, _F2, _F3 = "float64[::1]", "float64[:, ::1]", "float64[:, :, ::1]"
+
+
+@njit("int64(float64[::1], float64)", cache=True, nogil=True)
+def _cell(nodes, x):  # pragma: no cover - compiled
+    """numpy.searchsorted(nodes[1:-1], x, side="right"): the cell of x, ends extrapolating."""
+    lo, hi = 0, nodes.shape[0] - 2
+    while lo < hi:
+        mid = (lo + hi) >> 1
+        if x < nodes[mid + 1]:
+            hi = mid
+        else:
+            lo = mid + 1
+    return lo
+
+
+@njit(f"float64({_C6}, int64, int64, int64, float64, float64, int64)", cache=True, nogil=True)
+def _piece(c, k, i, j, t, u, m):  # pragma: no cover - compiled
+    """Channel m of set k in cell (i, j) at local coordinates (t, u)."""
+    v = 0.0
+    for p in range(c.shape[3]):
+        w = c[k, i, j, p, 0, m]
+        for q in range(1, c.shape[4]):
+            w = w * u + c[k, i, j, p, q, m]
+        v = w if p == 0 else v * t + w
+    return v
+
+
+@njit(f"int64({_C6}, {_F1}, {_F1}, {_F2}, {_F1}, float64, {_F3})", cache=True, nogil=True)
+def evaluate_pieces(c, s_nodes, r_nodes, s, r, tol, out):  # pragma: no cover - compiled
+    """out[a, k, :] = every channel of set k at (s[a, k], r[a]) (r of length 1: shared).
+
+    Returns -1, or the first point a with a travel or rack beyond the nodes by more than
+    ``tol`` (out is then incomplete); tol = inf evaluates anywhere (end pieces extrapolate).
+    """
+    n, K, M = s.shape[0], s.shape[1], c.shape[5]
+    s_lo, s_hi = s_nodes[0] - tol, s_nodes[s_nodes.shape[0] - 1] + tol
+    r_lo, r_hi = r_nodes[0] - tol, r_nodes[r_nodes.shape[0] - 1] + tol
+    one_r = r.shape[0] == 1
+    for a in range(n):
+        ra = r[0] if one_r else r[a]
+        if ra < r_lo or ra > r_hi:
+            return a
+        j = _cell(r_nodes, ra)
+        u = ra - r_nodes[j]
+        for k in range(K):
+            sa = s[a, k]
+            if sa < s_lo or sa > s_hi:
+                return a
+            i = _cell(s_nodes, sa)
+            t = sa - s_nodes[i]
+            for m in range(M):
+                out[a, k, m] = _piece(c, k, i, j, t, u, m)
+    return -1
+
+
+@njit("UniTuple(float64, 3)(float64, float64, float64, float64, float64)", cache=True,
+      nogil=True)
+def _roll_centre(y_left, tan_left, y_right, tan_right, tol):  # pragma: no cover - compiled
+    """(height, lateral position, parallel flag) of the force lines z = tan (y - y_cp).
+
+    Where the lines are parallel (|tan_left - tan_right| < tol) the height is where the
+    mean line crosses the centreline and the lateral position is 0."""
+    den = tan_left - tan_right
+    if abs(den) < tol:
+        return 0.5 * (tan_left * (0.0 - y_left) + tan_right * (0.0 - y_right)), 0.0, 1.0
+    y = (tan_left * y_left - tan_right * y_right) / den
+    return tan_left * (y - y_left), y, 0.0
+
+
+@njit(f"void({_F1}, {_F1}, {_F1}, {_F1}, float64, {_F1}, {_F1}, {_F1})", cache=True,
+      nogil=True)
+def roll_centres(yl, tl, yr, tr, tol, z, y, par):  # pragma: no cover - compiled
+    """The force lines' intersections point by point (see ``_roll_centre``)."""
+    for a in range(yl.shape[0]):
+        z[a], y[a], par[a] = _roll_centre(yl[a], tl[a], yr[a], tr[a], tol)
+
+
+@njit(f"int64({_C6}, {_F1}, {_F1}, {_F2}, {_F1}, float64, {_F2}, {_F3}, {_F1}, {_F1})",
+      cache=True, nogil=True)
+def axle_pieces(c, s_nodes, r_nodes, s, r, tol, shift, out, h, y):  # pragma: no cover
+    """An independent axle's packed channels in one pass: ``evaluate_pieces`` for both
+    corners (K = 2, M = 8), ``shift`` (2, 2) added to each corner's camber and steer
+    (the static shims), and the roll centre (h, y) from the contact patches and force
+    lines (channels 2 and 3). Returns as ``evaluate_pieces``."""
+    bad = evaluate_pieces(c, s_nodes, r_nodes, s, r, tol, out)
+    if bad >= 0:
+        return bad
+    for a in range(s.shape[0]):
+        for k in range(2):
+            out[a, k, 0] += shift[k, 0]
+            out[a, k, 1] += shift[k, 1]
+        h[a], y[a], _par = _roll_centre(out[a, 0, 2], out[a, 0, 3], out[a, 1, 2], out[a, 1, 3],
+                                     PARALLEL_TOL)
+    return -1
+
+
+@njit(f"int64({_C6}, {_F1}, {_C6}, {_F1}, {_F1}, float64, float64, int64, {_F1})",
+      cache=True, nogil=True)
+def invert_pieces(c_inv, x_inv, c_fwd, x_fwd, d, lo, hi, n_iter, out):  # pragma: no cover
+    """out[a] = the x at which the 1-D piecewise cubic ``c_fwd`` (channel 0: value,
+    channel 1: its slope) equals d[a]: start at the inverse spline ``c_inv``, then
+    ``n_iter`` Newton steps. Returns -1, or the first a with d[a] outside [lo, hi]."""
+    for a in range(d.shape[0]):
+        da = d[a]
+        if da < lo or da > hi:
+            return a
+        i = _cell(x_inv, da)
+        x = _piece(c_inv, 0, i, 0, da - x_inv[i], 0.0, 0)
+        for _ in range(n_iter):
+            j = _cell(x_fwd, x)
+            t = x - x_fwd[j]
+            x = x - (_piece(c_fwd, 0, j, 0, t, 0.0, 0) - da) / _piece(c_fwd, 0, j, 0, t, 0.0, 1)
+        out[a] = x
+    return -1
+
+
+def flat(a, shape: tuple[int, ...]) -> np.ndarray:
+    """``a`` broadcast to ``shape`` as a new C-contiguous float64 array, raveled."""
+    out = np.empty(shape)
+    out[...] = a
+    return out.reshape(-1)
+
+
+def travel_layout(c: np.ndarray) -> np.ndarray:
+    """A travel-only piecewise polynomial's coefficients (NI, P, M) as the layout (1, NI, 1, P, 1, M)."""
+    return np.ascontiguousarray(np.asarray(c, float)[None, :, None, :, None, :])
+
+
+#: rack nodes of a travel-only layout (one cell over every rack travel)
+NO_RACK = np.array([-np.inf, np.inf])
