@@ -28,7 +28,7 @@ _C6 = "float64[:, :, :, :, :, ::1]"
 _F1, _F2, _F3 = "float64[::1]", "float64[:, ::1]", "float64[:, :, ::1]"
 
 
-@njit("int64(float64[::1], float64)", cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _cell(nodes, x):  # pragma: no cover - compiled
     """numpy.searchsorted(nodes[1:-1], x, side="right"): the cell of x, ends extrapolating."""
     lo, hi = 0, nodes.shape[0] - 2
@@ -41,7 +41,7 @@ def _cell(nodes, x):  # pragma: no cover - compiled
     return lo
 
 
-@njit(f"float64({_C6}, int64, int64, int64, float64, float64, int64)", cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _piece(c, k, i, j, t, u, m):  # pragma: no cover - compiled
     """Channel m of set k in cell (i, j) at local coordinates (t, u)."""
     v = 0.0
@@ -59,8 +59,10 @@ def evaluate_pieces(c, s_nodes, r_nodes, s, r, tol, out):  # pragma: no cover - 
 
     Returns -1, or the first point a with a travel or rack beyond the nodes by more than
     ``tol`` (out is then incomplete); tol = inf evaluates anywhere (end pieces extrapolate).
+    The arithmetic is ``_piece``'s, channel by channel (here with the channels innermost).
     """
-    n, K, M = s.shape[0], s.shape[1], c.shape[5]
+    n, K = s.shape[0], s.shape[1]
+    P, Q, M = c.shape[3], c.shape[4], c.shape[5]
     s_lo, s_hi = s_nodes[0] - tol, s_nodes[s_nodes.shape[0] - 1] + tol
     r_lo, r_hi = r_nodes[0] - tol, r_nodes[r_nodes.shape[0] - 1] + tol
     one_r = r.shape[0] == 1
@@ -76,13 +78,23 @@ def evaluate_pieces(c, s_nodes, r_nodes, s, r, tol, out):  # pragma: no cover - 
                 return a
             i = _cell(s_nodes, sa)
             t = sa - s_nodes[i]
-            for m in range(M):
-                out[a, k, m] = _piece(c, k, i, j, t, u, m)
+            cc = c[k, i, j]
+            v = out[a, k]
+            for p in range(P):
+                if Q == 4:  # the steer grid's cubic in rack, unrolled
+                    for m in range(M):
+                        w = ((cc[p, 0, m] * u + cc[p, 1, m]) * u + cc[p, 2, m]) * u + cc[p, 3, m]
+                        v[m] = w if p == 0 else v[m] * t + w
+                else:
+                    for m in range(M):
+                        w = cc[p, 0, m]
+                        for q in range(1, Q):
+                            w = w * u + cc[p, q, m]
+                        v[m] = w if p == 0 else v[m] * t + w
     return -1
 
 
-@njit("UniTuple(float64, 3)(float64, float64, float64, float64, float64)", cache=True,
-      nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _roll_centre(y_left, tan_left, y_right, tan_right, tol):  # pragma: no cover - compiled
     """(height, lateral position, parallel flag) of the force lines z = tan (y - y_cp).
 
