@@ -2,7 +2,9 @@
 
 The corner cache is emptied before every timed load, so each figure includes solving every
 hardpoint linkage over its travel range. The steer grid of a steered hardpoint axle (travel x
-rack, built on first use, not at load) is timed separately, with one steered evaluation.
+rack, built on first use, not at load) is timed separately, with one steered evaluation at a
+rack travel, one at a road-wheel angle (the solver's call: rack inverse, then the grid) and a
+batch of 41 x 41 x 9 states (a yaw moment diagram's Jacobian batch) per state.
 Figures are ratios to the overhead unit (``calibration.py``, timed in this process) with the
 absolute time beside them; best of a few repeats. Run: ``.venv/bin/python
 benchmarks/bench_kinematics.py``; ``main()`` returns the figures.
@@ -36,11 +38,24 @@ def _first_load(path: Path, repeat: int = 3) -> tuple[float, float]:
     return first, cached
 
 
-def _steer_grid(path: Path, repeat: int = 3) -> tuple[float, float] | None:
-    """(best grid build [s], best steered channel evaluation at one point [s]) or None."""
+def _best_per_call(fn, calls: int, repeat: int = 5) -> float:
+    """Best mean seconds per call of ``fn`` over ``repeat`` runs of ``calls`` calls."""
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(calls):
+            fn()
+        best = min(best, (time.perf_counter() - t0) / calls)
+    return best
+
+
+def _steer_grid(path: Path, repeat: int = 3) -> dict | None:
+    """Best grid build and steered evaluation times [s] (batch: per state), or None."""
+    import numpy as np
+
     from fourdof.kinematics.steer import SteeredAxle
 
-    best, ev = float("inf"), float("inf")
+    best = float("inf")
     ax = None
     for _ in range(repeat):
         ax = load_vehicle(path).front.kinematics
@@ -51,12 +66,17 @@ def _steer_grid(path: Path, repeat: int = 3) -> tuple[float, float] | None:
         t0 = time.perf_counter()
         ax.prepare()
         best = min(best, time.perf_counter() - t0)
-    for _ in range(5):
-        t0 = time.perf_counter()
-        for _ in range(100):
-            ax.evaluate_channels_at_rack(0.01, -0.01, 0.012)
-        ev = min(ev, (time.perf_counter() - t0) / 100)
-    return best, ev
+    lo, hi = ax.road_wheel_range_rad
+    rng = np.random.default_rng(1)
+    shape = (41 * 41, 9)
+    tl, tr = rng.uniform(-0.01, 0.01, shape), rng.uniform(-0.01, 0.01, shape)
+    d = rng.uniform(0.2 * lo, 0.2 * hi, shape)
+    batch = _best_per_call(lambda: ax.evaluate_channels_at_road_wheel_angle(tl, tr, d), 2)
+    return {"grid_s": best,
+            "eval_s": _best_per_call(lambda: ax.evaluate_channels_at_rack(0.01, -0.01, 0.012), 100),
+            "eval_angle_s": _best_per_call(
+                lambda: ax.evaluate_channels_at_road_wheel_angle(0.01, -0.01, 0.1 * hi), 100),
+            "batch_per_state_s": batch / tl.size}
 
 
 def main() -> dict:
@@ -75,10 +95,15 @@ def main() -> dict:
               f"again (corners cached): {cal.figure(cached)}")
         grid = _steer_grid(path)
         if grid is not None:
-            out[car].update(steer_grid_s=grid[0], steer_grid_units=cal.ratio(grid[0]),
-                            steered_eval_s=grid[1], steered_eval_units=cal.ratio(grid[1]))
+            out[car].update(steer_grid_s=grid["grid_s"], steer_grid_units=cal.ratio(grid["grid_s"]),
+                            steered_eval_s=grid["eval_s"], steered_eval_units=cal.ratio(grid["eval_s"]),
+                            steered_eval_angle_s=grid["eval_angle_s"],
+                            steered_batch_per_state_s=grid["batch_per_state_s"])
             print(f"steer  {car:15s} front travel x rack grid (built on first use): "
-                  f"{cal.figure(grid[0])}; one steered axle evaluation: {cal.figure(grid[1])}")
+                  f"{cal.figure(grid['grid_s'])}; one steered axle evaluation: "
+                  f"{cal.figure(grid['eval_s'])}; at a road-wheel angle: "
+                  f"{cal.figure(grid['eval_angle_s'])}; batch of 41 x 41 x 9: "
+                  f"{grid['batch_per_state_s'] * 1e9:.0f} ns a state")
     return out
 
 
