@@ -105,10 +105,13 @@ class AxleChannels:
 
 def channels_from_state(st: AxleState) -> AxleChannels:
     """Pack an ``AxleState`` (the general form, e.g. a solid axle's coupled matrices)."""
-    cols = [getattr(cs, name) for cs in (st.left, st.right) for name in RAW_CHANNELS]
-    n = len(RAW_CHANNELS)
-    flat = np.stack(np.broadcast_arrays(*cols), -1)  # (..., 2 * n)
-    v = flat.reshape(flat.shape[:-1] + (2, n))
+    cols = [[getattr(cs, name) for name in RAW_CHANNELS] for cs in (st.left, st.right)]
+    shapes = {np.shape(a) for side in cols for a in side}
+    shape = shapes.pop() if len(shapes) == 1 else np.broadcast_shapes(*shapes)
+    v = np.empty(shape + (2, len(RAW_CHANNELS)))
+    for i, side in enumerate(cols):
+        for k, a in enumerate(side):
+            v[..., i, k] = a
     return AxleChannels(values=v, spring_jacobian=st.spring_jacobian,
                         bar_jacobian=st.bar_jacobian, jacking_matrix=st.jacking_matrix,
                         roll_centre_height_m=np.asarray(st.roll_centre_height_m, float),
