@@ -29,7 +29,9 @@ tyre = G @ lateral link forces) and the kinematic roll centre (height and
 lateral position), which moves with travel.
 
 Every non-linear source (tables, hardpoints, solid axle) is evaluated from
-smooth precomputed curves, so an evaluation is a few vectorised spline calls.
+smooth precomputed curves; the tables and the steer grid are piecewise polynomials
+evaluated by one compiled kernel (:mod:`fourdof.kinematics.pieces`), both corners of
+an axle in one pass.
 """
 
 from __future__ import annotations

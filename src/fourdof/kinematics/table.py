@@ -94,12 +94,10 @@ class _FastPoly:
     def __init__(self, pp: PPoly) -> None:
         self.pp = pp
         self.x = np.ascontiguousarray(pp.x, float)
-        self.x_inner = self.x[1:-1].copy()
         c = np.asarray(pp.c, float)  # (4, n-1, m), highest degree first
         self.c = np.ascontiguousarray(np.moveaxis(c, 0, -2))  # (n-1, order, m)
         self.layout = travel_layout(self.c)  # (1, n-1, 1, order, 1, m)
         self.order = c.shape[0]
-        self.nseg = c.shape[1]
 
     def __call__(self, s):
         s = np.asarray(s, float)
