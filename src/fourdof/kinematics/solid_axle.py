@@ -46,7 +46,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import KinematicsError
-from .base import AxleKinematics, AxleState, CornerState
+from .base import RAW_CHANNELS, AxleChannels, AxleKinematics, AxleState, CornerState
+
+_SIDES = np.array([1.0, -1.0])
+_FIELDS = RAW_CHANNELS + ("ic_y_m", "ic_z_m")
 
 
 class SolidAxle(AxleKinematics):
@@ -115,8 +118,10 @@ class SolidAxle(AxleKinematics):
 
     def locator(self, sl, sr) -> tuple[np.ndarray, np.ndarray]:
         """Roll-centre height [m] and the locating link's slope dz/dy at travels (sl, sr)."""
-        z_a = 0.5 * (sl + sr)
-        psi = (sl - sr) / self.t
+        return self._locator(0.5 * (sl + sr), (sl - sr) / self.t)
+
+    def _locator(self, z_a, psi) -> tuple[np.ndarray, np.ndarray]:
+        """``locator`` from the axle's heave z_a [m] and roll relative to the body psi [rad]."""
         if self.locating == "watts":
             h = self.h_watts + (z_a if self.watts_on == "axle" else 0.0)
             return h + 0.0 * psi, 0.0 * h
@@ -139,47 +144,58 @@ class SolidAxle(AxleKinematics):
                                       f"outside the axle's travel range {lo * 1e3:g}.."
                                       f"{hi * 1e3:g} mm (travel_range_m)")
 
-    def evaluate(self, travel_left: ArrayLike, travel_right: ArrayLike,
-                 rack_m: ArrayLike = 0.0) -> AxleState:
-        sl, sr = np.broadcast_arrays(np.asarray(travel_left, float),
-                                     np.asarray(travel_right, float))
+    def _packed(self, travel_left: ArrayLike, travel_right: ArrayLike):
+        """Every quantity at the travels [m]: (corner channels (..., 2, 10) in
+        ``RAW_CHANNELS`` + (ic_y, ic_z) order, spring and bar Jacobians and G (..., 2, 2),
+        roll-centre height (...)). Each side's equations are the module docstring's."""
+        sl, sr = np.asarray(travel_left, float), np.asarray(travel_right, float)
         self._check_range(sl, sr)
+        shape = sl.shape if sl.shape == sr.shape else np.broadcast_shapes(sl.shape, sr.shape)
         t, half = self.t, 0.5 * self.t
         z_a = 0.5 * (sl + sr)
         psi = (sl - sr) / t
-        one = np.ones_like(sl)
-        h, tan = self.locator(sl, sr)
-        steer = self.kappa * psi
+        h, tan = self._locator(z_a, psi)
         rb = self.b / t
         rbb = self.bar_b / t
-        jl = np.array([0.5 * (1 + rb), 0.5 * (1 - rb)])
-        jbl = np.array([0.5 * (1 + rbb), 0.5 * (1 - rbb)])
-        sj = np.array([[self.ir[0] * jl[0], self.ir[0] * jl[1]],
-                       [self.ir[1] * jl[1], self.ir[1] * jl[0]]])
-        bj = self.bar_ir * np.array([[jbl[0], jbl[1]], [jbl[1], jbl[0]]])
-        shape = sl.shape
-        sj_b = np.broadcast_to(sj, (*shape, 2, 2)).copy()
-        bj_b = np.broadcast_to(bj, (*shape, 2, 2)).copy()
-        g_l = -h / t + 0.5 * tan
-        g_r = h / t + 0.5 * tan
-        G = np.stack([np.stack([g_l, g_l], -1), np.stack([g_r, g_r], -1)], -2)
-        corners = []
-        for i, sgn in enumerate((1.0, -1.0)):
-            spring_tr = self.ir[i] * (z_a + sgn * 0.5 * self.b * psi)
-            bar_tr = self.bar_ir * (z_a + sgn * 0.5 * self.bar_b * psi)
-            corners.append(CornerState(
-                camber_rad=self.c0[i] - sgn * psi,
-                steer_rad=-sgn * self.toe0[i] + steer,
-                cp_y_m=sgn * half * one,
-                force_line_tan=-sgn * h / half,
-                spring_travel_m=spring_tr,
-                spring_ir=self.ir[i] * (jl[0]) * one,
-                bar_travel_m=bar_tr, bar_ir=self.bar_ir * jbl[0] * one,
-                ic_y_m=0.0 * one, ic_z_m=h * one))
-        return AxleState(left=corners[0], right=corners[1], spring_jacobian=sj_b,
-                         bar_jacobian=bj_b, jacking_matrix=G, roll_centre_height_m=h * one,
-                         roll_centre_lateral_m=0.0 * one,
-                         roll_centre_parallel=np.zeros(shape, bool))
+        jl = (0.5 * (1 + rb), 0.5 * (1 - rb))
+        jbl = (0.5 * (1 + rbb), 0.5 * (1 - rbb))
+        sgn = _SIDES  # left +1, right -1
+        v = np.empty(shape + (2, 10))
+        psi_, z_, h_ = psi[..., None], z_a[..., None], h[..., None]
+        v[..., 0] = np.array(self.c0) - sgn * psi_  # camber: the wheels stay square to the axle
+        v[..., 1] = np.array([-self.toe0[0], self.toe0[1]]) + self.kappa * psi_  # roll steer
+        v[..., 2] = sgn * half
+        v[..., 3] = -sgn * h_ / half
+        v[..., 4] = np.array(self.ir) * (z_ + sgn * 0.5 * self.b * psi_)
+        v[..., 5] = np.array(self.ir) * jl[0]
+        v[..., 6] = self.bar_ir * (z_ + sgn * 0.5 * self.bar_b * psi_)
+        v[..., 7] = self.bar_ir * jbl[0]
+        v[..., 8] = 0.0
+        v[..., 9] = h_
+        mats = np.empty((3,) + shape + (2, 2))
+        mats[0] = [[self.ir[0] * jl[0], self.ir[0] * jl[1]],
+                   [self.ir[1] * jl[1], self.ir[1] * jl[0]]]
+        mats[1] = self.bar_ir * np.array([[jbl[0], jbl[1]], [jbl[1], jbl[0]]])
+        mats[2, ..., 0, :] = (-h / t + 0.5 * tan)[..., None]
+        mats[2, ..., 1, :] = (h / t + 0.5 * tan)[..., None]
+        return v, mats[0], mats[1], mats[2], h + np.zeros(shape)
+
+    def evaluate(self, travel_left: ArrayLike, travel_right: ArrayLike,
+                 rack_m: ArrayLike = 0.0) -> AxleState:
+        v, sj, bj, G, h = self._packed(travel_left, travel_right)
+        corners = [CornerState(**{name: v[..., i, k] for k, name in enumerate(_FIELDS)})
+                   for i in range(2)]
+        return AxleState(left=corners[0], right=corners[1], spring_jacobian=sj,
+                         bar_jacobian=bj, jacking_matrix=G, roll_centre_height_m=h,
+                         roll_centre_lateral_m=np.zeros(h.shape),
+                         roll_centre_parallel=np.zeros(h.shape, bool))
+
+    def evaluate_channels(self, travel_left: ArrayLike, travel_right: ArrayLike) -> AxleChannels:
+        """The axle packed for the solver (``evaluate``'s values, from the same packing)."""
+        v, sj, bj, G, h = self._packed(travel_left, travel_right)
+        return AxleChannels(values=v[..., :8], spring_jacobian=sj, bar_jacobian=bj,
+                            jacking_matrix=G, roll_centre_height_m=h,
+                            roll_centre_lateral_m=np.zeros(h.shape))
 
     def frozen_motion_ratio(self) -> SolidAxle:
         """The spring base makes the installation constant already: the same axle."""
