@@ -84,8 +84,8 @@ def test_roll_centre_from_lines_intersection_and_parallel_lines():
     assert np.shape(z0) == () and not bool(par0)
 
 
-@pytest.mark.parametrize("kernel", ["evaluate_pieces", "axle_pieces", "invert_pieces",
-                                    "roll_centres"])
+@pytest.mark.parametrize("kernel", ["evaluate_pieces", "axle_pieces", "finish_axle",
+                                    "invert_pieces", "roll_centres"])
 def test_each_kernel_is_one_compiled_signature(kernel):
     """Scalars and batches of any leading shape go through the same machine code."""
     assert len(getattr(pieces, kernel).signatures) == 1

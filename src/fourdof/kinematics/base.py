@@ -42,7 +42,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .pieces import flat, roll_centres
+from .pieces import finish_axle, flat, roll_centres
 
 FloatArray = NDArray[np.float64]
 
@@ -307,9 +307,8 @@ class IndependentAxle(AxleKinematics):
         if out is None:
             v = np.stack(np.broadcast_arrays(self.left.raw(travel_left),
                                              self.right.raw(travel_right)), -2)
-            v[..., :, :2] += self._shims
-            h, y, _par = roll_centre_from_lines(v[..., 0, 2], v[..., 0, 3], v[..., 1, 2],
-                                                v[..., 1, 3])
+            h, y = np.empty(v.shape[:-2]), np.empty(v.shape[:-2])
+            finish_axle(self._shims, v.reshape(-1, 2, 8), h.reshape(-1), y.reshape(-1))
         else:
             v, h, y = out
         return AxleChannels(values=v, spring_jacobian=None, bar_jacobian=None,

@@ -115,22 +115,28 @@ def roll_centres(yl, tl, yr, tr, tol, z, y, par):  # pragma: no cover - compiled
         z[a], y[a], par[a] = _roll_centre(yl[a], tl[a], yr[a], tr[a], tol)
 
 
+@njit(f"void({_F2}, {_F3}, {_F1}, {_F1})", cache=True, nogil=True)
+def finish_axle(shift, v, h, y):  # pragma: no cover - compiled
+    """An independent axle's packed channels v (n, 2, 8), in place: ``shift`` (2, 2) added to
+    each corner's camber and steer (the static shims); and the roll centre (h, y) from the
+    contact patches and force lines (channels 2 and 3)."""
+    for a in range(v.shape[0]):
+        for k in range(2):
+            v[a, k, 0] += shift[k, 0]
+            v[a, k, 1] += shift[k, 1]
+        h[a], y[a], _par = _roll_centre(v[a, 0, 2], v[a, 0, 3], v[a, 1, 2], v[a, 1, 3],
+                                        PARALLEL_TOL)
+
+
 @njit(f"int64({_C6}, {_F1}, {_F1}, {_F2}, {_F1}, float64, {_F2}, {_F3}, {_F1}, {_F1})",
       cache=True, nogil=True)
 def axle_pieces(c, s_nodes, r_nodes, s, r, tol, shift, out, h, y):  # pragma: no cover
-    """An independent axle's packed channels in one pass: ``evaluate_pieces`` for both
-    corners (K = 2, M = 8), ``shift`` (2, 2) added to each corner's camber and steer
-    (the static shims), and the roll centre (h, y) from the contact patches and force
-    lines (channels 2 and 3). Returns as ``evaluate_pieces``."""
+    """``evaluate_pieces`` for both corners of an axle (K = 2, M = 8), then ``finish_axle``,
+    in one call. Returns as ``evaluate_pieces``."""
     bad = evaluate_pieces(c, s_nodes, r_nodes, s, r, tol, out)
     if bad >= 0:
         return bad
-    for a in range(s.shape[0]):
-        for k in range(2):
-            out[a, k, 0] += shift[k, 0]
-            out[a, k, 1] += shift[k, 1]
-        h[a], y[a], _par = _roll_centre(out[a, 0, 2], out[a, 0, 3], out[a, 1, 2], out[a, 1, 3],
-                                     PARALLEL_TOL)
+    finish_axle(shift, out, h, y)
     return -1
 
 
