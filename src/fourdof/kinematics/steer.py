@@ -56,7 +56,10 @@ class GridSpline:
 
     def lay_in(self, travel_c: np.ndarray, channels: list[int]) -> None:
         """Replace ``channels`` by a travel-only piecewise polynomial on the same travel
-        nodes, ``travel_c`` (n_s - 1, order, m) (highest degree first): constant in rack."""
+        nodes, ``travel_c`` (n_s - 1, order, m) (highest degree first): constant in rack.
+        Leading coefficients that are zero in every cell are dropped (a cubic stays P = 4)."""
+        while travel_c.shape[1] > 1 and not np.any(travel_c[:, 0, channels]):
+            travel_c = travel_c[:, 1:]
         order = travel_c.shape[1]
         P = max(order, self.c.shape[3])
         c = np.zeros(self.c.shape[:3] + (P, 4, self.c.shape[-1]))
