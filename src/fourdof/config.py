@@ -50,16 +50,23 @@ class BoundsTable:
         self.by_dimension = dict(by_dimension)
         self.generic = generic
         self.normalise = normalise
+        self._found: dict[tuple[str, str], tuple[Bound, str]] = {}
 
     def lookup(self, key: str, unit: str) -> tuple[Bound, str]:
         """The bound for dotted ``key`` in ``unit``, and where it came from (key/kind/generic)."""
+        hit = self._found.get((key, unit))
+        if hit is not None:
+            return hit
         norm = self.normalise(key)
         if norm in self.by_key:
-            return self.by_key[norm], "key"
-        dim = parse_unit(unit)[1]
-        if dim in self.by_dimension:
-            return self.by_dimension[dim], "dimension"
-        return self.generic, "generic"
+            found = self.by_key[norm], "key"
+        else:
+            dim = parse_unit(unit)[1]
+            found = ((self.by_dimension[dim], "dimension") if dim in self.by_dimension
+                     else (self.generic, "generic"))
+        if len(self._found) < 4096:  # the keys of a few files' worth
+            self._found[(key, unit)] = found
+        return found
 
 
 class Section:

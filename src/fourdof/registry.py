@@ -8,10 +8,11 @@ so choosing a model is never a guess from which keys happen to be present.
 from __future__ import annotations
 
 import json
+import operator
 import threading
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Hashable, Iterator
 from contextlib import contextmanager
-from typing import Any
+from typing import Any, TypeVar
 
 from .errors import did_you_mean
 
@@ -102,3 +103,47 @@ KINEMATICS_TRAITS = {
     "solid": "the two wheels are on one beam (Axle.solid)",
 }
 """The hooks a kinematics registry entry may set (default False)."""
+
+
+# -- values derived from built models, kept while one car is rebuilt many times --------------
+_T = TypeVar("_T")
+_DERIVED = threading.local()  # the memo of ``reusing_values``, per thread
+
+
+@contextmanager
+def reusing_values() -> Iterator[None]:
+    """Within the block, ``reused(owners, key, compute)`` computes each value once.
+
+    For rebuilding one car many times with other setup values (``fourdof.setups``): a
+    value that depends only on objects the rebuilt cars share (the raw tables an override
+    does not touch, the models built from them, which are immutable) is computed for the
+    first car and handed to the others. The memo belongs to the calling thread and lives
+    only as long as the block.
+    """
+    outer = getattr(_DERIVED, "memo", None)
+    _DERIVED.memo = {} if outer is None else outer
+    try:
+        yield
+    finally:
+        _DERIVED.memo = outer
+
+
+def reused(owners: tuple[Any, ...], key: Hashable, compute: Callable[[], _T]) -> _T:
+    """``compute()``, or inside ``reusing_values`` the value it gave for the very same
+    ``owners`` (by identity: raw tables, built models) and an equal ``key``.
+
+    ``compute`` must depend on nothing but ``owners`` (read, never modified) and ``key``.
+    An exception is never kept: the next call computes (and raises) again.
+    """
+    memo = getattr(_DERIVED, "memo", None)
+    if memo is None:
+        return compute()
+    k = (*map(id, owners), key)
+    hit = memo.get(k)
+    if hit is not None:
+        kept = hit[0]
+        if len(kept) == len(owners) and all(map(operator.is_, kept, owners)):
+            return hit[1]
+    value = compute()
+    memo[k] = (owners, value)  # the owners are kept alive, so their ids stay theirs
+    return value

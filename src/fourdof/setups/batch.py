@@ -25,7 +25,6 @@ from numpy.typing import ArrayLike
 
 from .. import limits
 from ..errors import FourDofError, InputError, KinematicsError
-from ..registry import KINEMATICS_TYPES, TIRE_TYPES
 from ..result import SolveResult, diagnose_limit
 from ..solver.assembly import Assembly
 from ..solver.core import ArrayPoint as _ArrayPoint
@@ -173,11 +172,11 @@ def _points(ay, speed, radius) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def _members(vehicle, arrays: dict[str, np.ndarray], n: int, options: SolveOptions):
-    from ..vehicle.loader import with_overrides
+    from ..vehicle.loader import reusing_builds, with_overrides
 
     members = []
-    # the setups share their tyre and kinematics models wherever their tables are the same
-    with TIRE_TYPES.reusing_builds(), KINEMATICS_TYPES.reusing_builds():
+    # the setups share every section (and model) whose raw table no override touches
+    with reusing_builds():
         for i in range(n):
             ov = {k: float(v[i]) for k, v in arrays.items()}
             try:

@@ -34,6 +34,7 @@ from ..conventions import CORNERS, G0, SIDE_SIGN
 from ..errors import InputError, KinematicsError
 from ..kinematics import wheel
 from ..kinematics.base import static_state
+from ..registry import reused
 from ..state import STATE
 from ..tire.base import MirroredTire, TireForces
 from .options import OperatingPoint, SolveOptions
@@ -131,9 +132,6 @@ class Assembly:
         self.options = options or SolveOptions()
         v = vehicle
         o = self.options
-        self.L = v.wheelbase_m
-        self.W = v.weight_N
-        self.m = v.mass.total_kg
         kin_f, kin_r = v.front.kinematics, v.rear.kinematics
         if o.freeze_motion_ratio:
             kin_f, kin_r = kin_f.frozen_motion_ratio(), kin_r.frozen_motion_ratio()
@@ -144,57 +142,44 @@ class Assembly:
         self.linkage_steer, self.parametric_steer = linkage_steer(self.kin, self.steered,
                                                                   v.source_file)
         self.ackermann = v.steering.ackermann
-        self.cg_height = v.mass.cg_height_m
-        self.x = np.array([v.front.x_m, v.front.x_m, v.rear.x_m, v.rear.x_m])
-        # CG from the static loads (consistent with corner weights)
-        fzs = v.static_loads_N
-        self.x_cg = float(np.sum(fzs * self.x) / np.sum(fzs))
-        self.y_cg = v.mass.cg_y_m
         st0 = [static_state(k) for k in self.kin]
         self.static_kin = st0
-        self.y0 = np.array([float(st0[0].left.cp_y_m), float(st0[0].right.cp_y_m),
-                            float(st0[1].left.cp_y_m), float(st0[1].right.cp_y_m)])
-        self.Fz_static = v.static_loads_N.astype(float)
-        self.m_u = v.unsprung_corner_kg
-        self.h_u = v.mass.unsprung_cg_height_m
-        q_s = v.static_sprung_loads_N
-        if np.any(q_s <= 0):
-            bad = CORNERS[int(np.argmin(q_s))]
-            raise InputError(f"the static sprung load at {bad} is not positive: the unsprung mass "
-                             "is larger than the corner weight", file=v.source_file, key="mass")
-        self.Q_static = q_s
+        # the body's constants: masses, loads, positions, tyre rates (a batch of setups that
+        # changes none of these shares them, ``fourdof.registry.reusing_values``)
+        body = reused((v.mass, st0[0], st0[1]),
+                      ("body constants", v.source_file, v.wheelbase_m,
+                       v.chassis_torsional_stiffness_N_m_per_rad,
+                       *((a.x_m, a.track_m, *a.tire_vertical_rate_N_per_m) for a in self.axles)),
+                      lambda: _body_constants(v, st0))
+        for name, value in body.items():
+            setattr(self, name, value)
+        q_s = self.Q_static
         # the axles' own (not frozen) kinematics at static, for the springs block
         st_axle = (st0 if not o.freeze_motion_ratio
                    else [static_state(a.kinematics) for a in self.axles])
-        self.preload = [springs.spring_preloads(a, q_s[2 * i:2 * i + 2], st_axle[i])
-                        for i, a in enumerate(self.axles)]
-        self.Q0_gen = [np.asarray(self.preload[i], float)
-                       @ np.asarray(st0[i].spring_jacobian, float).reshape(2, 2) for i in range(2)]
-        self.elastic = [springs.elastic_constants(a, self.preload[i], self.Q0_gen[i])
-                        for i, a in enumerate(self.axles)]
-        # half bodies from the static sprung corner loads
-        self.m_half = np.array([q_s[0] + q_s[1], q_s[2] + q_s[3]]) / G0
-        self.ms = float(self.m_half.sum())
-        self.y_cg_half = np.array([(self.y0[0] * q_s[0] + self.y0[1] * q_s[1]) / (q_s[0] + q_s[1]),
-                                   (self.y0[2] * q_s[2] + self.y0[3] * q_s[3]) / (q_s[2] + q_s[3])])
-        self.h_s = v.sprung_cg[2]
-        self.k_ch = v.chassis_torsional_stiffness_N_m_per_rad
-        self.rigid = math.isinf(self.k_ch)
-        comp = []
-        for a in self.axles:
-            for k in a.tire_vertical_rate_N_per_m:
-                comp.append(0.0 if math.isinf(k) else 1.0 / k)
-        self.compliance = np.array(comp)
-        self.track = np.array([v.front.track_m, v.rear.track_m])
+        # each axle's springs-block constants (shared by setups that share the axle)
+        # the spring preloads carry the static sprung loads through the static installation
+        # Jacobian, so setups that share the axle's kinematics and loads share them too
+        self.preload, self.Q0_gen = [], []
+        for i, a in enumerate(self.axles):
+            pre, q0 = reused((a.kinematics, st_axle[i], st0[i]),
+                             ("spring preloads", *q_s[2 * i:2 * i + 2]),
+                             lambda i=i, a=a: _preloads(a, q_s[2 * i:2 * i + 2], st_axle[i],
+                                                        st0[i]))
+            self.preload.append(pre)
+            self.Q0_gen.append(q0)
+        per_axle = [reused((a, st_axle[i], self.preload[i], self.Q0_gen[i]), "axle constants",
+                           lambda i=i, a=a: _axle_constants(a, self.preload[i], self.Q0_gen[i],
+                                                            st_axle[i]))
+                    for i, a in enumerate(self.axles)]
+        self.elastic = [c[0] for c in per_axle]
         self.tire_groups = tire_groups(self.axles, v.source_file)
-        # unsprung load transfer per unit lateral acceleration (roll block's formula, a = 1)
-        self._unsprung_coef = np.concatenate([
-            np.array(roll.unsprung_transfer(2 * self.m_u[2 * i], self.h_u[i], self.track[i], 1.0))
-            for i in range(2)])
         C0 = np.zeros(4)
         for g in self.tire_groups:
-            C0[g.idx] = np.abs(g.tire.cornering_stiffness(self.Fz_static[g.idx],
-                                                          np.zeros(g.idx.size)))
+            fz_g = self.Fz_static[g.idx]
+            C0[g.idx] = reused((g.tire,), ("static cornering stiffness", *fz_g.tolist()),
+                               lambda t=g.tire, f=fz_g: np.abs(t.cornering_stiffness(
+                                   f, np.zeros(f.size))))
         self._static_cornering_stiffness = C0
         # combined slip at the driven wheels, where the option asks and the tyres have Fx
         self._drive_corners = None
@@ -210,31 +195,15 @@ class Assembly:
                                  "(a Magic Formula .tir) at every driven wheel",
                                  file=vehicle.source_file, key="tire")
         # (tyre model, mirror sign, pressure) per corner, for scalar calls
-        self._corner_tyres = []
-        for i in range(4):
-            for g in self.tire_groups:
-                if i in g.idx:
-                    k = int(np.nonzero(g.idx == i)[0][0])
-                    self._corner_tyres.append((g.tire, float(g.sign[k]),
-                                               self.axles[i // 2].pressure_Pa[i % 2]))
+        self._corner_tyres = [None] * 4
+        for g in self.tire_groups:
+            for i, sign in zip(g.idx.tolist(), g.sign.tolist(), strict=True):
+                self._corner_tyres[i] = (g.tire, float(sign), self.axles[i // 2].pressure_Pa[i % 2])
         self.pressure = [a.pressure_Pa[j] for a in self.axles for j in range(2)]
-        rates = [springs.static_rates(ax, st_axle[i])  # the block's static rates
-                 for i, ax in enumerate(self.axles)]
-        heave = []
-        for ax, rt in zip(self.axles, rates, strict=True):
-            k_susp = rt["heave_rate_N_per_m"]
-            k_tyre = sum(k for k in ax.tire_vertical_rate_N_per_m)
-            heave.append(springs.series(k_susp, k_tyre) if k_susp > 0 else 1.0)
-        self._static_heave_rate = np.array(heave)
-        # roll stiffness of each axle's tyres [N m/rad] (inf: rigid)
-        self._tyre_roll_stiffness = np.array([
-            math.inf if any(math.isinf(k) for k in ax.tire_vertical_rate_N_per_m)
-            else 0.5 * float(np.mean(ax.tire_vertical_rate_N_per_m)) * ax.track_m**2
-            for ax in self.axles])
+        self._static_heave_rate = np.array([c[2] for c in per_axle])
         self._static_roll = (
-            np.maximum(np.array([rt["roll_stiffness_N_m_per_rad"] for rt in rates]), 1.0),
+            np.maximum(np.array([c[1]["roll_stiffness_N_m_per_rad"] for c in per_axle]), 1.0),
             np.array([float(st.roll_centre_height_m) for st in st0]))
-        self.scale = STATE.residual_scale(self.W, self.L)
         self._aero_cache: dict[float, tuple] = {}
 
     # -- the tyre block, called per group of corners ------------------------------------
@@ -540,6 +509,72 @@ class Assembly:
         beta = alpha_ax[1] + self.L / op.radius_m
         X[STATE.body_slip] = beta
         X[STATE.steer] = beta - alpha_ax[0]
+
+
+def _body_constants(v, st0) -> dict:
+    """The assembly's constants from the car's masses, geometry and tyre rates and the axles'
+    static kinematic states ``st0``: {attribute name: value}."""
+    c: dict = {"L": v.wheelbase_m, "W": v.weight_N, "m": v.mass.total_kg,
+               "cg_height": v.mass.cg_height_m}
+    x = np.array([v.front.x_m, v.front.x_m, v.rear.x_m, v.rear.x_m])
+    # CG from the static loads (consistent with corner weights)
+    fzs = v.static_loads_N
+    c["x"], c["x_cg"], c["y_cg"] = x, float(np.sum(fzs * x) / np.sum(fzs)), v.mass.cg_y_m
+    y0 = np.array([float(st0[0].left.cp_y_m), float(st0[0].right.cp_y_m),
+                   float(st0[1].left.cp_y_m), float(st0[1].right.cp_y_m)])
+    c["y0"] = y0
+    c["Fz_static"] = v.static_loads_N.astype(float)
+    c["m_u"] = m_u = v.unsprung_corner_kg
+    c["h_u"] = h_u = v.mass.unsprung_cg_height_m
+    q_s = v.static_sprung_loads_N
+    if np.any(q_s <= 0):
+        bad = CORNERS[int(np.argmin(q_s))]
+        raise InputError(f"the static sprung load at {bad} is not positive: the unsprung mass "
+                         "is larger than the corner weight", file=v.source_file, key="mass")
+    c["Q_static"] = q_s
+    # half bodies from the static sprung corner loads
+    c["m_half"] = m_half = np.array([q_s[0] + q_s[1], q_s[2] + q_s[3]]) / G0
+    c["ms"] = float(m_half.sum())
+    c["y_cg_half"] = np.array([(y0[0] * q_s[0] + y0[1] * q_s[1]) / (q_s[0] + q_s[1]),
+                               (y0[2] * q_s[2] + y0[3] * q_s[3]) / (q_s[2] + q_s[3])])
+    c["h_s"] = v.sprung_cg[2]
+    c["k_ch"] = v.chassis_torsional_stiffness_N_m_per_rad
+    c["rigid"] = math.isinf(c["k_ch"])
+    axles = (v.front, v.rear)
+    c["compliance"] = np.array([0.0 if math.isinf(k) else 1.0 / k
+                                for a in axles for k in a.tire_vertical_rate_N_per_m])
+    c["track"] = track = np.array([v.front.track_m, v.rear.track_m])
+    # unsprung load transfer per unit lateral acceleration (roll block's formula, a = 1)
+    c["_unsprung_coef"] = np.concatenate([
+        np.array(roll.unsprung_transfer(2 * m_u[2 * i], h_u[i], track[i], 1.0))
+        for i in range(2)])
+    # roll stiffness of each axle's tyres [N m/rad] (inf: rigid)
+    c["_tyre_roll_stiffness"] = np.array([
+        math.inf if any(math.isinf(k) for k in ax.tire_vertical_rate_N_per_m)
+        else 0.5 * float(np.mean(ax.tire_vertical_rate_N_per_m)) * ax.track_m**2
+        for ax in axles])
+    c["scale"] = STATE.residual_scale(c["W"], c["L"])
+    return c
+
+
+def _preloads(axle, q_s, st_axle, st0) -> tuple:
+    """One axle's spring preloads [N] (left, right) that carry its static sprung loads ``q_s``
+    [N], and their generalised forces [N] through the (possibly frozen) static Jacobian."""
+    preload = springs.spring_preloads(axle, q_s, st_axle)
+    q0 = np.asarray(preload, float) @ np.asarray(st0.spring_jacobian, float).reshape(2, 2)
+    return preload, q0
+
+
+def _axle_constants(axle, preload, q0, st_axle) -> tuple:
+    """One axle's springs-block constants from its spring preloads and their generalised
+    forces [N]: (``ElasticConstants``, static rates, static heave rate with the tyres in
+    series [N/m])."""
+    elastic = springs.elastic_constants(axle, preload, q0)
+    rates = springs.static_rates(axle, st_axle)
+    k_susp = rates["heave_rate_N_per_m"]
+    k_tyre = sum(k for k in axle.tire_vertical_rate_N_per_m)
+    heave = springs.series(k_susp, k_tyre) if k_susp > 0 else 1.0
+    return elastic, rates, heave
 
 
 def linkage_steer(kin, steered, source_file=None) -> tuple[tuple, tuple]:

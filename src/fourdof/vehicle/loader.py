@@ -16,10 +16,12 @@ true (the default).
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 import tomllib
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -29,7 +31,7 @@ from ..config import Section, show_value
 from ..errors import FourDofError, InputError, KinematicsError, did_you_mean
 from ..kinematics import builders as _kinematics_builders  # noqa: F401  (registers them)
 from ..kinematics.base import AxleContext, AxleKinematics, static_state
-from ..registry import KINEMATICS_TYPES, TIRE_TYPES, Registry
+from ..registry import KINEMATICS_TYPES, TIRE_TYPES, Registry, reused, reusing_values
 from ..tire import builders as _tire_builders  # noqa: F401  (registers them)
 from ..tire.base import TireModel
 from ..units import unit_of_key
@@ -39,7 +41,7 @@ from .model import Aero, AntiRollBar, Axle, BumpStop, Spring, Steering, Vehicle
 from .overrides import apply_overrides, parse_set_options
 
 __all__ = ["DEFAULT_LOADED_RADIUS_M", "STEEL_SHEAR_MODULUS_PA", "load_vehicle",
-           "load_vehicle_data", "parse_set_options", "with_overrides"]
+           "load_vehicle_data", "parse_set_options", "reusing_builds", "with_overrides"]
 
 DEFAULT_LOADED_RADIUS_M = 0.30
 """Loaded radius [m] used when neither the file nor the tyre gives one (noted)."""
@@ -101,8 +103,56 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, Any]) -> Vehicle:
         raise InputError(f"vehicle '{vehicle.name}' was not built from a vehicle file, "
                          "so it has no source data to override")
     src = vehicle.source_file or f"{vehicle.name}.toml"
-    return load_vehicle_data(vehicle.source_data, source=src, base_dir=Path(src).parent,
-                             overrides=overrides)
+    # load_vehicle_data(source_data, source=src, base_dir=Path(src).parent, overrides=...),
+    # without its look at the folder (the file's own folder is the base)
+    return _build(apply_overrides(vehicle.source_data, overrides, source=_file_name(src)),
+                  _file_name(src))
+
+
+@functools.lru_cache(maxsize=256)
+def _file_name(src: str) -> str:
+    """``src`` as ``load_vehicle_data`` names a file in its own folder."""
+    return str(Path(src))
+
+
+@contextmanager
+def reusing_builds() -> Iterator[None]:
+    """Within the block, rebuilding one car with other setup values rebuilds only what they touch.
+
+    ``apply_overrides`` copies only the tables on an override's path, so every other raw
+    table of a rebuilt car is the very table of the car it came from. Inside the block
+    each section the loader builds from such a table (an axle, its tyres, kinematics and
+    bump stops, the mass, the aero, the steering) is built once, by the same code, and
+    handed to every car that shares the table (with the notes it made); the tyre and
+    kinematics registries reuse their builds (``Registry.reusing_builds``) and the solver
+    its values derived from shared models (``fourdof.registry.reusing_values``). Every
+    value an override sets is still read and validated as ``--set`` reads it.
+    """
+    with TIRE_TYPES.reusing_builds(), KINEMATICS_TYPES.reusing_builds(), reusing_values():
+        yield
+
+
+def _section_once(raw: Any, key: tuple, build: Callable[[], Any], notes: list[str] | None = None
+                  ) -> Any:
+    """``build()`` of the raw table ``raw``, once per table inside ``reusing_builds`` (keyed by
+    the table itself and ``key``: the file, the section's path and whatever else the build
+    reads), with the notes it appended replayed for every later car."""
+    n0 = 0 if notes is None else len(notes)
+
+    def run() -> tuple[Any, list[str]]:
+        value = build()
+        return value, ([] if notes is None else notes[n0:])
+
+    first = [False]
+
+    def compute() -> tuple[Any, list[str]]:
+        first[0] = True
+        return run()
+
+    value, made = reused((raw,), key, compute)
+    if notes is not None and not first[0]:
+        notes.extend(made)
+    return value
 
 
 def _read_text(p: Path) -> str:
@@ -374,7 +424,8 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
     driven = sec.boolean("driven", not front)
     mirror = sec.boolean("mirror_right_tire", True)
 
-    tires = _tires(sec, mirror=mirror)
+    tires = _section_once(sec.data.get("tire"), ("tires", sec.file, sec.path, mirror),
+                          lambda: _tires(sec, mirror=mirror))
 
     r_file = per_side(sec, "loaded_radius_m", None, positive=True, max=2.0)
     radius, why = [], []
@@ -432,21 +483,29 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
     bsec = sec.section("bar", None)
     bar, bar_ir = (None, None) if bsec is None else _bar(bsec, ir_required=ir_required)
 
-    stops = side_tables(sec, "bump_stop", required=False)
-    bump = (None, None) if stops is None else (_bump_stop(stops[0]), _bump_stop(stops[1]))
+    def bump_stops() -> tuple[BumpStop | None, BumpStop | None]:
+        stops = side_tables(sec, "bump_stop", required=False)
+        return (None, None) if stops is None else (_bump_stop(stops[0]), _bump_stop(stops[1]))
+
+    bump = _section_once(sec.data.get("bump_stop"), ("bump_stop", sec.file, sec.path), bump_stops)
 
     ctx = AxleContext(
         axle=name, track_m=track, x_m=0.0 if front else -wheelbase_m,
         loaded_radius_m=(radius[0], radius[1]), static_camber_rad=camber,
         static_toe_in_rad=toe, spring_installation_ratio=(ir_l, ir_r),
         bar_installation_ratio=bar_ir, steered=steered, has_bar=bsec is not None)
-    kin: AxleKinematics = _call(kbuild, ksec, context=ctx)
+    def kinematics() -> AxleKinematics:
+        k = _call(kbuild, ksec, context=ctx)
+        _check_static_kinematics(k, ksec)
+        return k
+
+    kin: AxleKinematics = _section_once(ksec.data, ("kinematics", ksec.file, ksec.path, ctx),
+                                        kinematics)
     if not ir_required:
         if ir_l is None or ir_r is None:
             notes.append(f"{name} spring installation ratio from the {ktype} kinematics")
         if bar is not None and bar_ir is None:
             notes.append(f"{name} bar installation ratio from the {ktype} kinematics")
-    _check_static_kinematics(kin, ksec)
     return Axle(
         name=name, track_m=track, x_m=ctx.x_m, kinematics=kin, tires=tires,
         springs=(spring_l, spring_r), bar=bar, bump_stops=bump,
@@ -489,44 +548,66 @@ def _build(data: dict[str, Any], file: str) -> Vehicle:
     name = root.string("name", None) or _default_name(file)
     root.string("description", None)
 
-    geo = root.section("geometry")
-    assert geo is not None
-    wheelbase = geo.number("wheelbase_m", min=1.0, max=5.0)
-    geo.finish()
+    def geometry() -> float:
+        geo = root.section("geometry")
+        assert geo is not None
+        wb = geo.number("wheelbase_m", min=1.0, max=5.0)
+        geo.finish()
+        return wb
 
-    ch = root.section("chassis")
-    assert ch is not None
-    k_ch = _one_of(ch, ("torsional_stiffness_N_m_per_deg", "torsional_stiffness_N_m_per_rad"),
-                   required=True, positive=True, allow_inf=True)
-    ch.finish()
+    wheelbase = _section_once(data.get("geometry"), ("geometry", file), geometry)
 
-    front = _axle(root, "front", wheelbase_m=wheelbase, notes=notes)
-    rear = _axle(root, "rear", wheelbase_m=wheelbase, notes=notes)
+    def chassis() -> float:
+        ch = root.section("chassis")
+        assert ch is not None
+        k = _one_of(ch, ("torsional_stiffness_N_m_per_deg", "torsional_stiffness_N_m_per_rad"),
+                    required=True, positive=True, allow_inf=True)
+        ch.finish()
+        return k
 
-    msec = root.section("mass")
-    assert msec is not None
-    mass, extras = read_mass(
-        msec, wheelbase_m=wheelbase, track_m=(front.track_m, rear.track_m),
-        loaded_radius_m=(sum(front.loaded_radius_m) / 2, sum(rear.loaded_radius_m) / 2),
-        notes=notes)
+    k_ch = _section_once(data.get("chassis"), ("chassis", file), chassis)
 
-    aero = Aero()
-    asec = root.section("aero", None)
-    if asec is not None:
-        aero = Aero(
+    front, rear = (_section_once(
+        data.get(name), ("axle", file, name, wheelbase),
+        lambda name=name: _axle(root, name, wheelbase_m=wheelbase, notes=notes), notes)
+        for name in ("front", "rear"))
+
+    def mass_section() -> tuple:
+        msec = root.section("mass")
+        assert msec is not None
+        return read_mass(msec, wheelbase_m=wheelbase, track_m=(front.track_m, rear.track_m),
+                         loaded_radius_m=radii, notes=notes)
+
+    radii = (sum(front.loaded_radius_m) / 2, sum(rear.loaded_radius_m) / 2)
+    mass, extras = _section_once(data.get("mass"),
+                                 ("mass", file, wheelbase, front.track_m, rear.track_m, radii),
+                                 mass_section, notes)
+
+    def aero_section() -> Aero:
+        asec = root.section("aero", None)
+        if asec is None:
+            return Aero()
+        a = Aero(
             downforce_area_m2=asec.number("downforce_area_m2", 0.0),
             front_share=asec.number("front_share", 0.5, min=0.0, max=1.0),
             drag_area_m2=asec.number("drag_area_m2", 0.0, min=0.0),
             air_density_kg_per_m3=asec.number("air_density_kg_per_m3", 1.225, min=0.5, max=2.0),
         )
         asec.finish()
+        return a
 
-    steering = Steering()
-    ssec = root.section("steering", None)
-    if ssec is not None:
-        steering = Steering(ackermann=ssec.number("ackermann", 0.0, min=0.0, max=1.0),
-                            steering_ratio=ssec.number("steering_ratio", None, positive=True))
+    aero = _section_once(data.get("aero"), ("aero", file), aero_section)
+
+    def steering_section() -> Steering:
+        ssec = root.section("steering", None)
+        if ssec is None:
+            return Steering()
+        st = Steering(ackermann=ssec.number("ackermann", 0.0, min=0.0, max=1.0),
+                      steering_ratio=ssec.number("steering_ratio", None, positive=True))
         ssec.finish()
+        return st
+
+    steering = _section_once(data.get("steering"), ("steering", file), steering_section)
 
     if math.isinf(k_ch):
         notes.append("chassis torsional stiffness is infinite: front and rear roll together")

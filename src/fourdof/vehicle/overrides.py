@@ -76,26 +76,17 @@ def _split_sides(value: Any) -> dict[str, Any]:
     return {"left": copy.deepcopy(value), "right": copy.deepcopy(value)}
 
 
-_ATOMS = (str, int, float, bool, type(None))
-
-
-def _copy_tree(value: Any) -> Any:
-    """A deep copy of parsed TOML (tables and arrays copied, numbers and strings shared as the
-    immutable values they are; anything else through ``copy.deepcopy``). The same result as
-    ``copy.deepcopy`` at a fraction of its cost, which a batch of setups pays per member."""
-    if isinstance(value, dict):
-        return {k: _copy_tree(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_copy_tree(v) for v in value]
-    if isinstance(value, _ATOMS):
-        return value
-    return copy.deepcopy(value)
-
-
 def apply_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any] | None,
                     *, source: str | None = None) -> dict[str, Any]:
-    """A deep copy of ``data`` with every dotted key in ``overrides`` set (tables created)."""
-    out = _copy_tree(dict(data))
+    """A copy of ``data`` with every dotted key in ``overrides`` set (tables created).
+
+    Only the tables on an override's path are copied (and the value set is a copy); every
+    other table is shared with ``data``, which is never modified. Parsed TOML is treated
+    as read-only from here on: nothing in the loader writes to it, and a batch of setups
+    (``fourdof.setups``) rebuilds only the sections whose tables an override replaced.
+    """
+    out = dict(data)
+    own = {id(out): out}  # the tables of ``out`` that are its own (safe to write to)
     for dotted, value in (overrides or {}).items():
         if not isinstance(dotted, str) or not _KEY.match(dotted):
             raise InputError(f"override key {dotted!r} is not a dotted key such as "
@@ -115,6 +106,9 @@ def apply_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any] | None
                 raise InputError(
                     f"override '{dotted}': '{'.'.join(parts[: i + 1])}' is a value "
                     f"({child!r}), not a table", file=source, key=dotted)
+            elif id(child) not in own:
+                child = node[part] = dict(child)  # copied on the way to the key it edits
+            own[id(child)] = child
             node = child
         _drop_alternatives(node, parts, parts[-1])
         node[parts[-1]] = copy.deepcopy(value)
