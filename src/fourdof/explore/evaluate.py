@@ -98,14 +98,17 @@ def _solve_points_chunk(vehicle_path: str | Path, base_overrides: Mapping[str, A
     """
     from ..setups import batchable
     from ..solver import SolveOptions
+    from ..vehicle.loader import reusing_builds
 
     data, path = _read(vehicle_path)
     opts = SolveOptions(**{**dict(options), "raise_on_failure": False})
     keys = [c for c in setups_frame.columns if c != "setup_id"]
     if len(setups_frame) and keys and all(batchable(k) for k in keys):
         try:
-            base = _car(data, path, base_overrides, {})
-            return _batched_points(base, setups_frame, keys, points, opts)
+            # the base car's sections and models, built once, serve every setup and point
+            with reusing_builds():
+                base = _car(data, path, base_overrides, {})
+                return _batched_points(base, setups_frame, keys, points, opts)
         except FourDofError:
             pass  # solved one by one below, where each setup's own error is kept
     return _single_points(data, path, base_overrides, setups_frame, keys, points, opts)

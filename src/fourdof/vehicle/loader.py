@@ -119,38 +119,51 @@ def _file_name(src: str) -> str:
 def reusing_builds() -> Iterator[None]:
     """Within the block, rebuilding one car with other setup values rebuilds only what they touch.
 
-    ``apply_overrides`` copies only the tables on an override's path, so every other raw
-    table of a rebuilt car is the very table of the car it came from. Inside the block
-    each section the loader builds from such a table (an axle, its tyres, kinematics and
-    bump stops, the mass, the aero, the steering) is built once, by the same code, and
-    handed to every car that shares the table (with the notes it made); the tyre and
-    kinematics registries reuse their builds (``Registry.reusing_builds``) and the solver
-    its values derived from shared models (``fourdof.registry.reusing_values``). Every
-    value an override sets is still read and validated as ``--set`` reads it.
+    Inside the block each section the loader builds (an axle, its tyres, kinematics and
+    bump stops, the mass, the aero, the steering, the geometry, the chassis) is built once
+    per raw table, by the same code, and handed to every car whose table is the same (with
+    the notes it made): the very same table (``apply_overrides`` copies only the tables on
+    an override's path, so the others are the base car's own) or an equal one (two setups
+    that give an axle the same values). The tyre and kinematics registries reuse their
+    builds (``Registry.reusing_builds``) and the solver its values derived from shared
+    models (``fourdof.registry.reusing_values``). Every value an override sets is still
+    read and validated as ``--set`` reads it.
     """
     with TIRE_TYPES.reusing_builds(), KINEMATICS_TYPES.reusing_builds(), reusing_values():
         yield
 
 
+def _frozen(raw: Any) -> Any:
+    """A hashable copy of parsed TOML that tells apart what reads differently (``1``, ``1.0``,
+    ``true``; ``0.0`` and ``-0.0``): tables as sorted items, arrays as tuples."""
+    if isinstance(raw, dict):
+        return (dict, tuple(sorted((k, _frozen(v)) for k, v in raw.items())))
+    if isinstance(raw, list):
+        return (list, tuple(_frozen(v) for v in raw))
+    if isinstance(raw, float):
+        return (float, raw if raw else repr(raw))
+    if isinstance(raw, (str, bool, int)) or raw is None:
+        return (type(raw), raw)
+    return (object, id(raw))  # nothing else comes out of a TOML parser
+
+
 def _section_once(raw: Any, key: tuple, build: Callable[[], Any], notes: list[str] | None = None
                   ) -> Any:
     """``build()`` of the raw table ``raw``, once per table inside ``reusing_builds`` (keyed by
-    the table itself and ``key``: the file, the section's path and whatever else the build
-    reads), with the notes it appended replayed for every later car."""
+    the table, by identity and then by content, and ``key``: the file, the section's path
+    and whatever else the build reads), with the notes it appended replayed for every later
+    car."""
     n0 = 0 if notes is None else len(notes)
+    first = False
 
-    def run() -> tuple[Any, list[str]]:
+    def compute() -> tuple[Any, list[str]]:
+        nonlocal first
+        first = True
         value = build()
         return value, ([] if notes is None else notes[n0:])
 
-    first = [False]
-
-    def compute() -> tuple[Any, list[str]]:
-        first[0] = True
-        return run()
-
-    value, made = reused((raw,), key, compute)
-    if notes is not None and not first[0]:
+    value, made = reused((raw,), key, lambda: reused((), (key, _frozen(raw)), compute))
+    if notes is not None and not first:
         notes.extend(made)
     return value
 
