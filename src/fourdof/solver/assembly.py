@@ -163,7 +163,7 @@ class Assembly:
         self.preload, self.Q0_gen = [], []
         for i, a in enumerate(self.axles):
             pre, q0 = reused((a.kinematics, st_axle[i], st0[i]),
-                             ("spring preloads", *q_s[2 * i:2 * i + 2]),
+                             ("spring preloads", *q_s[2 * i:2 * i + 2].tolist()),
                              lambda i=i, a=a: _preloads(a, q_s[2 * i:2 * i + 2], st_axle[i],
                                                         st0[i]))
             self.preload.append(pre)

@@ -134,17 +134,22 @@ def reusing_builds() -> Iterator[None]:
 
 
 def _frozen(raw: Any) -> Any:
-    """A hashable copy of parsed TOML that tells apart what reads differently (``1``, ``1.0``,
-    ``true``; ``0.0`` and ``-0.0``): tables as sorted items, arrays as tuples."""
-    if isinstance(raw, dict):
-        return (dict, tuple(sorted((k, _frozen(v)) for k, v in raw.items())))
-    if isinstance(raw, list):
-        return (list, tuple(_frozen(v) for v in raw))
-    if isinstance(raw, float):
-        return (float, raw if raw else repr(raw))
-    if isinstance(raw, (str, bool, int)) or raw is None:
-        return (type(raw), raw)
-    return (object, id(raw))  # nothing else comes out of a TOML parser
+    """A hashable copy of parsed TOML, equal only for tables that read the same: tables as
+    tagged (key, value) items in their order, arrays as tagged tuples, strings as they are
+    and every other value tagged with its type (``1``, ``1.0`` and ``true`` stay apart, and
+    so do ``0.0`` and ``-0.0``; a date by its text)."""
+    t = type(raw)
+    if t is str:
+        return raw
+    if t is dict:
+        return (dict, *[(k, _frozen(v)) for k, v in raw.items()])
+    if t is list:
+        return (list, *map(_frozen, raw))
+    if t is float and not raw:
+        return (float, repr(raw))
+    if t in (float, int, bool) or raw is None:
+        return (t, raw)
+    return (t, repr(raw))  # a TOML date or time
 
 
 def _section_once(raw: Any, key: tuple, build: Callable[[], Any], notes: list[str] | None = None
