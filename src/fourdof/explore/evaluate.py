@@ -116,55 +116,73 @@ def _solve_points_chunk(vehicle_path: str | Path, base_overrides: Mapping[str, A
 
 def _batched_points(base, setups_frame: pd.DataFrame, keys: Sequence[str],
                     points: Sequence[Point], opts) -> pd.DataFrame:
-    """``solve_setups`` at each named point; rows as ``_single_points`` makes them."""
+    """``solve_setups`` at each named point; rows (and columns, in the order the first row
+    gives them) as ``_single_points`` makes them, built column by column."""
     from ..setups import solve_setups
 
     ids = setups_frame["setup_id"].to_numpy()
+    n, m = len(ids), len(points)
     values = {k: setups_frame[k].to_numpy(dtype=float) for k in keys}
-    metrics = METRICS["points"]
     deg = math.degrees(1.0)
-    per_point = []
-    for p in points:
+    parts: list[dict[str, np.ndarray]] = []
+    first_converged = True
+    for j, p in enumerate(points):
         b = solve_setups(base, values, options=opts, **p.kwargs())
         c = b.columns
-        for i, sid in enumerate(ids):
-            params = _params(setups_frame.iloc[i], keys)
-            if not bool(c["converged"][i, 0]):
-                res = b.result(i, 0)  # the flagged result, as a single solve gives it
-                row = {"setup_id": int(sid), "point": p.name, "converged": False,
-                       "iterations": int(res.convergence.iterations),
-                       "max_scaled_residual": float(res.convergence.max_scaled_residual),
-                       "limit_cause": "; ".join(res.limit_causes),
-                       "error": res.convergence.message or "did not converge", **params}
-                row.update(dict.fromkeys(metrics, math.nan))
-                per_point.append(row)
-                continue
-            radius = float(b.radius_m[0])
-            row = {"setup_id": int(sid), "point": p.name, "converged": True,
-                   "iterations": int(c["iterations"][i, 0]),
-                   "max_scaled_residual": float(c["max_scaled_residual"][i, 0]),
-                   "limit_cause": "", "error": "", **params,
-                   "lateral_acceleration_g": float(b.lateral_acceleration_m_s2[0]) / G0,
-                   "speed_m_s": float(b.speed_m_s[0]), "radius_m": radius,
-                   "steer_deg": float(c["steer_deg"][i, 0]),
-                   "understeer_angle_deg": float(c["steer_deg"][i, 0])
-                   - deg * base.wheelbase_m / radius,
-                   "body_slip_deg": float(c["body_slip_deg"][i, 0]),
-                   "roll_front_deg": float(c["roll_front_deg"][i, 0]),
-                   "roll_rear_deg": float(c["roll_rear_deg"][i, 0]),
-                   "lateral_load_transfer_front_share":
-                       float(c["lateral_load_transfer_front_share"][i, 0])}
-            for corner in CORNERS:
-                row[f"{corner}_normal_load_N"] = float(c[f"{corner}_normal_load_N"][i, 0])
-            for a in AXLES:
-                for part in ("total", "geometric", "elastic", "unsprung"):  # as SolveResult
-                    row[f"{a}_{part}_load_transfer_N"] = float(
-                        c[f"{a}_load_transfer_{part}_N"][i, 0])
-            per_point.append(row)
-    order = {p.name: k for k, p in enumerate(points)}
-    position = {int(sid): k for k, sid in enumerate(ids)}
-    per_point.sort(key=lambda r: (position[r["setup_id"]], order[r["point"]]))
-    return pd.DataFrame(per_point)
+        conv = np.asarray(c["converged"][:, 0], bool)
+        if j == 0:
+            first_converged = bool(conv[0])
+        radius = float(b.radius_m[0])
+        col: dict[str, np.ndarray] = {
+            "setup_id": ids.astype(int), "point": np.full(n, p.name, dtype=object),
+            "converged": conv, "iterations": np.asarray(c["iterations"][:, 0], int),
+            "max_scaled_residual": np.asarray(c["max_scaled_residual"][:, 0], float),
+            "limit_cause": np.full(n, "", dtype=object), "error": np.full(n, "", dtype=object),
+            "lateral_acceleration_g": np.full(n, float(b.lateral_acceleration_m_s2[0]) / G0),
+            "speed_m_s": np.full(n, float(b.speed_m_s[0])), "radius_m": np.full(n, radius)}
+        steer = np.asarray(c["steer_deg"][:, 0], float)
+        col["steer_deg"] = steer
+        col["understeer_angle_deg"] = steer - deg * base.wheelbase_m / radius
+        for name in ("body_slip_deg", "roll_front_deg", "roll_rear_deg",
+                     "lateral_load_transfer_front_share",
+                     *(f"{corner}_normal_load_N" for corner in CORNERS)):
+            col[name] = np.asarray(c[name][:, 0], float)
+        for a in AXLES:
+            for part in ("total", "geometric", "elastic", "unsprung"):  # as SolveResult
+                col[f"{a}_{part}_load_transfer_N"] = np.asarray(
+                    c[f"{a}_load_transfer_{part}_N"][:, 0], float)
+        for i in np.nonzero(~conv)[0]:
+            res = b.result(int(i), 0)  # the flagged result, as a single solve gives it
+            col["iterations"][i] = int(res.convergence.iterations)
+            col["max_scaled_residual"][i] = float(res.convergence.max_scaled_residual)
+            col["limit_cause"][i] = "; ".join(res.limit_causes)
+            col["error"][i] = res.convergence.message or "did not converge"
+            for name in METRICS["points"]:
+                col[name][i] = math.nan
+        parts.append(col)
+    # the columns in the order the first row's dict gives them (a converged row lists its
+    # metrics as _point_row does, a failed one in METRICS order), setups then points
+    metrics = (_POINT_ROW_ORDER if first_converged else METRICS["points"])
+    order = [*IDENTITY, *keys, *metrics]
+    # the parameter values as a row of the frame gives them (its columns' common type)
+    rows = setups_frame.to_numpy()
+    params = {k: rows[:, setups_frame.columns.get_loc(k)] for k in keys}
+    out = {}
+    for name in order:
+        if name in params:
+            out[name] = np.repeat(params[name], m)
+        else:
+            out[name] = np.stack([part[name] for part in parts], axis=1).reshape(-1)
+    return pd.DataFrame(out)
+
+
+_POINT_ROW_ORDER = (
+    "lateral_acceleration_g", "speed_m_s", "radius_m", "steer_deg", "understeer_angle_deg",
+    "body_slip_deg", "roll_front_deg", "roll_rear_deg", "lateral_load_transfer_front_share",
+    *(f"{c}_normal_load_N" for c in CORNERS),
+    *(f"{a}_{part}_load_transfer_N" for a in AXLES
+      for part in ("total", "geometric", "elastic", "unsprung")))
+"""The metric columns in the order ``_point_row`` (a single solve's row) gives them."""
 
 
 def _single_points(data, path, base_overrides, setups_frame: pd.DataFrame, keys: Sequence[str],
@@ -279,14 +297,9 @@ def evaluate_chunk(task: dict[str, Any]) -> pd.DataFrame:
     for m in kept:
         if m not in frame.columns:
             frame[m] = math.nan
-    frame = frame[cols].copy()
-    frame["setup_id"] = frame["setup_id"].astype(np.int64)
-    frame["iterations"] = frame["iterations"].astype(np.int64)
-    frame["converged"] = frame["converged"].astype(bool)
-    for c in ("point", "limit_cause", "error"):
-        frame[c] = frame[c].astype(str)
-    for m in kept:
-        frame[m] = frame[m].astype(float)
-    frame["max_scaled_residual"] = frame["max_scaled_residual"].astype(float)
-    return frame
+    types: dict[str, Any] = {"setup_id": np.int64, "iterations": np.int64, "converged": bool,
+                             "point": str, "limit_cause": str, "error": str}
+    types.update(dict.fromkeys(kept, float))
+    types["max_scaled_residual"] = float
+    return frame[cols].astype(types)  # one pass (a copy) over every column
 
