@@ -128,6 +128,12 @@ def reusing_values() -> Iterator[None]:
         _DERIVED.memo = outer
 
 
+def reuse_memo() -> dict[Any, Any] | None:
+    """The memo of the calling thread's ``reusing_values`` block, or None outside one (for a
+    caller that keeps its own entries there, under keys of its own)."""
+    return getattr(_DERIVED, "memo", None)
+
+
 def reused(owners: tuple[Any, ...], key: Hashable, compute: Callable[[], _T]) -> _T:
     """``compute()``, or inside ``reusing_values`` the value it gave for the very same
     ``owners`` (by identity: raw tables, built models) and an equal ``key``.

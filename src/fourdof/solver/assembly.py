@@ -173,7 +173,10 @@ class Assembly:
                                                             st_axle[i]))
                     for i, a in enumerate(self.axles)]
         self.elastic = [c[0] for c in per_axle]
-        self.tire_groups = tire_groups(self.axles, v.source_file)
+        self.tire_groups = reused(
+            tuple(t for a in self.axles for t in a.tires),
+            ("tyre groups", v.source_file, *(p for a in self.axles for p in a.pressure_Pa)),
+            lambda: tire_groups(self.axles, v.source_file))
         C0 = np.zeros(4)
         for g in self.tire_groups:
             fz_g = self.Fz_static[g.idx]

@@ -31,7 +31,7 @@ from ..config import Section, show_value
 from ..errors import FourDofError, InputError, KinematicsError, did_you_mean
 from ..kinematics import builders as _kinematics_builders  # noqa: F401  (registers them)
 from ..kinematics.base import AxleContext, AxleKinematics, static_state
-from ..registry import KINEMATICS_TYPES, TIRE_TYPES, Registry, reused, reusing_values
+from ..registry import KINEMATICS_TYPES, TIRE_TYPES, Registry, reuse_memo, reusing_values
 from ..tire import builders as _tire_builders  # noqa: F401  (registers them)
 from ..tire.base import TireModel
 from ..units import unit_of_key
@@ -158,19 +158,23 @@ def _section_once(raw: Any, key: tuple, build: Callable[[], Any], notes: list[st
     the table, by identity and then by content, and ``key``: the file, the section's path
     and whatever else the build reads), with the notes it appended replayed for every later
     car."""
-    n0 = 0 if notes is None else len(notes)
-    first = False
-
-    def compute() -> tuple[Any, list[str]]:
-        nonlocal first
-        first = True
-        value = build()
-        return value, ([] if notes is None else notes[n0:])
-
-    value, made = reused((raw,), key, lambda: reused((), (key, _frozen(raw)), compute))
-    if notes is not None and not first:
-        notes.extend(made)
-    return value
+    memo = reuse_memo()
+    if memo is None:
+        return build()
+    by_id = ("loader section", id(raw), key)
+    hit = memo.get(by_id)
+    if hit is None or hit[0] is not raw:
+        by_content = ("loader section", key, _frozen(raw))
+        found = memo.get(by_content)
+        if found is None:
+            n0 = 0 if notes is None else len(notes)
+            value = build()  # an error is never kept: the next car raises it again
+            memo[by_content] = memo[by_id] = (raw, value, [] if notes is None else notes[n0:])
+            return value
+        hit = memo[by_id] = (raw, found[1], found[2])  # the table kept alive: its id is its own
+    if notes is not None:
+        notes.extend(hit[2])
+    return hit[1]
 
 
 def _read_text(p: Path) -> str:
