@@ -25,6 +25,13 @@ from .units import Dim, parse_unit, to_si, unit_of_key
 
 _MISSING = object()
 
+_ACCEPTED: dict[tuple, tuple[Any, float]] = {}
+"""Numbers ``Section.number`` has accepted: (raw type, raw, unit, name, limits, dotted key,
+bounds table) -> (the bounds table, the value in SI). A car rebuilt many times with other
+setup values reads most of its numbers again (``fourdof.setups``)."""
+_ACCEPTED_MAX = 65536
+_PLAIN = (float, int, str)
+
 
 @dataclass(frozen=True)
 class Bound:
@@ -122,8 +129,19 @@ class Section:
         raw = self._get(name, default)
         if raw is None:
             return None  # type: ignore[return-value]
+        key = self.key(name)
+        # a value read and accepted before under the same checks is accepted again (the
+        # checks are pure: the raw value, its unit, the limits and the key's bound); a zero
+        # is read afresh (0.0 and -0.0 are equal keys)
+        seen = None
+        if type(raw) in _PLAIN and raw:
+            seen = (type(raw), raw, unit, name, min, max, positive, allow_inf, key,
+                    id(self.bounds))
+            hit = _ACCEPTED.get(seen)
+            if hit is not None and hit[0] is self.bounds:
+                return hit[1]
         u = unit or unit_of_key(name) or "1"
-        value = to_si(raw, u, file=self.file, key=self.key(name))
+        value = to_si(raw, u, file=self.file, key=key)
         if math.isnan(value):
             raise self.error(name, "found NaN, expected a number")
         if math.isinf(value) and not allow_inf:
@@ -135,6 +153,10 @@ class Section:
         if max is not None and value > max:
             raise self.error(name, f"found {show_value(raw)}, expected at most {_fmt(max, u)}")
         self._check_bounds(name, raw, value, u)
+        if seen is not None:
+            if len(_ACCEPTED) >= _ACCEPTED_MAX:
+                _ACCEPTED.clear()
+            _ACCEPTED[seen] = (self.bounds, value)
         return value
 
     def _check_bounds(self, name: str, raw: Any, value: float, unit: str) -> None:
