@@ -301,5 +301,8 @@ def evaluate_chunk(task: dict[str, Any]) -> pd.DataFrame:
                              "point": str, "limit_cause": str, "error": str}
     types.update(dict.fromkeys(kept, float))
     types["max_scaled_residual"] = float
-    return frame[cols].astype(types)  # one pass (a copy) over every column
+    out = frame[cols]  # a new frame
+    # one astype of the columns not already of their type (text columns always: str values)
+    cast = {c: t for c, t in types.items() if t is str or out[c].dtype != np.dtype(t)}
+    return out.astype(cast) if cast else out
 
