@@ -21,16 +21,12 @@ from pathlib import Path
 from typing import Any
 
 from .errors import InputError, did_you_mean
+from .registry import reuse_memo
 from .units import Dim, parse_unit, to_si, unit_of_key
 
 _MISSING = object()
 
-_ACCEPTED: dict[tuple, tuple[Any, float]] = {}
-"""Numbers ``Section.number`` has accepted: (raw type, raw, unit, name, limits, dotted key,
-bounds table) -> (the bounds table, the value in SI). A car rebuilt many times with other
-setup values reads most of its numbers again (``fourdof.setups``)."""
-_ACCEPTED_MAX = 65536
-_PLAIN = (float, int, str)
+_PLAIN = (float, int, str)  # the raw numbers ``Section.number`` may remember it accepted
 
 
 @dataclass(frozen=True)
@@ -130,14 +126,16 @@ class Section:
         if raw is None:
             return None  # type: ignore[return-value]
         key = self.key(name)
-        # a value read and accepted before under the same checks is accepted again (the
-        # checks are pure: the raw value, its unit, the limits and the key's bound); a zero
-        # is read afresh (0.0 and -0.0 are equal keys)
+        # inside ``reusing_values`` (a car rebuilt many times, ``fourdof.setups``) a value
+        # accepted before under the same checks is accepted again: the checks are pure (the
+        # raw value and its type, the unit, the limits, the key's bound); a zero is read
+        # afresh (0.0 and -0.0 are equal keys), an error is never kept
+        memo = reuse_memo()
         seen = None
-        if type(raw) in _PLAIN and raw:
-            seen = (type(raw), raw, unit, name, min, max, positive, allow_inf, key,
-                    id(self.bounds))
-            hit = _ACCEPTED.get(seen)
+        if memo is not None and type(raw) in _PLAIN and raw:
+            seen = ("accepted number", type(raw), raw, unit, name, min, max, positive,
+                    allow_inf, key, id(self.bounds))
+            hit = memo.get(seen)
             if hit is not None and hit[0] is self.bounds:
                 return hit[1]
         u = unit or unit_of_key(name) or "1"
@@ -154,9 +152,7 @@ class Section:
             raise self.error(name, f"found {show_value(raw)}, expected at most {_fmt(max, u)}")
         self._check_bounds(name, raw, value, u)
         if seen is not None:
-            if len(_ACCEPTED) >= _ACCEPTED_MAX:
-                _ACCEPTED.clear()
-            _ACCEPTED[seen] = (self.bounds, value)
+            memo[seen] = (self.bounds, value)  # the table kept alive: its id stays its own
         return value
 
     def _check_bounds(self, name: str, raw: Any, value: float, unit: str) -> None:

@@ -122,3 +122,18 @@ def test_reused_keys_owners_by_identity_and_keeps_no_failure():
                 reused((a,), "bad", lambda: compute("bad"))
     assert calls == ["x", "x", "a", "b", "k2", "bad", "bad"]
     assert reused((a,), "k", lambda: compute("after")) == "after"  # the memo is gone
+
+
+def test_a_number_accepted_again_keeps_its_sign_and_its_checks():
+    import math
+
+    from fourdof.config import Section
+
+    with reusing_values():
+        for raw in (0.0, -0.0, 2.5, 2.5):
+            got = Section({"x_m": raw}, file="f.toml").number("x_m")
+            assert got == raw and math.copysign(1.0, got) == math.copysign(1.0, raw)
+        Section({"x_m": 2.5}, file="f.toml").number("x_m")  # accepted without limits ...
+        with pytest.raises(InputError, match="at most"):  # ... is still checked against them
+            Section({"x_m": 2.5}, file="f.toml").number("x_m", max=1.0)
+        assert Section({"x_m": 2}, file="f.toml").number("x_m") == 2.0  # int and float apart

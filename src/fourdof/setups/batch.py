@@ -252,9 +252,10 @@ def solve_setups(vehicle, overrides: Mapping[str, ArrayLike], *, ay: ArrayLike |
     tyre_groups = _groups_by_identity([tuple(g.tire for g in a.tire_groups) for a in members])
     stack = SetupStack(members, kin_groups, tyre_groups)
     X0 = np.empty((n, m, STATE.size))
+    ops = [OperatingPoint(float(A[j]), float(V[j]), float(Rad[j])) for j in range(m)]
     for i, a in enumerate(members):
-        for j in range(m):
-            X0[i, j] = a.initial_state(OperatingPoint(float(A[j]), float(V[j]), float(Rad[j])))
+        for j, op in enumerate(ops):
+            X0[i, j] = a.initial_state(op)
     X, norm, iters, msgs, travel = newton_stacked(stack, members, A, V, X0, options)
     conv = norm < options.tolerance
     records = [[ConvergenceRecord(method="newton", tolerance=options.tolerance,
