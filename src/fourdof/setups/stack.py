@@ -21,7 +21,7 @@ from ..vehicle.model import Aero
 
 def _stack(values, trailing: int) -> np.ndarray:
     """Per-setup values stacked to (N, 1) (scalars) or (N, 1, k) (vectors of k)."""
-    a = np.asarray([np.asarray(v, float) for v in values])
+    a = np.array(values, dtype=float)  # one call for the N scalars or N equal-shaped arrays
     return a.reshape(a.shape[0], 1, *a.shape[1:]) if trailing else a.reshape(-1, 1)
 
 
