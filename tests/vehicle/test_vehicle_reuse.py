@@ -16,8 +16,9 @@ from fourdof.errors import InputError
 from fourdof.registry import reused, reusing_values
 from fourdof.solver.assembly import Assembly
 from fourdof.solver.options import OperatingPoint
-from fourdof.vehicle.loader import _frozen, load_vehicle, reusing_builds, with_overrides
+from fourdof.vehicle.loader import load_vehicle, reusing_builds, with_overrides
 from fourdof.vehicle.overrides import apply_overrides
+from fourdof.vehicle.reuse import _frozen
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 FF = EXAMPLES / "formula_ford_a" / "vehicle.toml"

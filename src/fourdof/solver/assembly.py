@@ -30,13 +30,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import balance, chassis, roll, springs
-from ..conventions import CORNERS, G0, SIDE_SIGN
+from ..conventions import G0, SIDE_SIGN
 from ..errors import InputError, KinematicsError
 from ..kinematics import wheel
 from ..kinematics.base import static_state
 from ..registry import reused
 from ..state import STATE
 from ..tire.base import MirroredTire, TireForces
+from . import constants
 from .options import OperatingPoint, SolveOptions
 
 _SCALAR_LOOP_MAX = 8
@@ -150,7 +151,7 @@ class Assembly:
                       ("body constants", v.source_file, v.wheelbase_m,
                        v.chassis_torsional_stiffness_N_m_per_rad,
                        *((a.x_m, a.track_m, *a.tire_vertical_rate_N_per_m) for a in self.axles)),
-                      lambda: _body_constants(v, st0))
+                      lambda: constants.body_constants(v, st0))
         for name, value in body.items():
             setattr(self, name, value)
         q_s = self.Q_static
@@ -164,12 +165,12 @@ class Assembly:
         for i, a in enumerate(self.axles):
             pre, q0 = reused((a.kinematics, st_axle[i], st0[i]),
                              ("spring preloads", *q_s[2 * i:2 * i + 2].tolist()),
-                             lambda i=i, a=a: _preloads(a, q_s[2 * i:2 * i + 2], st_axle[i],
+                             lambda i=i, a=a: constants.spring_preloads(a, q_s[2 * i:2 * i + 2], st_axle[i],
                                                         st0[i]))
             self.preload.append(pre)
             self.Q0_gen.append(q0)
         per_axle = [reused((a, st_axle[i], self.preload[i], self.Q0_gen[i]), "axle constants",
-                           lambda i=i, a=a: _axle_constants(a, self.preload[i], self.Q0_gen[i],
+                           lambda i=i, a=a: constants.axle_constants(a, self.preload[i], self.Q0_gen[i],
                                                             st_axle[i]))
                     for i, a in enumerate(self.axles)]
         self.elastic = [c[0] for c in per_axle]
@@ -512,72 +513,6 @@ class Assembly:
         beta = alpha_ax[1] + self.L / op.radius_m
         X[STATE.body_slip] = beta
         X[STATE.steer] = beta - alpha_ax[0]
-
-
-def _body_constants(v, st0) -> dict:
-    """The assembly's constants from the car's masses, geometry and tyre rates and the axles'
-    static kinematic states ``st0``: {attribute name: value}."""
-    c: dict = {"L": v.wheelbase_m, "W": v.weight_N, "m": v.mass.total_kg,
-               "cg_height": v.mass.cg_height_m}
-    x = np.array([v.front.x_m, v.front.x_m, v.rear.x_m, v.rear.x_m])
-    # CG from the static loads (consistent with corner weights)
-    fzs = v.static_loads_N
-    c["x"], c["x_cg"], c["y_cg"] = x, float(np.sum(fzs * x) / np.sum(fzs)), v.mass.cg_y_m
-    y0 = np.array([float(st0[0].left.cp_y_m), float(st0[0].right.cp_y_m),
-                   float(st0[1].left.cp_y_m), float(st0[1].right.cp_y_m)])
-    c["y0"] = y0
-    c["Fz_static"] = v.static_loads_N.astype(float)
-    c["m_u"] = m_u = v.unsprung_corner_kg
-    c["h_u"] = h_u = v.mass.unsprung_cg_height_m
-    q_s = v.static_sprung_loads_N
-    if np.any(q_s <= 0):
-        bad = CORNERS[int(np.argmin(q_s))]
-        raise InputError(f"the static sprung load at {bad} is not positive: the unsprung mass "
-                         "is larger than the corner weight", file=v.source_file, key="mass")
-    c["Q_static"] = q_s
-    # half bodies from the static sprung corner loads
-    c["m_half"] = m_half = np.array([q_s[0] + q_s[1], q_s[2] + q_s[3]]) / G0
-    c["ms"] = float(m_half.sum())
-    c["y_cg_half"] = np.array([(y0[0] * q_s[0] + y0[1] * q_s[1]) / (q_s[0] + q_s[1]),
-                               (y0[2] * q_s[2] + y0[3] * q_s[3]) / (q_s[2] + q_s[3])])
-    c["h_s"] = v.sprung_cg[2]
-    c["k_ch"] = v.chassis_torsional_stiffness_N_m_per_rad
-    c["rigid"] = math.isinf(c["k_ch"])
-    axles = (v.front, v.rear)
-    c["compliance"] = np.array([0.0 if math.isinf(k) else 1.0 / k
-                                for a in axles for k in a.tire_vertical_rate_N_per_m])
-    c["track"] = track = np.array([v.front.track_m, v.rear.track_m])
-    # unsprung load transfer per unit lateral acceleration (roll block's formula, a = 1)
-    c["_unsprung_coef"] = np.concatenate([
-        np.array(roll.unsprung_transfer(2 * m_u[2 * i], h_u[i], track[i], 1.0))
-        for i in range(2)])
-    # roll stiffness of each axle's tyres [N m/rad] (inf: rigid)
-    c["_tyre_roll_stiffness"] = np.array([
-        math.inf if any(math.isinf(k) for k in ax.tire_vertical_rate_N_per_m)
-        else 0.5 * float(np.mean(ax.tire_vertical_rate_N_per_m)) * ax.track_m**2
-        for ax in axles])
-    c["scale"] = STATE.residual_scale(c["W"], c["L"])
-    return c
-
-
-def _preloads(axle, q_s, st_axle, st0) -> tuple:
-    """One axle's spring preloads [N] (left, right) that carry its static sprung loads ``q_s``
-    [N], and their generalised forces [N] through the (possibly frozen) static Jacobian."""
-    preload = springs.spring_preloads(axle, q_s, st_axle)
-    q0 = np.asarray(preload, float) @ np.asarray(st0.spring_jacobian, float).reshape(2, 2)
-    return preload, q0
-
-
-def _axle_constants(axle, preload, q0, st_axle) -> tuple:
-    """One axle's springs-block constants from its spring preloads and their generalised
-    forces [N]: (``ElasticConstants``, static rates, static heave rate with the tyres in
-    series [N/m])."""
-    elastic = springs.elastic_constants(axle, preload, q0)
-    rates = springs.static_rates(axle, st_axle)
-    k_susp = rates["heave_rate_N_per_m"]
-    k_tyre = sum(k for k in axle.tire_vertical_rate_N_per_m)
-    heave = springs.series(k_susp, k_tyre) if k_susp > 0 else 1.0
-    return elastic, rates, heave
 
 
 def linkage_steer(kin, steered, source_file=None) -> tuple[tuple, tuple]:

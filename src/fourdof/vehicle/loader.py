@@ -20,8 +20,7 @@ import functools
 import math
 import re
 import tomllib
-from collections.abc import Callable, Iterator, Mapping
-from contextlib import contextmanager
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -31,7 +30,7 @@ from ..config import Section, show_value
 from ..errors import FourDofError, InputError, KinematicsError, did_you_mean
 from ..kinematics import builders as _kinematics_builders  # noqa: F401  (registers them)
 from ..kinematics.base import AxleContext, AxleKinematics, static_state
-from ..registry import KINEMATICS_TYPES, TIRE_TYPES, Registry, reuse_memo, reusing_values
+from ..registry import KINEMATICS_TYPES, TIRE_TYPES, Registry
 from ..tire import builders as _tire_builders  # noqa: F401  (registers them)
 from ..tire.base import TireModel
 from ..units import unit_of_key
@@ -39,6 +38,7 @@ from .bounds import VEHICLE_BOUNDS
 from .mass import read_mass
 from .model import Aero, AntiRollBar, Axle, BumpStop, Spring, Steering, Vehicle
 from .overrides import apply_overrides, parse_set_options
+from .reuse import reusing_builds, section_once
 
 __all__ = ["DEFAULT_LOADED_RADIUS_M", "STEEL_SHEAR_MODULUS_PA", "load_vehicle",
            "load_vehicle_data", "parse_set_options", "reusing_builds", "with_overrides"]
@@ -113,68 +113,6 @@ def with_overrides(vehicle: Vehicle, overrides: Mapping[str, Any]) -> Vehicle:
 def _file_name(src: str) -> str:
     """``src`` as ``load_vehicle_data`` names a file in its own folder."""
     return str(Path(src))
-
-
-@contextmanager
-def reusing_builds() -> Iterator[None]:
-    """Within the block, rebuilding one car with other setup values rebuilds only what they touch.
-
-    Inside the block each section the loader builds (an axle, its tyres, kinematics and
-    bump stops, the mass, the aero, the steering, the geometry, the chassis) is built once
-    per raw table, by the same code, and handed to every car whose table is the same (with
-    the notes it made): the very same table (``apply_overrides`` copies only the tables on
-    an override's path, so the others are the base car's own) or an equal one (two setups
-    that give an axle the same values). The tyre and kinematics registries reuse their
-    builds (``Registry.reusing_builds``) and the solver its values derived from shared
-    models (``fourdof.registry.reusing_values``). Every value an override sets is still
-    read and validated as ``--set`` reads it.
-    """
-    with TIRE_TYPES.reusing_builds(), KINEMATICS_TYPES.reusing_builds(), reusing_values():
-        yield
-
-
-def _frozen(raw: Any) -> Any:
-    """A hashable copy of parsed TOML, equal only for tables that read the same: tables as
-    tagged (key, value) items in their order, arrays as tagged tuples, strings as they are
-    and every other value tagged with its type (``1``, ``1.0`` and ``true`` stay apart, and
-    so do ``0.0`` and ``-0.0``; a date by its text)."""
-    t = type(raw)
-    if t is str:
-        return raw
-    if t is dict:
-        return (dict, *[(k, _frozen(v)) for k, v in raw.items()])
-    if t is list:
-        return (list, *map(_frozen, raw))
-    if t is float and not raw:
-        return (float, repr(raw))
-    if t in (float, int, bool) or raw is None:
-        return (t, raw)
-    return (t, repr(raw))  # a TOML date or time
-
-
-def _section_once(raw: Any, key: tuple, build: Callable[[], Any], notes: list[str] | None = None
-                  ) -> Any:
-    """``build()`` of the raw table ``raw``, once per table inside ``reusing_builds`` (keyed by
-    the table, by identity and then by content, and ``key``: the file, the section's path
-    and whatever else the build reads), with the notes it appended replayed for every later
-    car."""
-    memo = reuse_memo()
-    if memo is None:
-        return build()
-    by_id = ("loader section", id(raw), key)
-    hit = memo.get(by_id)
-    if hit is None or hit[0] is not raw:
-        by_content = ("loader section", key, _frozen(raw))
-        found = memo.get(by_content)
-        if found is None:
-            n0 = 0 if notes is None else len(notes)
-            value = build()  # an error is never kept: the next car raises it again
-            memo[by_content] = memo[by_id] = (raw, value, [] if notes is None else notes[n0:])
-            return value
-        hit = memo[by_id] = (raw, found[1], found[2])  # the table kept alive: its id is its own
-    if notes is not None:
-        notes.extend(hit[2])
-    return hit[1]
 
 
 def _read_text(p: Path) -> str:
@@ -446,7 +384,7 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
     driven = sec.boolean("driven", not front)
     mirror = sec.boolean("mirror_right_tire", True)
 
-    tires = _section_once(sec.data.get("tire"), ("tires", sec.file, sec.path, mirror),
+    tires = section_once(sec.data.get("tire"), ("tires", sec.file, sec.path, mirror),
                           lambda: _tires(sec, mirror=mirror))
 
     r_file = per_side(sec, "loaded_radius_m", None, positive=True, max=2.0)
@@ -509,7 +447,7 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
         stops = side_tables(sec, "bump_stop", required=False)
         return (None, None) if stops is None else (_bump_stop(stops[0]), _bump_stop(stops[1]))
 
-    bump = _section_once(sec.data.get("bump_stop"), ("bump_stop", sec.file, sec.path), bump_stops)
+    bump = section_once(sec.data.get("bump_stop"), ("bump_stop", sec.file, sec.path), bump_stops)
 
     ctx = AxleContext(
         axle=name, track_m=track, x_m=0.0 if front else -wheelbase_m,
@@ -521,7 +459,7 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
         _check_static_kinematics(k, ksec)
         return k
 
-    kin: AxleKinematics = _section_once(ksec.data, ("kinematics", ksec.file, ksec.path, ctx),
+    kin: AxleKinematics = section_once(ksec.data, ("kinematics", ksec.file, ksec.path, ctx),
                                         kinematics)
     if not ir_required:
         if ir_l is None or ir_r is None:
@@ -577,7 +515,7 @@ def _build(data: dict[str, Any], file: str) -> Vehicle:
         geo.finish()
         return wb
 
-    wheelbase = _section_once(data.get("geometry"), ("geometry", file), geometry)
+    wheelbase = section_once(data.get("geometry"), ("geometry", file), geometry)
 
     def chassis() -> float:
         ch = root.section("chassis")
@@ -587,9 +525,9 @@ def _build(data: dict[str, Any], file: str) -> Vehicle:
         ch.finish()
         return k
 
-    k_ch = _section_once(data.get("chassis"), ("chassis", file), chassis)
+    k_ch = section_once(data.get("chassis"), ("chassis", file), chassis)
 
-    front, rear = (_section_once(
+    front, rear = (section_once(
         data.get(name), ("axle", file, name, wheelbase),
         lambda name=name: _axle(root, name, wheelbase_m=wheelbase, notes=notes), notes)
         for name in ("front", "rear"))
@@ -601,7 +539,7 @@ def _build(data: dict[str, Any], file: str) -> Vehicle:
                          loaded_radius_m=radii, notes=notes)
 
     radii = (sum(front.loaded_radius_m) / 2, sum(rear.loaded_radius_m) / 2)
-    mass, extras = _section_once(data.get("mass"),
+    mass, extras = section_once(data.get("mass"),
                                  ("mass", file, wheelbase, front.track_m, rear.track_m, radii),
                                  mass_section, notes)
 
@@ -618,7 +556,7 @@ def _build(data: dict[str, Any], file: str) -> Vehicle:
         asec.finish()
         return a
 
-    aero = _section_once(data.get("aero"), ("aero", file), aero_section)
+    aero = section_once(data.get("aero"), ("aero", file), aero_section)
 
     def steering_section() -> Steering:
         ssec = root.section("steering", None)
@@ -629,7 +567,7 @@ def _build(data: dict[str, Any], file: str) -> Vehicle:
         ssec.finish()
         return st
 
-    steering = _section_once(data.get("steering"), ("steering", file), steering_section)
+    steering = section_once(data.get("steering"), ("steering", file), steering_section)
 
     if math.isinf(k_ch):
         notes.append("chassis torsional stiffness is infinite: front and rear roll together")

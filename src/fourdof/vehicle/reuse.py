@@ -1,0 +1,76 @@
+"""Rebuilding one car many times with other setup values: each section built once per table.
+
+``reusing_builds`` is the block a batch of setups (``fourdof.setups``) and an explore
+chunk build their cars in; ``section_once`` is how the loader builds each section inside
+it. Outside the block every build runs as it always does.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from typing import Any
+
+from ..registry import KINEMATICS_TYPES, TIRE_TYPES, reuse_memo, reusing_values
+
+
+@contextmanager
+def reusing_builds() -> Iterator[None]:
+    """Within the block, rebuilding one car with other setup values rebuilds only what they touch.
+
+    Inside the block each section the loader builds (an axle, its tyres, kinematics and
+    bump stops, the mass, the aero, the steering, the geometry, the chassis) is built once
+    per raw table, by the same code, and handed to every car whose table is the same (with
+    the notes it made): the very same table (``apply_overrides`` copies only the tables on
+    an override's path, so the others are the base car's own) or an equal one (two setups
+    that give an axle the same values). The tyre and kinematics registries reuse their
+    builds (``Registry.reusing_builds``) and the solver its values derived from shared
+    models (``fourdof.registry.reusing_values``). Every value an override sets is still
+    read and validated as ``--set`` reads it.
+    """
+    with TIRE_TYPES.reusing_builds(), KINEMATICS_TYPES.reusing_builds(), reusing_values():
+        yield
+
+
+def _frozen(raw: Any) -> Any:
+    """A hashable copy of parsed TOML, equal only for tables that read the same: tables as
+    tagged (key, value) items in their order, arrays as tagged tuples, strings as they are
+    and every other value tagged with its type (``1``, ``1.0`` and ``true`` stay apart, and
+    so do ``0.0`` and ``-0.0``; a date by its text)."""
+    t = type(raw)
+    if t is str:
+        return raw
+    if t is dict:
+        return (dict, *[(k, _frozen(v)) for k, v in raw.items()])
+    if t is list:
+        return (list, *map(_frozen, raw))
+    if t is float and not raw:
+        return (float, repr(raw))
+    if t in (float, int, bool) or raw is None:
+        return (t, raw)
+    return (t, repr(raw))  # a TOML date or time
+
+
+def section_once(raw: Any, key: tuple, build: Callable[[], Any], notes: list[str] | None = None
+                  ) -> Any:
+    """``build()`` of the raw table ``raw``, once per table inside ``reusing_builds`` (keyed by
+    the table, by identity and then by content, and ``key``: the file, the section's path
+    and whatever else the build reads), with the notes it appended replayed for every later
+    car."""
+    memo = reuse_memo()
+    if memo is None:
+        return build()
+    by_id = ("loader section", id(raw), key)
+    hit = memo.get(by_id)
+    if hit is None or hit[0] is not raw:
+        by_content = ("loader section", key, _frozen(raw))
+        found = memo.get(by_content)
+        if found is None:
+            n0 = 0 if notes is None else len(notes)
+            value = build()  # an error is never kept: the next car raises it again
+            memo[by_content] = memo[by_id] = (raw, value, [] if notes is None else notes[n0:])
+            return value
+        hit = memo[by_id] = (raw, found[1], found[2])  # the table kept alive: its id is its own
+    if notes is not None:
+        notes.extend(hit[2])
+    return hit[1]
