@@ -302,7 +302,8 @@ def evaluate_chunk(task: dict[str, Any]) -> pd.DataFrame:
     types.update(dict.fromkeys(kept, float))
     types["max_scaled_residual"] = float
     out = frame[cols]  # a new frame
-    # one astype of the columns not already of their type (text columns always: str values)
-    cast = {c: t for c, t in types.items() if t is str or out[c].dtype != np.dtype(t)}
-    return out.astype(cast) if cast else out
+    for c, t in types.items():  # cast the columns not already of their type (text: always)
+        if t is str or out[c].dtype != np.dtype(t):
+            out[c] = out[c].astype(t)
+    return out
 
