@@ -158,20 +158,20 @@ class Assembly:
         # the axles' own (not frozen) kinematics at static, for the springs block
         st_axle = (st0 if not o.freeze_motion_ratio
                    else [static_state(a.kinematics) for a in self.axles])
-        # each axle's springs-block constants (shared by setups that share the axle)
         # the spring preloads carry the static sprung loads through the static installation
-        # Jacobian, so setups that share the axle's kinematics and loads share them too
+        # Jacobian, so setups that share the axle's kinematics and loads share them
         self.preload, self.Q0_gen = [], []
         for i, a in enumerate(self.axles):
-            pre, q0 = reused((a.kinematics, st_axle[i], st0[i]),
-                             ("spring preloads", *q_s[2 * i:2 * i + 2].tolist()),
-                             lambda i=i, a=a: constants.spring_preloads(a, q_s[2 * i:2 * i + 2], st_axle[i],
-                                                        st0[i]))
+            q_i = q_s[2 * i:2 * i + 2]
+            pre, q0 = reused((a.kinematics, st_axle[i], st0[i]), ("spring preloads", *q_i.tolist()),
+                             lambda a=a, q_i=q_i, i=i: constants.spring_preloads(
+                                 a, q_i, st_axle[i], st0[i]))
             self.preload.append(pre)
             self.Q0_gen.append(q0)
+        # each axle's springs-block constants (shared by setups that share the axle)
         per_axle = [reused((a, st_axle[i], self.preload[i], self.Q0_gen[i]), "axle constants",
-                           lambda i=i, a=a: constants.axle_constants(a, self.preload[i], self.Q0_gen[i],
-                                                            st_axle[i]))
+                           lambda a=a, i=i: constants.axle_constants(
+                               a, self.preload[i], self.Q0_gen[i], st_axle[i]))
                     for i, a in enumerate(self.axles)]
         self.elastic = [c[0] for c in per_axle]
         self.tire_groups = reused(
