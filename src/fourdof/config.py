@@ -21,9 +21,12 @@ from pathlib import Path
 from typing import Any
 
 from .errors import InputError, did_you_mean
+from .registry import reuse_memo
 from .units import Dim, parse_unit, to_si, unit_of_key
 
 _MISSING = object()
+
+_PLAIN = (float, int, str)  # the raw numbers ``Section.number`` may remember it accepted
 
 
 @dataclass(frozen=True)
@@ -50,16 +53,23 @@ class BoundsTable:
         self.by_dimension = dict(by_dimension)
         self.generic = generic
         self.normalise = normalise
+        self._found: dict[tuple[str, str], tuple[Bound, str]] = {}
 
     def lookup(self, key: str, unit: str) -> tuple[Bound, str]:
         """The bound for dotted ``key`` in ``unit``, and where it came from (key/kind/generic)."""
+        hit = self._found.get((key, unit))
+        if hit is not None:
+            return hit
         norm = self.normalise(key)
         if norm in self.by_key:
-            return self.by_key[norm], "key"
-        dim = parse_unit(unit)[1]
-        if dim in self.by_dimension:
-            return self.by_dimension[dim], "dimension"
-        return self.generic, "generic"
+            found = self.by_key[norm], "key"
+        else:
+            dim = parse_unit(unit)[1]
+            found = ((self.by_dimension[dim], "dimension") if dim in self.by_dimension
+                     else (self.generic, "generic"))
+        if len(self._found) < 4096:  # the keys of a few files' worth
+            self._found[(key, unit)] = found
+        return found
 
 
 class Section:
@@ -115,8 +125,21 @@ class Section:
         raw = self._get(name, default)
         if raw is None:
             return None  # type: ignore[return-value]
+        key = self.key(name)
+        # inside ``reusing_values`` (a car rebuilt many times, ``fourdof.setups``) a value
+        # accepted before under the same checks is accepted again: the checks are pure (the
+        # raw value and its type, the unit, the limits, the key's bound); a zero is read
+        # afresh (0.0 and -0.0 are equal keys), an error is never kept
+        memo = reuse_memo()
+        seen = None
+        if memo is not None and type(raw) in _PLAIN and raw:
+            seen = ("accepted number", type(raw), raw, unit, name, min, max, positive,
+                    allow_inf, key, id(self.bounds))
+            hit = memo.get(seen)
+            if hit is not None and hit[0] is self.bounds:
+                return hit[1]
         u = unit or unit_of_key(name) or "1"
-        value = to_si(raw, u, file=self.file, key=self.key(name))
+        value = to_si(raw, u, file=self.file, key=key)
         if math.isnan(value):
             raise self.error(name, "found NaN, expected a number")
         if math.isinf(value) and not allow_inf:
@@ -128,6 +151,8 @@ class Section:
         if max is not None and value > max:
             raise self.error(name, f"found {show_value(raw)}, expected at most {_fmt(max, u)}")
         self._check_bounds(name, raw, value, u)
+        if seen is not None:
+            memo[seen] = (self.bounds, value)  # the table kept alive: its id stays its own
         return value
 
     def _check_bounds(self, name: str, raw: Any, value: float, unit: str) -> None:
