@@ -403,16 +403,42 @@ def limit_cause(vehicle, options, failure: PointFailedError, limit_point, first_
                       stiffness_ratio=ratios[worst]), extra
 
 
+#: grid steps solved per batch (when the caller gives a ``batch``): the batch's points past
+#: the limit are given back at their first slow step, so a batch costs about one held point
+GRID_BATCH = 32
+#: most candidates a round of the batched limit search tries at once (one batch)
+ROUND_CANDIDATES = 15
+
+
+def _grid(start: float, step: float, cap: float) -> list[float]:
+    """The steps' |ay| [m/s^2]: ``start``, ``start + step``, ... up to ``cap`` (and ``cap``)."""
+    out = []
+    a = start
+    while a <= cap + 1e-12:
+        out.append(a)
+        if a >= cap - 1e-12:
+            break
+        a = min(a + step, cap)
+    return out
+
+
 def search_limit(vehicle, point: Callable, *, sign: float = 1.0, options=None,
                  start_m_s2: float = START_M_S2, step_m_s2: float = STEP_M_S2,
                  cap_g: float = CAP_G, tolerance_g: float = TOLERANCE_G,
-                 describe: str = "", progress=None) -> LimitSearch:
-    """Step and bisect |ay| to the limit (module docstring).
+                 describe: str = "", progress=None, batch: Callable | None = None
+                 ) -> LimitSearch:
+    """Step and narrow |ay| to the limit (module docstring).
 
     ``point(ay_m_s2, initial)`` solves one point (``ay`` signed by ``sign``, +1 left turn,
     -1 right turn) and raises :class:`PointFailedError` when it cannot be held;
     ``options`` are the SolveOptions it uses (for the diagnosis); ``progress`` an optional
-    ``analyses.progress.Progress`` to update. Raises ``ConvergenceError`` when even the first
+    ``analyses.progress.Progress`` to update. ``batch(ays_m_s2, start)`` (optional, e.g.
+    :func:`held_batch`) solves several points together and gives, per point, the held
+    result or None; with it the steps are solved ``GRID_BATCH`` at a time from their own
+    start estimates and the bracket is narrowed by rounds of up to ``ROUND_CANDIDATES``
+    candidates continued from the highest held point, and every point a batch gives back
+    (and the failing neighbour that closes the bracket) is solved by ``point``, continued
+    from the highest held point below it. Raises ``ConvergenceError`` when even the first
     point fails.
     """
     if not (0 < start_m_s2 <= cap_g * G0 and 0 < step_m_s2 and 0 < tolerance_g):
@@ -430,27 +456,46 @@ def search_limit(vehicle, point: Callable, *, sign: float = 1.0, options=None,
         solves += 1
         return point(sign * a, init)
 
+    def together(ays: list[float], start) -> list:
+        nonlocal solves
+        solves += len(ays)
+        return list(batch([sign * a for a in ays], start))
+
     def tick(n: int, text: str) -> None:
         if progress is not None:
             progress.update(n, text)
 
-    a = start_m_s2
+    grid = _grid(start_m_s2, step_m_s2, cap)
+    tol = tolerance_g * G0
+    got: dict[int, Any] = {}
     failure: PointFailedError | None = None
     fail_a = None
     prev = None
-    while a <= cap + 1e-12:
-        try:
-            res = attempt(a, prev)
-        except PointFailedError as exc:
-            failure, fail_a = exc, a
-            break
+    narrowed = None
+    for i, a in enumerate(grid):
+        if batch is not None and i not in got:
+            chunk = grid[i:i + GRID_BATCH]
+            got.update(enumerate(together(chunk, None), i))
+        res = got.get(i)
+        if res is None and batch is not None and prev is not None:
+            # the batch gave this step back: narrow up to it, which also settles the step
+            below = points[-2] if len(points) > 1 else None
+            lo, lo_res, hi, fail = _narrow(prev, below, [(a, False)], tol, together, attempt,
+                                           tick)
+            if fail is not None:
+                narrowed, failure, fail_a = (lo, lo_res, hi, fail), fail, hi
+                break
+            res = lo_res
+        elif res is None:
+            try:
+                res = attempt(a, prev)
+            except PointFailedError as exc:
+                failure, fail_a = exc, a
+                break
         points.append(res)
         kinds.append("step")
         prev = res
         tick(1, f"{a / G0:.3f} g")
-        if a >= cap - 1e-12:
-            break
-        a = min(a + step_m_s2, cap)
     extra: dict[str, Any] = {}
     if failure is None:
         if not points:  # pragma: no cover - the loop always runs once
@@ -467,8 +512,9 @@ def search_limit(vehicle, point: Callable, *, sign: float = 1.0, options=None,
                 f"{failure.cause.kind}: {failure.detail}", result=failure.result)
         lo, hi = abs(prev.lateral_acceleration_m_s2), fail_a
         lo_res = prev
-        tol = tolerance_g * G0
-        while hi - lo > tol:
+        if narrowed is not None:
+            lo, lo_res, hi, failure = narrowed
+        while hi - lo > tol:  # bisection, one point at a time (no batch)
             mid = 0.5 * (lo + hi)
             try:
                 r = attempt(mid, lo_res)
@@ -503,6 +549,67 @@ def search_limit(vehicle, point: Callable, *, sign: float = 1.0, options=None,
                                  "cap_g": cap_g, "limit_tolerance_g": tolerance_g})
 
 
+def _narrow(lo_res, below, tops: list, tol: float, together, attempt, tick):
+    """Narrow the bracket from the held point ``lo_res`` up to ``tops[-1]`` to ``tol`` [m/s^2]
+    by rounds of batched candidates.
+
+    ``tops`` : (|ay|, confirmed) pairs, descending; an unconfirmed top is a point the batch
+    gave back. A round places up to ``ROUND_CANDIDATES`` candidates evenly between lo and
+    the top, each started on the secant through the two highest held points (``below`` and
+    lo; from lo alone when there is no ``below``); the highest one the batch holds becomes
+    lo and the next one above it the new top, unconfirmed (the batch never decides that a
+    point fails). When the bracket is within ``tol`` an unconfirmed top is solved on its own
+    (``attempt``), continued from lo: if it fails it closes the bracket (its failure is the
+    limit's neighbour); if it holds it becomes lo and the top above it is taken up again.
+    Returns (lo, lo_res, hi, failure); failure None when even the lowest-listed top
+    (``tops[0]``) held (lo is then that top).
+    """
+    def mag(r) -> float:
+        return abs(r.lateral_acceleration_m_s2)
+
+    lo = mag(lo_res)
+    while True:
+        top, confirmed = tops[-1]
+        if top - lo > tol:
+            n = min(ROUND_CANDIDATES, max(1, math.ceil((top - lo) / tol) - 1))
+            cands = [lo + (top - lo) * (j + 1) / (n + 1) for j in range(n)]
+            x = np.asarray(lo_res.state, float)
+            slope = (0.0 if below is None else
+                     (x - np.asarray(below.state, float)) / (lo - mag(below)))
+            rs = together(cands, x[None, :] + (np.array(cands) - lo)[:, None] * slope)
+            held = [j for j, r in enumerate(rs) if r is not None]
+            if held:
+                below, lo_res = lo_res, rs[held[-1]]
+                lo = cands[held[-1]]
+            above = held[-1] + 1 if held else 0
+            if above < n:
+                tops.append((cands[above], False))
+            tick(0, f"limit {lo / G0:.4f}-{tops[-1][0] / G0:.4f} g")
+            continue
+        if confirmed:  # pragma: no cover - the search starts from an unconfirmed top
+            return lo, lo_res, top, None
+        try:
+            r = attempt(top, lo_res)
+        except PointFailedError as exc:
+            return lo, lo_res, top, exc
+        tops.pop()
+        below, lo_res, lo = lo_res, r, top
+        if not tops:
+            return lo, lo_res, top, None
+        tick(0, f"limit {lo / G0:.4f}-{tops[-1][0] / G0:.4f} g")
+
+
+def held_batch(vehicle, options, *, radius_m: float | None = None,
+               speed_m_s: float | None = None) -> Callable:
+    """The ``batch`` of :func:`search_limit` for points on ``radius_m`` [m] or at
+    ``speed_m_s`` [m/s] (``fourdof.heldbatch.solve_held_batch``)."""
+    from .heldbatch import solve_held_batch
+
+    def batch(ays, start):
+        return solve_held_batch(vehicle, ays, options=options, radius_m=radius_m,
+                                speed_m_s=speed_m_s, start=start)
+    return batch
+
 def find_limit(vehicle, *, radius_m: float | None = None, speed_m_s: float | None = None,
                options=None, **search_kw) -> LimitSearch:
     """The limit on a constant radius ``radius_m`` [m] (negative: right turn) or at a constant
@@ -519,13 +626,16 @@ def find_limit(vehicle, *, radius_m: float | None = None, speed_m_s: float | Non
         def point(ay, init):
             return solve_held(vehicle, ay, init, options=options, radius_m=radius_m)
         what = f"constant radius {radius_m:g} m"
+        batch = held_batch(vehicle, options, radius_m=radius_m)
     else:
         def point(ay, init):
             return solve_held(vehicle, ay, init, options=options, speed_m_s=abs(speed_m_s))
         what = f"constant speed {abs(speed_m_s):g} m/s"
+        batch = held_batch(vehicle, options, speed_m_s=abs(speed_m_s))
+    search_kw.setdefault("batch", batch)
     return search_limit(vehicle, point, sign=sign, options=options, describe=what, **search_kw)
 
 
 __all__ = ["KINDS", "LimitCause", "LimitSearch", "PointFailedError", "axle_capacity",
-           "axle_margins", "causes_of", "diagnose", "find_limit", "limit_cause", "point_events", "primary",
-           "search_limit", "solve_held"]
+           "axle_margins", "causes_of", "diagnose", "find_limit", "held_batch", "limit_cause",
+           "point_events", "primary", "search_limit", "solve_held"]

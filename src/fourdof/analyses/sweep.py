@@ -366,11 +366,16 @@ def sweep(vehicle, spec: SweepSpec | None = None, *, radius_m: float | None = No
     def point(ay: float, init):
         return solve_point(vehicle, spec, ay, init, options=options, max_speed_m_s=max_speed_m_s)
 
+    batch = None  # the constant-steer test's points are secant iterations: one by one
+    if spec.mode == "constant_radius":
+        batch = limits.held_batch(vehicle, options, radius_m=spec.value)
+    elif spec.mode == "constant_speed":
+        batch = limits.held_batch(vehicle, options, speed_m_s=abs(spec.value))
     with bar:
         found = limits.search_limit(vehicle, point, sign=spec.sign, options=options,
                                     start_m_s2=start_m_s2, step_m_s2=step_m_s2, cap_g=cap_g,
                                     tolerance_g=limit_tolerance_g, describe=spec.describe(),
-                                    progress=bar)
+                                    progress=bar, batch=batch)
     events: dict[str, dict] = {}
     for res in found.points:
         for e in point_events(vehicle, res):
