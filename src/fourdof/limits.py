@@ -12,6 +12,24 @@ held and the first failing point to ``TOLERANCE_G`` (2.5e-4 g), each trial
 continued from the highest held point. The limit point is the last held point
 of the bisection; its cause is the failing neighbour's.
 
+Batched (``batch``, :func:`held_batch`: the sweeps on a held radius or speed and
+:func:`find_limit`, so every caller gets the same number): the steps are solved
+``GRID_BATCH`` at a time as one array problem (``fourdof.heldbatch``), the first
+batch from each point's own start estimate, later ones on the secant through the
+two highest held steps. The batch only ever holds points; a step it gives back
+starts the narrowing: rounds of up to ``ROUND_CANDIDATES`` candidates between the
+highest held point and the step (the step itself included in the first round),
+each round one batch started on the secant through the two highest held points;
+the highest held candidate becomes the bracket's bottom and the next one above it
+its top. A top the batch gave back is solved on its own (continued from the
+bottom, exactly as the bisection solves a trial) once the bracket is within the
+tolerance: its failure closes the bracket and is the limit's failing neighbour;
+if it holds, the narrowing goes on above it (a step that holds this way is a step
+of the sweep, and the steps after it are batched again). Where the batch holds
+nothing of the first round, the search goes on one point at a time as above. The
+limit is the highest held point within ``TOLERANCE_G`` below a point that failed
+on its own, as in the bisection, though not the same dyadic point of the bracket.
+
 A point "cannot be held" when the solver does not converge or converges to a
 state the car cannot keep (an axle past the peak of its tyres, a lifted
 wheel). Why, is data: a :class:`LimitCause` with its ``kind``
@@ -406,8 +424,6 @@ def limit_cause(vehicle, options, failure: PointFailedError, limit_point, first_
 #: grid steps solved per batch (when the caller gives a ``batch``): the batch's points past
 #: the limit are given back at their first slow step, so a batch costs about one held point
 GRID_BATCH = 32
-#: most candidates a round of the batched limit search tries at once (one batch)
-ROUND_CANDIDATES = 15
 
 
 def _grid(start: float, step: float, cap: float) -> list[float]:
@@ -432,19 +448,18 @@ def search_limit(vehicle, point: Callable, *, sign: float = 1.0, options=None,
     ``point(ay_m_s2, initial)`` solves one point (``ay`` signed by ``sign``, +1 left turn,
     -1 right turn) and raises :class:`PointFailedError` when it cannot be held;
     ``options`` are the SolveOptions it uses (for the diagnosis); ``progress`` an optional
-    ``analyses.progress.Progress`` to update. ``batch(ays_m_s2, start)`` (optional, e.g.
-    :func:`held_batch`) solves several points together and gives, per point, the held
-    result or None; with it the steps are solved ``GRID_BATCH`` at a time from their own
-    start estimates and the bracket is narrowed by rounds of up to ``ROUND_CANDIDATES``
-    candidates continued from the highest held point, and every point a batch gives back
-    (and the failing neighbour that closes the bracket) is solved by ``point``, continued
-    from the highest held point below it. Raises ``ConvergenceError`` when even the first
-    point fails.
+    ``analyses.progress.Progress`` to update. ``batch(ays_m_s2, starts, highest_only)``
+    (optional, :func:`held_batch`) solves several points together and gives, per point,
+    the held result or None (with ``highest_only`` only the highest held one): with it the
+    search runs batched (module docstring). ``solves`` counts every point solved, a
+    batched one included. Raises ``ConvergenceError`` when even the first point fails.
     """
     if not (0 < start_m_s2 <= cap_g * G0 and 0 < step_m_s2 and 0 < tolerance_g):
         raise InputError(f"the limit search needs 0 < start ({start_m_s2:g} m/s^2) <= cap "
                          f"({cap_g:g} g) and a positive step ({step_m_s2:g} m/s^2) and tolerance "
                          f"({tolerance_g:g} g)")
+    from .heldbatch import narrow, secant_starts
+
     options = search_options(options)
     cap = cap_g * G0
     points: list = []
@@ -456,10 +471,10 @@ def search_limit(vehicle, point: Callable, *, sign: float = 1.0, options=None,
         solves += 1
         return point(sign * a, init)
 
-    def together(ays: list[float], start) -> list:
+    def together(ays: list[float], start, highest_only: bool = False) -> list:
         nonlocal solves
         solves += len(ays)
-        return list(batch([sign * a for a in ays], start))
+        return list(batch([sign * a for a in ays], start, highest_only))
 
     def tick(n: int, text: str) -> None:
         if progress is not None:
@@ -474,19 +489,25 @@ def search_limit(vehicle, point: Callable, *, sign: float = 1.0, options=None,
     narrowed = None
     for i, a in enumerate(grid):
         if batch is not None and i not in got:
-            chunk = grid[i:i + GRID_BATCH]
-            got.update(enumerate(together(chunk, None), i))
-        res = got.get(i)
+            chunk = [b for b in grid[i:i + GRID_BATCH]]
+            got.update(enumerate(together(chunk, secant_starts(points, chunk)), i))
+        res = got.get(i) if batch is not None else None
         if res is None and batch is not None and prev is not None:
             # the batch gave this step back: narrow up to it, which also settles the step
             below = points[-2] if len(points) > 1 else None
-            lo, lo_res, hi, fail = _narrow(prev, below, [(a, False)], tol, together, attempt,
-                                           tick)
-            if fail is not None:
-                narrowed, failure, fail_a = (lo, lo_res, hi, fail), fail, hi
-                break
-            res = lo_res
-        elif res is None:
+            out = narrow(prev, below, [(a, False)], tol, together, attempt, tick)
+            if out is None:  # the batch holds nothing here: one by one from now on
+                batch = None
+            else:
+                lo, lo_res, hi, fail = out
+                if fail is not None:
+                    narrowed, failure, fail_a = (lo, lo_res, hi, fail), fail, hi
+                    break
+                res = lo_res
+                # the steps after it that the batch gave back: batched again, continued
+                for j in [j for j, r in got.items() if j > i and r is None]:
+                    del got[j]
+        if res is None:
             try:
                 res = attempt(a, prev)
             except PointFailedError as exc:
@@ -549,65 +570,15 @@ def search_limit(vehicle, point: Callable, *, sign: float = 1.0, options=None,
                                  "cap_g": cap_g, "limit_tolerance_g": tolerance_g})
 
 
-def _narrow(lo_res, below, tops: list, tol: float, together, attempt, tick):
-    """Narrow the bracket from the held point ``lo_res`` up to ``tops[-1]`` to ``tol`` [m/s^2]
-    by rounds of batched candidates.
-
-    ``tops`` : (|ay|, confirmed) pairs, descending; an unconfirmed top is a point the batch
-    gave back. A round places up to ``ROUND_CANDIDATES`` candidates evenly between lo and
-    the top, each started on the secant through the two highest held points (``below`` and
-    lo; from lo alone when there is no ``below``); the highest one the batch holds becomes
-    lo and the next one above it the new top, unconfirmed (the batch never decides that a
-    point fails). When the bracket is within ``tol`` an unconfirmed top is solved on its own
-    (``attempt``), continued from lo: if it fails it closes the bracket (its failure is the
-    limit's neighbour); if it holds it becomes lo and the top above it is taken up again.
-    Returns (lo, lo_res, hi, failure); failure None when even the lowest-listed top
-    (``tops[0]``) held (lo is then that top).
-    """
-    def mag(r) -> float:
-        return abs(r.lateral_acceleration_m_s2)
-
-    lo = mag(lo_res)
-    while True:
-        top, confirmed = tops[-1]
-        if top - lo > tol:
-            n = min(ROUND_CANDIDATES, max(1, math.ceil((top - lo) / tol) - 1))
-            cands = [lo + (top - lo) * (j + 1) / (n + 1) for j in range(n)]
-            x = np.asarray(lo_res.state, float)
-            slope = (0.0 if below is None else
-                     (x - np.asarray(below.state, float)) / (lo - mag(below)))
-            rs = together(cands, x[None, :] + (np.array(cands) - lo)[:, None] * slope)
-            held = [j for j, r in enumerate(rs) if r is not None]
-            if held:
-                below, lo_res = lo_res, rs[held[-1]]
-                lo = cands[held[-1]]
-            above = held[-1] + 1 if held else 0
-            if above < n:
-                tops.append((cands[above], False))
-            tick(0, f"limit {lo / G0:.4f}-{tops[-1][0] / G0:.4f} g")
-            continue
-        if confirmed:  # pragma: no cover - the search starts from an unconfirmed top
-            return lo, lo_res, top, None
-        try:
-            r = attempt(top, lo_res)
-        except PointFailedError as exc:
-            return lo, lo_res, top, exc
-        tops.pop()
-        below, lo_res, lo = lo_res, r, top
-        if not tops:
-            return lo, lo_res, top, None
-        tick(0, f"limit {lo / G0:.4f}-{tops[-1][0] / G0:.4f} g")
-
-
 def held_batch(vehicle, options, *, radius_m: float | None = None,
                speed_m_s: float | None = None) -> Callable:
     """The ``batch`` of :func:`search_limit` for points on ``radius_m`` [m] or at
     ``speed_m_s`` [m/s] (``fourdof.heldbatch.solve_held_batch``)."""
     from .heldbatch import solve_held_batch
 
-    def batch(ays, start):
+    def batch(ays, start, highest_only=False):
         return solve_held_batch(vehicle, ays, options=options, radius_m=radius_m,
-                                speed_m_s=speed_m_s, start=start)
+                                speed_m_s=speed_m_s, start=start, highest_only=highest_only)
     return batch
 
 def find_limit(vehicle, *, radius_m: float | None = None, speed_m_s: float | None = None,
