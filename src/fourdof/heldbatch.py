@@ -23,7 +23,7 @@ those that carried its Jacobian perturbations) and its share of the batch's wall
 Each call starts with the Jacobian at its states, which the previous call evaluated at
 the very same rows: those are remembered, not evaluated again.
 
-:func:`secant_starts` and :func:`narrow` are the batched limit search's pieces
+:func:`narrow` is the batched limit search's narrowing
 (``fourdof.limits.search_limit``; the search is described there).
 """
 
@@ -39,10 +39,10 @@ from .conventions import G0
 from .errors import InputError, KinematicsError
 
 #: most candidates a round of the batched limit search (:func:`narrow`) tries at once
-ROUND_CANDIDATES = 15
+ROUND_CANDIDATES = 19
 #: a batched point whose Newton step cuts its largest scaled residual by less than this
 #: factor is given back to the single solve
-MIN_DESCENT = 0.2
+MIN_DESCENT = 0.3
 #: most Newton steps a point takes in the batch (held points continued from a neighbour
 #: or from the start estimate converge in 2-6)
 MAX_ITERATIONS = 8
@@ -179,8 +179,10 @@ def solve_held_batch(vehicle, ays, *, options, radius_m: float | None = None,
         if act.size == 0:
             break
         cs.active = act
-        Xa, na, steps, msgs, _ = newton_stacked(cs.stack, [asm], A[act], V[act], X[act][None],
-                                                one)
+        # a point outside its tables has inf residual rows (given back): no warnings for them
+        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+            Xa, na, steps, msgs, _ = newton_stacked(cs.stack, [asm], A[act], V[act],
+                                                    X[act][None], one)
         if it == 0:  # the start's residual: the first call's first row of each point
             for k, n0 in zip(act, _start_norms(cs, asm, X[act], A[act], V[act], ops, act),
                              strict=True):
@@ -251,16 +253,6 @@ def _start_norms(cs: _BatchStack, asm, X, A, V, ops, act) -> list[float]:
 
 
 # -- the batched limit search's pieces (``fourdof.limits.search_limit``) ---------------
-def secant_starts(points: list, ays: list[float]):
-    """Starts for the points at |ay| ``ays`` [m/s^2] on the secant through the two highest
-    held ``points`` (None, each point's own start estimate, before there are two)."""
-    if len(points) < 2:
-        return None
-    a0, a1 = (abs(p.lateral_acceleration_m_s2) for p in points[-2:])
-    x0, x1 = (np.asarray(p.state, float) for p in points[-2:])
-    return x1[None, :] + (np.asarray(ays) - a1)[:, None] * ((x1 - x0) / (a1 - a0))
-
-
 def narrow(lo_res, below, tops: list, tol: float, together, attempt, tick):
     """Narrow the bracket from the held point ``lo_res`` up to ``tops[-1]`` to ``tol``
     [m/s^2] by rounds of batched candidates.

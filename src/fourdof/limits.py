@@ -14,21 +14,20 @@ of the bisection; its cause is the failing neighbour's.
 
 Batched (``batch``, :func:`held_batch`: the sweeps on a held radius or speed and
 :func:`find_limit`, so every caller gets the same number): the steps are solved
-``GRID_BATCH`` at a time as one array problem (``fourdof.heldbatch``), the first
-batch from each point's own start estimate, later ones on the secant through the
-two highest held steps. The batch only ever holds points; a step it gives back
-starts the narrowing: rounds of up to ``ROUND_CANDIDATES`` candidates between the
-highest held point and the step (the step itself included in the first round),
-each round one batch started on the secant through the two highest held points;
-the highest held candidate becomes the bracket's bottom and the next one above it
-its top. A top the batch gave back is solved on its own (continued from the
-bottom, exactly as the bisection solves a trial) once the bracket is within the
-tolerance: its failure closes the bracket and is the limit's failing neighbour;
-if it holds, the narrowing goes on above it (a step that holds this way is a step
-of the sweep, and the steps after it are batched again). Where the batch holds
-nothing of the first round, the search goes on one point at a time as above. The
-limit is the highest held point within ``TOLERANCE_G`` below a point that failed
-on its own, as in the bisection, though not the same dyadic point of the bracket.
+``GRID_BATCH`` at a time as one array problem (``fourdof.heldbatch``), each from
+its own start estimate. The batch only ever holds points; a step it gives back
+starts the narrowing (``heldbatch.narrow``): rounds of up to ``ROUND_CANDIDATES``
+candidates between the highest held point and the step (the step itself included
+in the first round), each round one batch started on the secant through the two
+highest held points; the highest held candidate becomes the bracket's bottom and
+the next one above it its top. A top the batch gave back is solved on its own
+(continued from the bottom, as the bisection solves a trial) once the bracket is
+within the tolerance: its failure closes the bracket and is the limit's failing
+neighbour; if it holds, the narrowing goes on above it (a step that holds this
+way is a step of the sweep). Where the batch holds nothing of a first round, the
+search goes on one point at a time as above. The limit is the highest held point
+within ``TOLERANCE_G`` below a point that failed on its own, as in the bisection,
+though not the same dyadic point of the bracket.
 
 A point "cannot be held" when the solver does not converge or converges to a
 state the car cannot keep (an axle past the peak of its tyres, a lifted
@@ -458,7 +457,7 @@ def search_limit(vehicle, point: Callable, *, sign: float = 1.0, options=None,
         raise InputError(f"the limit search needs 0 < start ({start_m_s2:g} m/s^2) <= cap "
                          f"({cap_g:g} g) and a positive step ({step_m_s2:g} m/s^2) and tolerance "
                          f"({tolerance_g:g} g)")
-    from .heldbatch import narrow, secant_starts
+    from .heldbatch import narrow
 
     options = search_options(options)
     cap = cap_g * G0
@@ -490,7 +489,7 @@ def search_limit(vehicle, point: Callable, *, sign: float = 1.0, options=None,
     for i, a in enumerate(grid):
         if batch is not None and i not in got:
             chunk = [b for b in grid[i:i + GRID_BATCH]]
-            got.update(enumerate(together(chunk, secant_starts(points, chunk)), i))
+            got.update(enumerate(together(chunk, None), i))
         res = got.get(i) if batch is not None else None
         if res is None and batch is not None and prev is not None:
             # the batch gave this step back: narrow up to it, which also settles the step
@@ -504,9 +503,6 @@ def search_limit(vehicle, point: Callable, *, sign: float = 1.0, options=None,
                     narrowed, failure, fail_a = (lo, lo_res, hi, fail), fail, hi
                     break
                 res = lo_res
-                # the steps after it that the batch gave back: batched again, continued
-                for j in [j for j, r in got.items() if j > i and r is None]:
-                    del got[j]
         if res is None:
             try:
                 res = attempt(a, prev)

@@ -1,15 +1,19 @@
 """ISO 4138 steady-state circular tests: constant radius, constant speed, constant steer angle.
 
 Each sweep steps the lateral acceleration ay [m/s^2] from near zero (``start``,
-default 0.1 m/s^2) in increments of ``step`` (at most 0.5 m/s^2), continuing
-every point from the last (``solve(initial=previous)``), until a point cannot
-be held. The limit is then bracketed between the last converged point and the
-first failing one and bisected on ay to ``limit_tolerance_g`` (default
-2.5e-4 g); the last converged point of the bisection is the limit point and
-its cause is the failing neighbour's diagnosis (front/rear axle saturation,
-inside-wheel lift, solver failure at a bump stop or travel limit). The search
-and its structured causes are ``fourdof.limits`` (the one limit finder the
-ladder, the audit and the comparison use too). Bump-stop
+default 0.1 m/s^2) in increments of ``step`` (at most 0.5 m/s^2) until a point
+cannot be held. The limit is then bracketed between the last held point and a
+failing one and narrowed to ``limit_tolerance_g`` (default 2.5e-4 g); the last
+held point of the narrowing is the limit point and its cause is the failing
+neighbour's diagnosis (front/rear axle saturation, inside-wheel lift, solver
+failure at a bump stop or travel limit). On a held radius or speed the steps
+and the narrowing's candidates are solved many at a time as one array problem
+(``fourdof.heldbatch``; each point keeps its own convergence record), and every
+point the batch does not hold is solved on its own, continued from its held
+neighbour (``solve(initial=previous)``); the constant-steer test solves its
+points one after the other. The search and its structured causes are
+``fourdof.limits`` (the one limit finder the ladder, the audit and the comparison
+use too). Bump-stop
 contact and wheel travel outside the kinematics' ``travel_range_m`` are
 reported as *events* with the ay where they start, without stopping the sweep.
 A car that never fails (linear tyres with a wheel that never lifts) stops at
