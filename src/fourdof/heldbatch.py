@@ -59,8 +59,8 @@ class _BatchStack:
 
     Driving the stacked Newton one iteration at a time makes each call start with the
     Jacobian at its states, which the previous call evaluated at the very same rows (the
-    accepted step's Jacobian): a row evaluated before, at the same operating point, is
-    taken from the memory (the same numbers), and only the others are evaluated.
+    accepted step's Jacobian): a problem's rows evaluated before, at the same operating
+    point, are taken from the memory (the same numbers), and only the others are evaluated.
     ``calls[p]`` / ``jacobian_calls[p]`` count the residual calls that evaluated rows of
     problem p (``active`` gives the global index of each problem of the current call). A
     problem with a row outside the kinematic tables is marked in ``out`` and its rows are
@@ -79,48 +79,60 @@ class _BatchStack:
         self.active = np.arange(m)
         #: problems with a row outside the kinematic tables: given back (their rows are inf)
         self.out = np.zeros(m, bool)
-        self.memory: dict[bytes, np.ndarray] = {}
+        self.memory: dict[bytes, np.ndarray] = {}  # a problem's rows of one call -> residuals
+        self.first_rows: dict[bytes, np.ndarray] = {}  # the first of those rows -> its residual
         inner = self.stack.evaluate
 
         def evaluate(Xs, op, **kw):
-            if kw:  # pragma: no cover - the stacked Newton asks for residuals only
-                return inner(Xs, op, **kw)
             n, rows, ns = Xs.shape
-            A = np.broadcast_to(op.lateral_acceleration_m_s2, (n, rows))
-            V = np.broadcast_to(op.speed_m_s, (n, rows))
-            keys = self.keys(Xs.reshape(rows, ns), A.reshape(rows), V.reshape(rows))
-            per = rows // self.active.size
-            prob = np.arange(rows) // per  # each row's problem in this call
-            got = [self.memory.get(k) for k in keys]
-            out = self.out[self.active[prob]]
-            miss = np.array([g is None for g in got]) & ~out
+            m_act = self.active.size
+            if kw or n != 1 or rows % m_act:  # pragma: no cover - not the stacked Newton's
+                return inner(Xs, op, **kw)
+            per = rows // m_act  # each problem's rows, one after the other
+            A = np.broadcast_to(op.lateral_acceleration_m_s2, (n, rows)).reshape(rows)
+            V = np.broadcast_to(op.speed_m_s, (n, rows)).reshape(rows)
+            Xr = Xs.reshape(rows, ns)
+            Z = np.column_stack([Xr, A, V]).reshape(m_act, per * (ns + 2))
+            keys = [z.tobytes() for z in Z]
+            R = np.empty((m_act, per, ns))
+            miss = np.zeros(m_act, bool)
+            out = self.out[self.active]
+            for p, key in enumerate(keys):
+                got = self.memory.get(key)
+                if got is not None:
+                    R[p] = got
+                elif out[p]:
+                    R[p] = np.inf
+                else:
+                    miss[p] = True
             if miss.any():
+                sel = np.repeat(miss, per)
                 try:
-                    R = inner(Xs[:, miss], ArrayPoint(A[:, miss], V[:, miss]))[0]
+                    R[miss] = inner(Xr[sel][None], ArrayPoint(A[sel][None], V[sel][None])
+                                    )[0].reshape(-1, per, ns)
                 except KinematicsError:  # find the problems outside their tables, once
-                    R = np.full((int(miss.sum()), ns), np.inf)
-                    for p in np.unique(prob[miss]):
-                        sel = miss & (prob == p)
+                    for p in np.nonzero(miss)[0]:
+                        sl = slice(p * per, (p + 1) * per)
                         try:
-                            R[sel[miss]] = inner(Xs[:, sel], ArrayPoint(A[:, sel], V[:, sel]))[0]
+                            R[p] = inner(Xr[sl][None], ArrayPoint(A[sl][None], V[sl][None]))[0]
                         except KinematicsError:
+                            R[p] = np.inf
                             self.out[self.active[p]] = True
-                for k, r in zip(np.nonzero(miss)[0], R, strict=True):
-                    if np.all(np.isfinite(r)):
-                        self.memory[keys[k]] = r
-                    got[k] = r
-                hit = self.active[np.unique(prob[miss])]
+                for p in np.nonzero(miss)[0]:
+                    if not self.out[self.active[p]]:
+                        self.memory[keys[p]] = R[p].copy()
+                        self.first_rows[Z[p, :ns + 2].tobytes()] = R[p, 0].copy()
+                hit = self.active[miss]
                 self.calls[hit] += 1
                 if per == ns + 1:
                     self.jacobian_calls[hit] += 1
-            inf = np.full(ns, np.inf)
-            return np.array([inf if g is None else g for g in got])[None]
+            return R.reshape(1, rows, ns)
 
         self.stack.evaluate = evaluate  # type: ignore[method-assign]
 
     @staticmethod
     def keys(X, A, V) -> list[bytes]:
-        """One key per row: its state and operating point, bit for bit."""
+        """One key per row (``first_rows``): its state and operating point, bit for bit."""
         Z = np.ascontiguousarray(np.column_stack([X, A, V]))
         return [z.tobytes() for z in Z]
 
@@ -241,7 +253,7 @@ def _start_norms(cs: _BatchStack, asm, X, A, V, ops, act) -> list[float]:
     evaluated on its own, inf when it cannot be)."""
     out: list[float] = []
     for j, (x, key) in enumerate(zip(X, cs.keys(X, A, V), strict=True)):
-        r = cs.memory.get(key)
+        r = cs.first_rows.get(key)
         if r is None:
             try:
                 r = asm.evaluate(x, ops[int(act[j])])
