@@ -1,5 +1,9 @@
 """Benchmark of the analyses: a ~30-point constant-radius sweep to the limit and a 41 x 41 YMD.
 
+The sweep is timed as it runs (its steps and limit candidates solved in batches,
+``fourdof.heldbatch``) and, for comparison, with ``batched=False`` (one point after the
+other).
+
 Figures are ratios to the overhead unit (``calibration.py``, timed in this process) with the
 absolute time beside them; best of a few repeats (the car is loaded, and its assembly built,
 once beforehand). Run ``.venv/bin/python benchmarks/bench_analyses.py``.
@@ -33,14 +37,19 @@ def main() -> dict:
         step = min(0.5, first.limit["lateral_acceleration_m_s2"] / 30.0)
         sw = sweep(v, radius_m=50.0, step_m_s2=step)
         t_sw = best_time(lambda v=v, step=step: sweep(v, radius_m=50.0, step_m_s2=step), 3)
+        # the same search one point after the other (no batches), for comparison
+        t_seq = best_time(lambda v=v, step=step: sweep(v, radius_m=50.0, step_m_s2=step,
+                                                      batched=False), 3)
         d = ymd(v, 40.0, n=41)
         t_ymd = best_time(lambda v=v: ymd(v, 40.0, n=41), 2)
-        out[name] = {"sweep_s": t_sw, "sweep_units": cal.ratio(t_sw), "ymd_s": t_ymd,
+        out[name] = {"sweep_s": t_sw, "sweep_units": cal.ratio(t_sw),
+                     "sweep_one_by_one_units": cal.ratio(t_seq), "ymd_s": t_ymd,
                      "ymd_units": cal.ratio(t_ymd)}
         print(f"{name}:")
         print(f"  constant-radius sweep (R 50 m) to the limit: {len(sw.points)} points, "
               f"{sw.solves} solves, limit {sw.limit['lateral_acceleration_g']:.3f} g "
-              f"({sw.limit['cause']}): {cal.figure(t_sw)}")
+              f"({sw.limit['cause']}): {cal.figure(t_sw)} (one point after the other: "
+              f"{cal.figure(t_seq)})")
         print(f"  41 x 41 yaw moment diagram at 40 m/s: {d.converged.sum()} converged, "
               f"{d.n_failed} failed (flagged): {cal.figure(t_ymd)}, "
               f"{cal.figure(t_ymd / d.converged.size)} a point")

@@ -567,20 +567,27 @@ def search_limit(vehicle, point: Callable, *, sign: float = 1.0, options=None,
 
 
 def held_batch(vehicle, options, *, radius_m: float | None = None,
-               speed_m_s: float | None = None) -> Callable:
+               speed_m_s: float | None = None) -> Callable | None:
     """The ``batch`` of :func:`search_limit` for points on ``radius_m`` [m] or at
-    ``speed_m_s`` [m/s] (``fourdof.heldbatch.solve_held_batch``)."""
+    ``speed_m_s`` [m/s] (``fourdof.heldbatch.solve_held_batch``); None for options the
+    stacked Newton does not solve (fixed-point, combined drive: one point at a time)."""
     from .heldbatch import solve_held_batch
+
+    options = search_options(options)
+    if options.method != "newton" or options.drive != "reported":
+        return None
 
     def batch(ays, start, highest_only=False):
         return solve_held_batch(vehicle, ays, options=options, radius_m=radius_m,
                                 speed_m_s=speed_m_s, start=start, highest_only=highest_only)
     return batch
 
+
 def find_limit(vehicle, *, radius_m: float | None = None, speed_m_s: float | None = None,
-               options=None, **search_kw) -> LimitSearch:
+               options=None, batched: bool = True, **search_kw) -> LimitSearch:
     """The limit on a constant radius ``radius_m`` [m] (negative: right turn) or at a constant
-    speed ``speed_m_s`` [m/s] (negative: right turn): the same search the sweeps run."""
+    speed ``speed_m_s`` [m/s] (negative: right turn): the same search the sweeps run
+    (``batched=False``: every point one after the other)."""
     if (radius_m is None) == (speed_m_s is None):
         raise InputError("give one of radius and speed for the limit search")
     held = radius_m if radius_m is not None else speed_m_s
@@ -599,7 +606,7 @@ def find_limit(vehicle, *, radius_m: float | None = None, speed_m_s: float | Non
             return solve_held(vehicle, ay, init, options=options, speed_m_s=abs(speed_m_s))
         what = f"constant speed {abs(speed_m_s):g} m/s"
         batch = held_batch(vehicle, options, speed_m_s=abs(speed_m_s))
-    search_kw.setdefault("batch", batch)
+    search_kw.setdefault("batch", batch if batched else None)
     return search_limit(vehicle, point, sign=sign, options=options, describe=what, **search_kw)
 
 

@@ -49,9 +49,11 @@ def _spy(monkeypatch) -> list:
 
 
 def _sequential(vehicle, monkeypatch, **kw):
-    with monkeypatch.context() as m:
-        m.setattr(limits, "held_batch", lambda *a, **k: None)
-        return sweep(vehicle, **kw)
+    seen = _spy(monkeypatch)
+    out = sweep(vehicle, batched=False, **kw)
+    assert not seen, "batched=False solves one point after the other"
+    monkeypatch.undo()
+    return out
 
 
 @pytest.mark.parametrize(("name", "radius"), [("formula_ford_a", 50.0), ("formula_ford_a", 5.0),
@@ -151,3 +153,5 @@ def test_find_limit_and_sweep_give_the_same_batched_number():
     v = CARS["winston_cup"]
     assert limits.find_limit(v, radius_m=50.0).lateral_acceleration_g == \
         sweep(v, radius_m=50.0).limit["lateral_acceleration_g"]
+    assert limits.find_limit(v, radius_m=50.0, batched=False).lateral_acceleration_g == \
+        sweep(v, radius_m=50.0, batched=False).limit["lateral_acceleration_g"]

@@ -340,14 +340,15 @@ def sweep(vehicle, spec: SweepSpec | None = None, *, radius_m: float | None = No
           cap_g: float = limits.CAP_G, limit_tolerance_g: float = limits.TOLERANCE_G,
           linear_fraction: float = 0.4,
           max_speed_m_s: float = 150.0, options=None,
-          progress: bool | Progress | None = False) -> SweepResult:
+          progress: bool | Progress | None = False, batched: bool = True) -> SweepResult:
     """Run one ISO 4138 steady-state circular test to the limit (see the module docstring).
 
     Give ``spec`` or one of ``radius_m`` [m], ``speed_m_s`` [m/s], ``steer_rad``
     [rad, road wheel] (default: constant radius 50 m). ``options`` are the
     SolveOptions (default: Newton, ``max_iterations=SWEEP_MAX_ITERATIONS``). ``step_m_s2`` in
     (0, 0.5] m/s^2, ``start_m_s2`` > 0 the first point's |ay|, ``cap_g`` the
-    highest ay tried [g].
+    highest ay tried [g]. ``batched=False`` solves every point one after the other (the
+    search without ``fourdof.heldbatch``; the constant-steer test always does).
     """
     if spec is None:
         spec = SweepSpec.from_args(radius_m, speed_m_s, steer_rad)
@@ -371,9 +372,9 @@ def sweep(vehicle, spec: SweepSpec | None = None, *, radius_m: float | None = No
         return solve_point(vehicle, spec, ay, init, options=options, max_speed_m_s=max_speed_m_s)
 
     batch = None  # the constant-steer test's points are secant iterations: one by one
-    if spec.mode == "constant_radius":
+    if batched and spec.mode == "constant_radius":
         batch = limits.held_batch(vehicle, options, radius_m=spec.value)
-    elif spec.mode == "constant_speed":
+    elif batched and spec.mode == "constant_speed":
         batch = limits.held_batch(vehicle, options, speed_m_s=abs(spec.value))
     with bar:
         found = limits.search_limit(vehicle, point, sign=spec.sign, options=options,
