@@ -12,6 +12,23 @@ held and the first failing point to ``TOLERANCE_G`` (2.5e-4 g), each trial
 continued from the highest held point. The limit point is the last held point
 of the bisection; its cause is the failing neighbour's.
 
+Batched (``batch``, :func:`held_batch`: the sweeps on a held radius or speed and
+:func:`find_limit`, so every caller gets the same number): the steps are solved
+``GRID_BATCH`` at a time as one array problem (``fourdof.heldbatch``), each from
+its own start estimate. The batch only ever holds points; a step it gives back
+starts the narrowing (``heldbatch.narrow``): rounds of up to ``ROUND_CANDIDATES``
+candidates between the highest held point and the step (the step itself included
+in the first round), each round one batch started on the secant through the two
+highest held points; the highest held candidate becomes the bracket's bottom and
+the next one above it its top. A top the batch gave back is solved on its own
+(continued from the bottom, as the bisection solves a trial) once the bracket is
+within the tolerance: its failure closes the bracket and is the limit's failing
+neighbour; if it holds, the narrowing goes on above it (a step that holds this
+way is a step of the sweep). Where the batch holds nothing of a first round, the
+search goes on one point at a time as above. The limit is the highest held point
+within ``TOLERANCE_G`` below a point that failed on its own, as in the bisection,
+though not the same dyadic point of the bracket.
+
 A point "cannot be held" when the solver does not converge or converges to a
 state the car cannot keep (an axle past the peak of its tyres, a lifted
 wheel). Why, is data: a :class:`LimitCause` with its ``kind``
@@ -403,22 +420,45 @@ def limit_cause(vehicle, options, failure: PointFailedError, limit_point, first_
                       stiffness_ratio=ratios[worst]), extra
 
 
+#: grid steps solved per batch (when the caller gives a ``batch``): the batch's points past
+#: the limit are given back at their first slow step, so a batch costs about one held point
+GRID_BATCH = 32
+
+
+def _grid(start: float, step: float, cap: float) -> list[float]:
+    """The steps' |ay| [m/s^2]: ``start``, ``start + step``, ... up to ``cap`` (and ``cap``)."""
+    out = []
+    a = start
+    while a <= cap + 1e-12:
+        out.append(a)
+        if a >= cap - 1e-12:
+            break
+        a = min(a + step, cap)
+    return out
+
+
 def search_limit(vehicle, point: Callable, *, sign: float = 1.0, options=None,
                  start_m_s2: float = START_M_S2, step_m_s2: float = STEP_M_S2,
                  cap_g: float = CAP_G, tolerance_g: float = TOLERANCE_G,
-                 describe: str = "", progress=None) -> LimitSearch:
-    """Step and bisect |ay| to the limit (module docstring).
+                 describe: str = "", progress=None, batch: Callable | None = None
+                 ) -> LimitSearch:
+    """Step and narrow |ay| to the limit (module docstring).
 
     ``point(ay_m_s2, initial)`` solves one point (``ay`` signed by ``sign``, +1 left turn,
     -1 right turn) and raises :class:`PointFailedError` when it cannot be held;
     ``options`` are the SolveOptions it uses (for the diagnosis); ``progress`` an optional
-    ``analyses.progress.Progress`` to update. Raises ``ConvergenceError`` when even the first
-    point fails.
+    ``analyses.progress.Progress`` to update. ``batch(ays_m_s2, starts, highest_only)``
+    (optional, :func:`held_batch`) solves several points together and gives, per point,
+    the held result or None (with ``highest_only`` only the highest held one): with it the
+    search runs batched (module docstring). ``solves`` counts every point solved, a
+    batched one included. Raises ``ConvergenceError`` when even the first point fails.
     """
     if not (0 < start_m_s2 <= cap_g * G0 and 0 < step_m_s2 and 0 < tolerance_g):
         raise InputError(f"the limit search needs 0 < start ({start_m_s2:g} m/s^2) <= cap "
                          f"({cap_g:g} g) and a positive step ({step_m_s2:g} m/s^2) and tolerance "
                          f"({tolerance_g:g} g)")
+    from .heldbatch import narrow
+
     options = search_options(options)
     cap = cap_g * G0
     points: list = []
@@ -430,27 +470,49 @@ def search_limit(vehicle, point: Callable, *, sign: float = 1.0, options=None,
         solves += 1
         return point(sign * a, init)
 
+    def together(ays: list[float], start, highest_only: bool = False) -> list:
+        nonlocal solves
+        solves += len(ays)
+        return list(batch([sign * a for a in ays], start, highest_only))
+
     def tick(n: int, text: str) -> None:
         if progress is not None:
             progress.update(n, text)
 
-    a = start_m_s2
+    grid = _grid(start_m_s2, step_m_s2, cap)
+    tol = tolerance_g * G0
+    got: dict[int, Any] = {}
     failure: PointFailedError | None = None
     fail_a = None
     prev = None
-    while a <= cap + 1e-12:
-        try:
-            res = attempt(a, prev)
-        except PointFailedError as exc:
-            failure, fail_a = exc, a
-            break
+    narrowed = None
+    for i, a in enumerate(grid):
+        if batch is not None and i not in got:
+            chunk = [b for b in grid[i:i + GRID_BATCH]]
+            got.update(enumerate(together(chunk, None), i))
+        res = got.get(i) if batch is not None else None
+        if res is None and batch is not None and prev is not None:
+            # the batch gave this step back: narrow up to it, which also settles the step
+            below = points[-2] if len(points) > 1 else None
+            out = narrow(prev, below, [(a, False)], tol, together, attempt, tick)
+            if out is None:  # the batch holds nothing here: one by one from now on
+                batch = None
+            else:
+                lo, lo_res, hi, fail = out
+                if fail is not None:
+                    narrowed, failure, fail_a = (lo, lo_res, hi, fail), fail, hi
+                    break
+                res = lo_res
+        if res is None:
+            try:
+                res = attempt(a, prev)
+            except PointFailedError as exc:
+                failure, fail_a = exc, a
+                break
         points.append(res)
         kinds.append("step")
         prev = res
         tick(1, f"{a / G0:.3f} g")
-        if a >= cap - 1e-12:
-            break
-        a = min(a + step_m_s2, cap)
     extra: dict[str, Any] = {}
     if failure is None:
         if not points:  # pragma: no cover - the loop always runs once
@@ -467,8 +529,9 @@ def search_limit(vehicle, point: Callable, *, sign: float = 1.0, options=None,
                 f"{failure.cause.kind}: {failure.detail}", result=failure.result)
         lo, hi = abs(prev.lateral_acceleration_m_s2), fail_a
         lo_res = prev
-        tol = tolerance_g * G0
-        while hi - lo > tol:
+        if narrowed is not None:
+            lo, lo_res, hi, failure = narrowed
+        while hi - lo > tol:  # bisection, one point at a time (no batch)
             mid = 0.5 * (lo + hi)
             try:
                 r = attempt(mid, lo_res)
@@ -503,10 +566,28 @@ def search_limit(vehicle, point: Callable, *, sign: float = 1.0, options=None,
                                  "cap_g": cap_g, "limit_tolerance_g": tolerance_g})
 
 
+def held_batch(vehicle, options, *, radius_m: float | None = None,
+               speed_m_s: float | None = None) -> Callable | None:
+    """The ``batch`` of :func:`search_limit` for points on ``radius_m`` [m] or at
+    ``speed_m_s`` [m/s] (``fourdof.heldbatch.solve_held_batch``); None for options the
+    stacked Newton does not solve (fixed-point, combined drive: one point at a time)."""
+    from .heldbatch import solve_held_batch
+
+    options = search_options(options)
+    if options.method != "newton" or options.drive != "reported":
+        return None
+
+    def batch(ays, start, highest_only=False):
+        return solve_held_batch(vehicle, ays, options=options, radius_m=radius_m,
+                                speed_m_s=speed_m_s, start=start, highest_only=highest_only)
+    return batch
+
+
 def find_limit(vehicle, *, radius_m: float | None = None, speed_m_s: float | None = None,
-               options=None, **search_kw) -> LimitSearch:
+               options=None, batched: bool = True, **search_kw) -> LimitSearch:
     """The limit on a constant radius ``radius_m`` [m] (negative: right turn) or at a constant
-    speed ``speed_m_s`` [m/s] (negative: right turn): the same search the sweeps run."""
+    speed ``speed_m_s`` [m/s] (negative: right turn): the same search the sweeps run
+    (``batched=False``: every point one after the other)."""
     if (radius_m is None) == (speed_m_s is None):
         raise InputError("give one of radius and speed for the limit search")
     held = radius_m if radius_m is not None else speed_m_s
@@ -519,13 +600,16 @@ def find_limit(vehicle, *, radius_m: float | None = None, speed_m_s: float | Non
         def point(ay, init):
             return solve_held(vehicle, ay, init, options=options, radius_m=radius_m)
         what = f"constant radius {radius_m:g} m"
+        batch = held_batch(vehicle, options, radius_m=radius_m)
     else:
         def point(ay, init):
             return solve_held(vehicle, ay, init, options=options, speed_m_s=abs(speed_m_s))
         what = f"constant speed {abs(speed_m_s):g} m/s"
+        batch = held_batch(vehicle, options, speed_m_s=abs(speed_m_s))
+    search_kw.setdefault("batch", batch if batched else None)
     return search_limit(vehicle, point, sign=sign, options=options, describe=what, **search_kw)
 
 
 __all__ = ["KINDS", "LimitCause", "LimitSearch", "PointFailedError", "axle_capacity",
-           "axle_margins", "causes_of", "diagnose", "find_limit", "limit_cause", "point_events", "primary",
-           "search_limit", "solve_held"]
+           "axle_margins", "causes_of", "diagnose", "find_limit", "held_batch", "limit_cause",
+           "point_events", "primary", "search_limit", "solve_held"]

@@ -1,15 +1,19 @@
 """ISO 4138 steady-state circular tests: constant radius, constant speed, constant steer angle.
 
 Each sweep steps the lateral acceleration ay [m/s^2] from near zero (``start``,
-default 0.1 m/s^2) in increments of ``step`` (at most 0.5 m/s^2), continuing
-every point from the last (``solve(initial=previous)``), until a point cannot
-be held. The limit is then bracketed between the last converged point and the
-first failing one and bisected on ay to ``limit_tolerance_g`` (default
-2.5e-4 g); the last converged point of the bisection is the limit point and
-its cause is the failing neighbour's diagnosis (front/rear axle saturation,
-inside-wheel lift, solver failure at a bump stop or travel limit). The search
-and its structured causes are ``fourdof.limits`` (the one limit finder the
-ladder, the audit and the comparison use too). Bump-stop
+default 0.1 m/s^2) in increments of ``step`` (at most 0.5 m/s^2) until a point
+cannot be held. The limit is then bracketed between the last held point and a
+failing one and narrowed to ``limit_tolerance_g`` (default 2.5e-4 g); the last
+held point of the narrowing is the limit point and its cause is the failing
+neighbour's diagnosis (front/rear axle saturation, inside-wheel lift, solver
+failure at a bump stop or travel limit). On a held radius or speed the steps
+and the narrowing's candidates are solved many at a time as one array problem
+(``fourdof.heldbatch``; each point keeps its own convergence record), and every
+point the batch does not hold is solved on its own, continued from its held
+neighbour (``solve(initial=previous)``); the constant-steer test solves its
+points one after the other. The search and its structured causes are
+``fourdof.limits`` (the one limit finder the ladder, the audit and the comparison
+use too). Bump-stop
 contact and wheel travel outside the kinematics' ``travel_range_m`` are
 reported as *events* with the ay where they start, without stopping the sweep.
 A car that never fails (linear tyres with a wheel that never lifts) stops at
@@ -336,14 +340,15 @@ def sweep(vehicle, spec: SweepSpec | None = None, *, radius_m: float | None = No
           cap_g: float = limits.CAP_G, limit_tolerance_g: float = limits.TOLERANCE_G,
           linear_fraction: float = 0.4,
           max_speed_m_s: float = 150.0, options=None,
-          progress: bool | Progress | None = False) -> SweepResult:
+          progress: bool | Progress | None = False, batched: bool = True) -> SweepResult:
     """Run one ISO 4138 steady-state circular test to the limit (see the module docstring).
 
     Give ``spec`` or one of ``radius_m`` [m], ``speed_m_s`` [m/s], ``steer_rad``
     [rad, road wheel] (default: constant radius 50 m). ``options`` are the
     SolveOptions (default: Newton, ``max_iterations=SWEEP_MAX_ITERATIONS``). ``step_m_s2`` in
     (0, 0.5] m/s^2, ``start_m_s2`` > 0 the first point's |ay|, ``cap_g`` the
-    highest ay tried [g].
+    highest ay tried [g]. ``batched=False`` solves every point one after the other (the
+    search without ``fourdof.heldbatch``; the constant-steer test always does).
     """
     if spec is None:
         spec = SweepSpec.from_args(radius_m, speed_m_s, steer_rad)
@@ -366,11 +371,16 @@ def sweep(vehicle, spec: SweepSpec | None = None, *, radius_m: float | None = No
     def point(ay: float, init):
         return solve_point(vehicle, spec, ay, init, options=options, max_speed_m_s=max_speed_m_s)
 
+    batch = None  # the constant-steer test's points are secant iterations: one by one
+    if batched and spec.mode == "constant_radius":
+        batch = limits.held_batch(vehicle, options, radius_m=spec.value)
+    elif batched and spec.mode == "constant_speed":
+        batch = limits.held_batch(vehicle, options, speed_m_s=abs(spec.value))
     with bar:
         found = limits.search_limit(vehicle, point, sign=spec.sign, options=options,
                                     start_m_s2=start_m_s2, step_m_s2=step_m_s2, cap_g=cap_g,
                                     tolerance_g=limit_tolerance_g, describe=spec.describe(),
-                                    progress=bar)
+                                    progress=bar, batch=batch)
     events: dict[str, dict] = {}
     for res in found.points:
         for e in point_events(vehicle, res):
