@@ -46,7 +46,7 @@ BLOCKS: tuple[Block, ...] = (
           gives=("corners.wheel_rate_N_per_m", "corners.elastic_force_N", "corners.bar_force_N",
                  "corners.bump_stop_force_N", "axles.roll_stiffness_N_m_per_deg",
                  "axles.spring_roll_stiffness_N_m_per_deg", "axles.bar_roll_stiffness_N_m_per_deg"),
-          functions=("elastic_total_from", "elastic_parts_from", "roll_stiffness")),
+          functions=("elastic_total_from", "elastic_parts_from", "axle_pair", "roll_stiffness")),
     Block("roll / load transfer", "fourdof.roll",
           takes=("corners.lateral_force_N", "corners.elastic_force_N", "axles.roll_centre_height_m",
                  "lateral acceleration", "masses and CG heights"),

@@ -45,8 +45,13 @@ def slip_angles(speed, beta, yaw_rate, x, y, steer):
 
 
 def to_vehicle_frame(fx, fy, steer):
-    """Wheel-frame (Fx, Fy) [N] rotated by the wheel's steer into the vehicle frame."""
+    """Wheel-frame (Fx, Fy) [N] rotated by the wheel's steer into the vehicle frame.
+
+    ``fx`` may be the number 0 (free-rolling wheels): the rotation of Fy alone.
+    """
     c, s = np.cos(steer), np.sin(steer)
+    if isinstance(fx, int | float) and fx == 0:
+        return -(fy * s), fy * c
     return fx * c - fy * s, fx * s + fy * c
 
 
@@ -67,8 +72,10 @@ def wheel_steer(delta, kinematic_steer, track_m, wheelbase_m, ackermann: float,
     """Steer of the four wheels [rad] (..., 4): the steer input at the steered axles
     (with the Ackermann correction of ``wheel_steer_front``) added to each wheel's own
     kinematic steer (toe, bump steer) from the kinematics block."""
-    dl, dr = wheel_steer_front(delta, track_m, wheelbase_m, ackermann)
     steer = np.array(kinematic_steer, dtype=float)
+    if not (front_steered or rear_steered):
+        return steer  # the kinematic steer is each wheel's whole steer (e.g. a rack linkage)
+    dl, dr = wheel_steer_front(delta, track_m, wheelbase_m, ackermann)
     if front_steered:
         steer[..., 0] += dl
         steer[..., 1] += dr

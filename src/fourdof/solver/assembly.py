@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -33,7 +34,7 @@ from .. import balance, chassis, roll, springs
 from ..conventions import CORNERS, G0, SIDE_SIGN
 from ..errors import InputError, KinematicsError
 from ..kinematics import wheel
-from ..kinematics.base import static_state
+from ..kinematics.base import AxleChannels, static_state
 from ..state import STATE
 from ..tire.base import MirroredTire, TireForces
 from .options import OperatingPoint, SolveOptions
@@ -62,6 +63,15 @@ class TireGroup:
     def __iter__(self):
         # unpacks as (tire, idx, sign), the form the limit diagnosis reads
         return iter((self.tire, self.idx, self.sign))
+
+    @cached_property
+    def corners(self) -> tuple[tuple[int, float, float | None], ...]:
+        """(corner index, mirror sign, pressure [Pa] or None) per corner of a single
+        assembly's group, as plain Python numbers for the tyre's scalar path."""
+        ps = ([None] * self.idx.size if self.pressure is None
+              else np.asarray(self.pressure, float).ravel().tolist())
+        return tuple(zip(self.idx.tolist(), np.asarray(self.sign, float).tolist(), ps,
+                         strict=True))
 
 
 def tire_groups(axles, source_file=None) -> list[TireGroup]:
@@ -97,6 +107,18 @@ def tire_groups(axles, source_file=None) -> list[TireGroup]:
 
 def group_tire_forces(groups, alpha, gamma, fz, aligning_moment: bool):
     """Fy and Mz (..., 4) of the four corners from their tyre groups (ISO-W of each tyre)."""
+    if (not aligning_moment and alpha.ndim == 1 and gamma.ndim == 1 and fz.ndim == 1
+            and all(g.scalar for g in groups)):
+        # one point: each corner through its tyre's scalar path on plain floats, several times
+        # cheaper than the array path (same equations, same results)
+        al, gl, zl = alpha.tolist(), gamma.tolist(), fz.tolist()
+        out = [0.0] * len(al)
+        for g in groups:
+            fl = g.tire.lateral_force
+            for i, s, p in g.corners:
+                out[i] = s * float(fl(s * al[i], s * gl[i], zl[i], pressure=p))
+        fy = np.array(out)
+        return fy, np.zeros_like(fy)
     fy = np.empty(np.broadcast(alpha, gamma, fz).shape)
     mz = np.zeros_like(fy)
     for g in groups:
@@ -278,6 +300,22 @@ class Assembly:
         """Axle ``i``'s (left, right) pair of the per-corner parameter ``name``."""
         return getattr(self, name)[..., 2 * i:2 * i + 2]
 
+    def _pair_constants(self):
+        """Per-corner constants as (..., 2 axles, 2 sides) pairs, the sprung CG height with an
+        axle axis and both axles' springs & bars constants in one (``springs.axle_pair``), for
+        the blocks' whole-array calls (built on first use from this assembly's own
+        attributes, so a stack of setups gets its own)."""
+        c = self.__dict__.get("_pairs")
+        if c is None:
+            def pair(a):
+                a = np.asarray(a, float)
+                return a.reshape(a.shape[:-1] + (2, 2))
+
+            c = self.__dict__["_pairs"] = (pair(self.y0), pair(self.Q_static),
+                                           np.asarray(self.h_s, float)[..., None],
+                                           springs.axle_pair(*self.elastic))
+        return c
+
     # -- the chain --------------------------------------------------------------------
     def evaluate(self, X, op: OperatingPoint, *, full: bool = False):
         """Residuals (..., N) in physical units at states X (..., N); with ``full`` the details.
@@ -333,28 +371,36 @@ class Assembly:
         f_link = roll.link_forces(fy_v, self.m_u, ay_v)
         unspr = self._unsprung_coef * ay_v[..., None]
         if body_on:
-            dq = np.empty_like(Fz)
-            jack = np.empty_like(Fz)
-            for i in range(2):
-                sl = slice(2 * i, 2 * i + 2)
-                dq[..., sl] = self.elastic_forces(i, chs[i], travel[..., sl])
-                jack[..., sl] = roll.jacking_loads(chs[i], f_link[..., sl])
+            y0_p, q_p, h_s, elastic_p = self._pair_constants()
+            pair = Fz.shape[:-1] + (2, 2)
+            if all(c.spring_jacobian is None and c.bar_jacobian is None
+                   and c.jacking_matrix is None for c in chs):
+                # uncoupled corners: both axles' springs & bars and jacking in one call each
+                ch_p = AxleChannels(kv.reshape(pair + kv.shape[-1:]), None, None, None,
+                                    None, None)
+                dq = springs.elastic_total_from(elastic_p, ch_p, travel.reshape(pair)
+                                                ).reshape(Fz.shape)
+                jack = roll.jacking_loads(ch_p, f_link.reshape(pair)).reshape(Fz.shape)
+            else:
+                dq = np.empty_like(Fz)
+                jack = np.empty_like(Fz)
+                for i in range(2):
+                    sl = slice(2 * i, 2 * i + 2)
+                    dq[..., sl] = self.elastic_forces(i, chs[i], travel[..., sl])
+                    jack[..., sl] = roll.jacking_loads(chs[i], f_link[..., sl])
             vert, pitch = roll.heave_pitch_residuals(dq + jack, self.x, self.L, df, dr_)
             R[..., STATE.vertical_force] = vert
             R[..., STATE.pitch_moment] = pitch
-            torsion = chassis.torsion_moments(phi[..., 0], phi[..., 1], self.k_ch)
-            rr = []
-            for i in range(2):
-                sl = slice(2 * i, 2 * i + 2)
-                m_susp = roll.suspension_roll_moment(
-                    self.y0[..., sl], phi[..., i], self.Q_static[..., sl], dq[..., sl],
-                    y_cp[..., sl], jack[..., sl])
-                rr.append(roll.half_body_roll_residual(
-                    self.m_half[..., i], ay_v, self.h_s, chs[i].roll_centre_height_m,
-                    phi[..., i], m_susp, self.y_cg_half[..., i], torsion[i], G0))
+            # both half-bodies' roll balance in one call each, on (..., 2 axles, 2 sides) pairs
+            torsion = np.stack(chassis.torsion_moments(phi[..., 0], phi[..., 1], self.k_ch), -1)
+            m_susp = roll.suspension_roll_moment(y0_p, phi, q_p, dq.reshape(pair),
+                                                 y_cp.reshape(pair), jack.reshape(pair))
+            rc = np.stack([chs[0].roll_centre_height_m, chs[1].roll_centre_height_m], -1)
+            rr = roll.half_body_roll_residual(self.m_half, ay_v[..., None], h_s, rc, phi, m_susp,
+                                              self.y_cg_half, torsion, G0)
             R[..., STATE.roll_moment_front], R[..., STATE.roll_moment_rear] = \
-                chassis.roll_residuals(rr[0], rr[1], phi[..., 0], phi[..., 1], self.rigid,
-                                       self.W * self.L)
+                chassis.roll_residuals(rr[..., 0], rr[..., 1], phi[..., 0], phi[..., 1],
+                                       self.rigid, self.W * self.L)
             fz_model = roll.wheel_loads(self.Fz_static, dq, jack, unspr)
         else:
             (R[..., STATE.vertical_force], R[..., STATE.pitch_moment],

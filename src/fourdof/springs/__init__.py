@@ -67,6 +67,8 @@ class ElasticConstants:
         or None when no corner of the axle has one
     preload_N : spring forces at static [N] (left, right)
     static_generalised_N : generalised spring wheel forces at static [N] (left, right)
+    bar_axles : for both axles' constants in one (``axle_pair``), which axles have a bar
+        ((2, 1) booleans), or None (every axle the constants cover has one where ``has_bar``)
     """
 
     spring_rate_N_per_m: np.ndarray
@@ -77,6 +79,7 @@ class ElasticConstants:
     preload_N: np.ndarray
     static_generalised_N: np.ndarray
     has_bar: bool = True
+    bar_axles: np.ndarray | None = None
 
 
 def elastic_constants(axle, preload_N, static_generalised_N) -> ElasticConstants:
@@ -111,11 +114,39 @@ def elastic_terms(c: ElasticConstants, ch, travel):
         Jb = ch.bar_jacobian
         bar = (fb[..., None] * v[..., 7] * _LR if Jb is None
                else fb[..., None] * (Jb[..., 0, :] - Jb[..., 1, :]))
+        if c.bar_axles is not None:  # an axle without a bar gives no bar force
+            bar = np.where(c.bar_axles, bar, 0.0)
     bump = None
     if c.stop_rate_N_per_m is not None:
         bump = (c.stop_rate_N_per_m * _softplus(np.asarray(travel, float) - c.stop_gap_m,
                                                 BUMP_STOP_SMOOTHING_M) - c.stop_force_static_N)
     return spring, bar, bump
+
+
+def axle_pair(front: ElasticConstants, rear: ElasticConstants) -> ElasticConstants:
+    """Both axles' constants as one, an axle axis before the side axis (per-side arrays
+    (..., 2 axles, 2 sides), per-axle numbers (..., 2 axles)): ``elastic_terms`` then gives
+    both axles in one call on channels of shape (..., 2 axles, 2 sides, 8) whose sides are
+    not coupled (no installation Jacobians). An axle without bump stops gets rate 0."""
+    cs = (front, rear)
+
+    def sides(vals):
+        return np.stack(np.broadcast_arrays(*(np.asarray(x, float) for x in vals)), -2)
+
+    with_stops = [c for c in cs if c.stop_rate_N_per_m is not None]
+    stops: dict = {}
+    for name in ("stop_rate_N_per_m", "stop_gap_m", "stop_force_static_N"):
+        stops[name] = (None if not with_stops else sides(
+            [getattr(c, name) if c.stop_rate_N_per_m is not None
+             else np.zeros_like(getattr(with_stops[0], name)) for c in cs]))
+    bars = [c.has_bar for c in cs]
+    return ElasticConstants(
+        spring_rate_N_per_m=sides([c.spring_rate_N_per_m for c in cs]),
+        bar_rate_N_per_m=np.stack(np.broadcast_arrays(
+            *(np.asarray(c.bar_rate_N_per_m, float) for c in cs)), -1),
+        preload_N=sides([c.preload_N for c in cs]),
+        static_generalised_N=sides([c.static_generalised_N for c in cs]),
+        has_bar=any(bars), bar_axles=None if all(bars) else np.array(bars)[:, None], **stops)
 
 
 def elastic_total_from(c: ElasticConstants, ch, travel) -> np.ndarray:
