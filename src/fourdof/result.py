@@ -67,21 +67,28 @@ class SolveResult:
         elastic = ([asm.elastic_parts(i, chs[i], d["travel"][2 * i:2 * i + 2]) for i in range(2)]
                    if asm.options.loads == "full" else [None, None])
         d = dict(d, elastic=elastic)
-        # plain Python lists once (cheaper than a float() per element)
-        L = {k: np.asarray(d[k], float).tolist() for k in
-             ("Fz", "fy", "fy_v", "mz", "travel", "jack", "dq", "y_cp", "fx")}
+        # plain Python lists once (cheaper than a float() per element): one array of the
+        # per-corner outputs, one of the angles
+        keys = ("Fz", "fy", "fy_v", "mz", "travel", "jack", "dq", "y_cp", "fx", "unsprung")
+        L = dict(zip(keys, np.array([d[k] for k in keys], float).reshape(len(keys), 4).tolist(),
+                     strict=True))
         kappa = ([0.0] * 4 if d.get("kappa") is None
                  else np.asarray(d["kappa"], float).tolist())
-        deg = {k: (np.asarray(d[k], float) * RAD2DEG).tolist() for k in
-               ("alpha", "camber", "gamma", "steer")}
+        angles = ("alpha", "camber", "gamma", "steer")
+        deg = dict(zip(angles, (np.array([d[k] for k in angles], float).reshape(4, 4)
+                                * RAD2DEG).tolist(), strict=True))
+        parts = [None if el is None else
+                 np.array([el.spring, el.bar, el.bump_stop], float).reshape(3, 2).tolist()
+                 for el in elastic]
+        cvs = [ch.values.reshape(2, -1).tolist() for ch in chs]
         fz_static = asm.Fz_static.tolist()
         for i, name in enumerate(CORNERS):
             ax, j = divmod(i, 2)
-            cv = chs[ax].values[j].tolist()
+            cv = cvs[ax][j]
             axle = asm.axles[ax]
             ir = cv[5]
             k = axle.springs[j].rate_N_per_m
-            el = elastic[ax]
+            el = parts[ax]
             corners[name] = {
                 "normal_load_N": L["Fz"][i],
                 "load_change_N": L["Fz"][i] - fz_static[i],
@@ -100,9 +107,9 @@ class SolveResult:
                 "wheel_rate_N_per_m": k * ir * ir,
                 "jacking_force_N": L["jack"][i],
                 "elastic_force_N": L["dq"][i],
-                "spring_force_change_N": float(el.spring[j]) if el is not None else 0.0,
-                "bar_force_N": float(el.bar[j]) if el is not None else 0.0,
-                "bump_stop_force_N": float(el.bump_stop[j]) if el is not None else 0.0,
+                "spring_force_change_N": el[0][j] if el is not None else 0.0,
+                "bar_force_N": el[1][j] if el is not None else 0.0,
+                "bump_stop_force_N": el[2][j] if el is not None else 0.0,
                 "contact_patch_y_m": L["y_cp"][i],
                 "tire_model": axle.tires[j].name,
                 "pressure_Pa": (axle.pressure_Pa[j] if axle.pressure_Pa[j] is not None
@@ -112,11 +119,12 @@ class SolveResult:
         for ax, name in enumerate(AXLES):
             sl = slice(2 * ax, 2 * ax + 2)
             ch = chs[ax]
-            split = roll.load_transfer_split(d["Fz"][sl], asm.Fz_static[sl], d["jack"][sl],
-                                             d["dq"][sl], d["unsprung"][sl])
+            split = roll.load_transfer_split(L["Fz"][sl], fz_static[sl], L["jack"][sl],
+                                             L["dq"][sl], L["unsprung"][sl])
             ks = springs.roll_stiffness(asm.axles[ax], ch)
+            fy_ax = L["fy_v"][sl]
             axles[name] = {
-                "lateral_force_N": float(np.sum(d["fy_v"][sl])),
+                "lateral_force_N": fy_ax[0] + fy_ax[1],
                 "roll_stiffness_N_m_per_deg": ks["total"] / RAD2DEG,
                 "spring_roll_stiffness_N_m_per_deg": ks["spring"] / RAD2DEG,
                 "bar_roll_stiffness_N_m_per_deg": ks["bar"] / RAD2DEG,
@@ -149,13 +157,14 @@ class SolveResult:
         a = op.lateral_acceleration_m_s2
         drag = float(v.aero.drag_N(op.speed_m_s))
         fx_v = float(np.sum(d["fx_v"]))
+        fy_sum = float(np.sum(d["fy_v"]))
         # the drive force that holds speed: the x balance with the free-rolling forces; with
         # drive = "combined" the driven tyres carry it and the x residual shows how well
         fx_lat = float(-np.sum(np.asarray(d["fy"]) * np.sin(d["steer"])))
         drive = -asm.m * a * math.sin(beta) - fx_lat + drag
         x_residual = fx_v - (-asm.m * a * math.sin(beta) + drag)
         balance = {
-            "sum_lateral_force_N": float(np.sum(d["fy_v"])),
+            "sum_lateral_force_N": fy_sum,
             "required_lateral_force_N": asm.m * a * math.cos(beta),
             "sum_yaw_moment_N_m": float(R[STATE.yaw_moment]),
             "sum_normal_load_N": float(np.sum(d["Fz"])),

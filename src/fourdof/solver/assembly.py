@@ -301,8 +301,8 @@ class Assembly:
         return getattr(self, name)[..., 2 * i:2 * i + 2]
 
     def _pair_constants(self):
-        """Per-corner constants as (..., 2 axles, 2 sides) pairs, the sprung CG height with an
-        axle axis and both axles' springs & bars constants in one (``springs.axle_pair``), for
+        """Per-corner constants as (..., 2 axles, 2 sides) pairs, the sprung CG height and the
+        chassis stiffness with an axle axis and both axles' springs & bars constants in one (``springs.axle_pair``), for
         the blocks' whole-array calls (built on first use from this assembly's own
         attributes, so a stack of setups gets its own)."""
         c = self.__dict__.get("_pairs")
@@ -311,8 +311,10 @@ class Assembly:
                 a = np.asarray(a, float)
                 return a.reshape(a.shape[:-1] + (2, 2))
 
+            k = self.k_ch  # a number, or (N, 1) over a stack: then with an axle axis
             c = self.__dict__["_pairs"] = (pair(self.y0), pair(self.Q_static),
                                            np.asarray(self.h_s, float)[..., None],
+                                           k if np.ndim(k) == 0 else np.asarray(k)[..., None],
                                            springs.axle_pair(*self.elastic))
         return c
 
@@ -331,7 +333,7 @@ class Assembly:
         a = op.lateral_acceleration_m_s2
         V = op.speed_m_s
         r = op.yaw_rate_rad_s
-        if np.ndim(V) or np.ndim(r):
+        if not (type(V) is float and type(r) is float) and (np.ndim(V) or np.ndim(r)):
             V = np.asarray(V, float)[..., None]
             r = np.asarray(r, float)[..., None]
         ay_v = a * np.cos(beta)
@@ -371,16 +373,18 @@ class Assembly:
         f_link = roll.link_forces(fy_v, self.m_u, ay_v)
         unspr = self._unsprung_coef * ay_v[..., None]
         if body_on:
-            y0_p, q_p, h_s, elastic_p = self._pair_constants()
+            y0_p, q_p, h_s, k_ch, elastic_p = self._pair_constants()
             pair = Fz.shape[:-1] + (2, 2)
             if all(c.spring_jacobian is None and c.bar_jacobian is None
                    and c.jacking_matrix is None for c in chs):
-                # uncoupled corners: both axles' springs & bars and jacking in one call each
+                # uncoupled corners: both axles' springs & bars and jacking in one call each,
+                # on (..., 2 axles, 2 sides) pairs
                 ch_p = AxleChannels(kv.reshape(pair + kv.shape[-1:]), None, None, None,
                                     None, None)
-                dq = springs.elastic_total_from(elastic_p, ch_p, travel.reshape(pair)
-                                                ).reshape(Fz.shape)
-                jack = roll.jacking_loads(ch_p, f_link.reshape(pair)).reshape(Fz.shape)
+                dq_p = springs.elastic_total_from(elastic_p, ch_p, travel.reshape(pair))
+                jack_p = roll.jacking_loads(ch_p, f_link.reshape(pair))
+                y_cp_p = ch_p.values[..., 2]
+                dq, jack = dq_p.reshape(Fz.shape), jack_p.reshape(Fz.shape)
             else:
                 dq = np.empty_like(Fz)
                 jack = np.empty_like(Fz)
@@ -388,14 +392,17 @@ class Assembly:
                     sl = slice(2 * i, 2 * i + 2)
                     dq[..., sl] = self.elastic_forces(i, chs[i], travel[..., sl])
                     jack[..., sl] = roll.jacking_loads(chs[i], f_link[..., sl])
+                dq_p, jack_p, y_cp_p = dq.reshape(pair), jack.reshape(pair), y_cp.reshape(pair)
             vert, pitch = roll.heave_pitch_residuals(dq + jack, self.x, self.L, df, dr_)
             R[..., STATE.vertical_force] = vert
             R[..., STATE.pitch_moment] = pitch
-            # both half-bodies' roll balance in one call each, on (..., 2 axles, 2 sides) pairs
-            torsion = np.stack(chassis.torsion_moments(phi[..., 0], phi[..., 1], self.k_ch), -1)
-            m_susp = roll.suspension_roll_moment(y0_p, phi, q_p, dq.reshape(pair),
-                                                 y_cp.reshape(pair), jack.reshape(pair))
-            rc = np.stack([chs[0].roll_centre_height_m, chs[1].roll_centre_height_m], -1)
+            # both half-bodies' roll balance in one call each: the chassis moment on each half
+            # is K (phi_other - phi_own), the block's front moment on (own, other) pairs
+            torsion = chassis.torsion_moments(phi, phi[..., ::-1], k_ch)[0]
+            m_susp = roll.suspension_roll_moment(y0_p, phi, q_p, dq_p, y_cp_p, jack_p)
+            rc = np.empty(phi.shape)
+            rc[..., 0] = chs[0].roll_centre_height_m
+            rc[..., 1] = chs[1].roll_centre_height_m
             rr = roll.half_body_roll_residual(self.m_half, ay_v[..., None], h_s, rc, phi, m_susp,
                                               self.y_cg_half, torsion, G0)
             R[..., STATE.roll_moment_front], R[..., STATE.roll_moment_rear] = \
@@ -420,7 +427,7 @@ class Assembly:
         return R, dict(alpha=alpha, gamma=gamma, camber=camber, steer=steer, fy=fy, fy_v=fy_v,
                        fx_v=fx_v, mz=mz, travel=travel, dq=dq, jack=jack, unsprung=unspr,
                        y_cp=y_cp, Fz=Fz, f_link=f_link, downforce=(df, dr_), channels=chs,
-                       fx=np.broadcast_to(fx, fy.shape), kappa=kappa,
+                       fx=np.zeros_like(fy) if kappa is None else fx, kappa=kappa,
                        ay_vehicle=ay_v)
 
     def _combined_drive(self, alpha, gamma, fz, steer, fy, beta, a, V):
@@ -477,7 +484,7 @@ class Assembly:
         return TireForces(fx=fx, fy=fy, mz=np.zeros_like(fx))
 
     def _downforce(self, V):
-        if np.ndim(V):
+        if type(V) is not float and np.ndim(V):
             return self.aero.downforce_N(V)
         hit = self._aero_cache.get(V)
         if hit is None:
