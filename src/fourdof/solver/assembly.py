@@ -302,9 +302,9 @@ class Assembly:
 
     def _pair_constants(self):
         """Per-corner constants as (..., 2 axles, 2 sides) pairs, the sprung CG height and the
-        chassis stiffness with an axle axis and both axles' springs & bars constants in one (``springs.axle_pair``), for
-        the blocks' whole-array calls (built on first use from this assembly's own
-        attributes, so a stack of setups gets its own)."""
+        chassis stiffness with an axle axis, and both axles' springs & bars constants in one
+        (``springs.axle_pair``), for the blocks' whole-array calls (built on first use from
+        this assembly's own attributes, so a stack of setups gets its own)."""
         c = self.__dict__.get("_pairs")
         if c is None:
             def pair(a):

@@ -42,6 +42,16 @@ def _fd_steps(asm: Assembly) -> np.ndarray:
     return h
 
 
+def _fd_constants(asm: Assembly):
+    """(steps ``_fd_steps``, their diagonal matrix, the residual scale) of a single assembly,
+    computed once and kept on it."""
+    c = asm.__dict__.get("_fd_constants")
+    if c is None:
+        h = _fd_steps(asm)
+        c = asm.__dict__["_fd_constants"] = (h, np.diag(h), asm.scale)
+    return c
+
+
 def _fd_jacobian(asm: Assembly, X, op, R0):
     h = _fd_steps(asm)
     Xb = X[None, :] + np.diag(h)
@@ -54,13 +64,13 @@ def _batch_with_jacobian(asm: Assembly, X, op):
 
     Returns (scaled R, J, physical R, details at X).
     """
-    h = _fd_steps(asm)
+    h, dh, scale = _fd_constants(asm)
     Xb = np.empty((N_STATES + 1, N_STATES))
     Xb[0] = X
-    Xb[1:] = X[None, :] + np.diag(h)
+    np.add(X, dh, out=Xb[1:])
     Rb, det = asm.evaluate(Xb, op, full=True)
-    Rs = Rb / asm.scale
-    J = (Rs[1:] - Rs[0][None, :]).T / h[None, :]
+    Rs = Rb / scale
+    J = (Rs[1:] - Rs[0]).T / h
     return Rs[0], J, Rb[0], det
 
 
@@ -72,11 +82,16 @@ _NEAR_CONVERGED = 1e-4
 then carried by Broyden's update while the residual keeps falling tenfold a step)."""
 
 
+def _max_abs(R) -> float:
+    """The largest absolute residual (NaN if any is NaN)."""
+    return float(np.abs(R).max())
+
+
 def _record(rec: ConvergenceRecord, it: int, norm: float, tol: float, max_it: int,
             method: str) -> bool:
     """Log iteration ``it``'s largest scaled residual; True when the iteration must stop."""
     rec.history.append({"iteration": it, "max_scaled_residual": norm})
-    if not np.isfinite(norm):
+    if not math.isfinite(norm):
         rec.message = "residual became non-finite"
         return True
     if norm < tol:
@@ -119,12 +134,12 @@ def _prefetch(asm: Assembly, X, dx, op, trials: tuple[float, ...] = _TRIALS):
     ``_batch_with_jacobian`` give. ({}, None) when a row leaves the kinematic tables (the
     trials are then evaluated one by one)."""
     t = np.array(trials)
-    h = _fd_steps(asm)
+    h, dh, _ = _fd_constants(asm)
     nt = len(trials)
     Xb = np.empty((nt + N_STATES, N_STATES))
     Xb[:nt] = X[None, :] + t[:, None] * dx[None, :]
     Xl = X + _LAST * dx
-    Xb[nt:] = Xl[None, :] + np.diag(h)
+    Xb[nt:] = Xl[None, :] + dh
     n = Xb.shape[0]
     try:
         Rb, det = asm.evaluate(Xb, op, full=True)
@@ -141,7 +156,7 @@ def _accepted(nn: float, norm: float, t: float) -> bool:
     """The line search keeps a trial of step fraction ``t`` whose largest scaled residual is
     ``nn`` (``norm`` at the current point): a finite residual with sufficient decrease, or the
     last trial (t < 1/64)."""
-    return bool(np.isfinite(nn) and (nn < (1 - 1e-4 * t) * norm or t < 1.0 / 64))
+    return bool(math.isfinite(nn) and (nn < (1 - 1e-4 * t) * norm or t < 1.0 / 64))
 
 
 def _outside_tables(asm: Assembly, X, op) -> bool:
@@ -190,8 +205,9 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
             R, J, Rp, det = _batch_with_jacobian(asm, X, op)
     nfev = 1
     n_jac = 1
-    if float(np.max(np.abs(R))) < o.tolerance:  # already converged (a continuation start)
-        rec.history.append({"iteration": 0, "max_scaled_residual": float(np.max(np.abs(R)))})
+    norm = _max_abs(R)
+    if norm < o.tolerance:  # already converged (a continuation start)
+        rec.history.append({"iteration": 0, "max_scaled_residual": norm})
         rec.converged = True
         rec.function_evaluations = nfev
         rec.jacobian_evaluations = n_jac
@@ -200,7 +216,7 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
     stalls = 0
     at_end = False  # the last iteration's line search ran to its end
     for it in range(max_it + 1):
-        norm = float(np.max(np.abs(R)))
+        norm = _max_abs(R)
         if _record(rec, it, norm, o.tolerance, max_it, "Newton"):
             break
         try:
@@ -208,7 +224,7 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
         except np.linalg.LinAlgError:
             dx = np.linalg.lstsq(J, -R, rcond=None)[0]
         # limit the steer/slip step to keep the tyres in a sane range
-        big = np.max(np.abs(dx[STATE.balance]))
+        big = float(np.abs(dx[STATE.balance]).max())
         if big > 0.05:
             dx *= 0.05 / big
         t = 1.0
@@ -234,7 +250,7 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
                     Rn = Rpn / asm.scale
                     Jn = None  # a backtracking trial: its Jacobian is only wanted if it is kept
                 if final_guess:
-                    nn = float(np.max(np.abs(Rn)))
+                    nn = _max_abs(Rn)
                     if nn < o.tolerance:
                         Jn = J  # converged: the Jacobian is not needed again
                     elif nn < 0.1 * norm:
@@ -247,12 +263,12 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
                         (Rn, Jn, Rpn, detn), calls = _kept_with_jacobian(asm, Xn, op, t, jac_last)
                         nfev += calls
                         n_jac += 1
-                elif t >= 1.0 and (t not in pre or _accepted(float(np.max(np.abs(Rn))), norm, t)):
+                elif t >= 1.0 and (t not in pre or _accepted(_max_abs(Rn), norm, t)):
                     # the full step with its Jacobian (a prefetched one only when it is kept:
                     # the Jacobian's perturbations may leave the tables, which rejects it)
                     Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
                     n_jac += 1
-                nn = float(np.max(np.abs(Rn)))
+                nn = _max_abs(Rn)
             except KinematicsError as exc:  # a trial point outside the kinematic tables
                 travel_error, nn = str(exc), math.inf
             nfev += 1
@@ -261,7 +277,7 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
             if t < 1.0 / 64:
                 break
             t *= 0.5
-        if not np.isfinite(nn):
+        if not math.isfinite(nn):
             rec.iterations = it + 1
             rec.message = (f"wheel travel limit: {travel_error}" if travel_error
                            else "residual became non-finite")
