@@ -572,13 +572,21 @@ class Assembly:
                 wheels.append((tire.lateral_force, sign, float(cs.steer_rad), sign * gamma,
                                max(float(loads[i]), 0.0), p))
             al = alpha_ax[ax]
+            al_prev = f_prev = None
             for _ in range(8):
-                f0 = f1 = 0.0
+                f0 = 0.0
                 for fl, sign, off, g, fz, p in wheels:
-                    a0 = sign * (al - off)
-                    f0 += sign * float(fl(a0, g, fz, pressure=p))
-                    f1 += sign * float(fl(a0 + sign * h, g, fz, pressure=p))
-                k = (f1 - f0) / h
+                    f0 += sign * float(fl(sign * (al - off), g, fz, pressure=p))
+                if al_prev is None or al == al_prev:
+                    # the slope by a forward difference at the first point, then the secant
+                    # through the last two (half the tyre calls, superlinear all the same)
+                    f1 = 0.0
+                    for fl, sign, off, g, fz, p in wheels:
+                        f1 += sign * float(fl(sign * (al - off) + sign * h, g, fz, pressure=p))
+                    k = (f1 - f0) / h
+                else:
+                    k = (f0 - f_prev) / (al - al_prev)
+                al_prev, f_prev = al, f0
                 if not (k < 0.0 and math.isfinite(k)):
                     return  # past a peak: keep the linear estimate
                 step = min(max((demand - f0) / k, -0.02), 0.02)
