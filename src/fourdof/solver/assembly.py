@@ -42,6 +42,9 @@ from .options import OperatingPoint, SolveOptions
 _SCALAR_LOOP_MAX = 8
 """Up to this many contact patches a tyre with a scalar path is called point by point."""
 
+_SCALAR_PER_ARRAY_CALL = 12
+"""About this many scalar tyre calls cost one array call (on a few dozen points)."""
+
 _AXLE_OF_CORNER = np.array([0, 0, 1, 1])
 
 
@@ -107,18 +110,11 @@ def tire_groups(axles, source_file=None) -> list[TireGroup]:
 
 def group_tire_forces(groups, alpha, gamma, fz, aligning_moment: bool):
     """Fy and Mz (..., 4) of the four corners from their tyre groups (ISO-W of each tyre)."""
-    if (not aligning_moment and alpha.ndim == 1 and gamma.ndim == 1 and fz.ndim == 1
+    if (not aligning_moment and alpha.ndim <= 2 and alpha.shape == gamma.shape == fz.shape
             and all(g.scalar for g in groups)):
-        # one point: each corner through its tyre's scalar path on plain floats, several times
-        # cheaper than the array path (same equations, same results)
-        al, gl, zl = alpha.tolist(), gamma.tolist(), fz.tolist()
-        out = [0.0] * len(al)
-        for g in groups:
-            fl = g.tire.lateral_force
-            for i, s, p in g.corners:
-                out[i] = s * float(fl(s * al[i], s * gl[i], zl[i], pressure=p))
-        fy = np.array(out)
-        return fy, np.zeros_like(fy)
+        fy = _scalar_tire_forces(groups, alpha, gamma, fz)
+        if fy is not None:
+            return fy, np.zeros_like(fy)
     fy = np.empty(np.broadcast(alpha, gamma, fz).shape)
     mz = np.zeros_like(fy)
     for g in groups:
@@ -143,6 +139,44 @@ def group_tire_forces(groups, alpha, gamma, fz, aligning_moment: bool):
         else:
             fy[..., idx] = tire.lateral_force(a, gm, fz[..., idx], pressure=p) * sign
     return fy, mz
+
+
+def _scalar_tire_forces(groups, alpha, gamma, fz):
+    """Fy (4,) or (B, 4) through each tyre's scalar path on plain floats, or None where the
+    array path is cheaper.
+
+    The scalar path gives the array path's numbers at a fraction of its cost for a handful of
+    contact patches. In a batch (B, 4) a corner whose inputs in a row are those of row 0
+    (a Jacobian perturbation that does not reach it) takes row 0's force, so only the
+    distinct points are called; beyond ``_SCALAR_PER_ARRAY_CALL`` distinct points per tyre
+    group the array path is taken.
+    """
+    if alpha.ndim == 1:
+        al, gl, zl = alpha.tolist(), gamma.tolist(), fz.tolist()
+        out = [0.0] * len(al)
+        for g in groups:
+            fl = g.tire.lateral_force
+            for i, s, p in g.corners:
+                out[i] = s * float(fl(s * al[i], s * gl[i], zl[i], pressure=p))
+        return np.array(out)
+    same = (alpha == alpha[0]) & (gamma == gamma[0]) & (fz == fz[0])
+    if same[1:].size - int(np.count_nonzero(same[1:])) + alpha.shape[1] > \
+            _SCALAR_PER_ARRAY_CALL * len(groups):
+        return None
+    al, gl, zl, sl = alpha.tolist(), gamma.tolist(), fz.tolist(), same.tolist()
+    out = [[0.0] * len(row) for row in al]
+    for g in groups:
+        fl = g.tire.lateral_force
+        for i, s, p in g.corners:
+            first = None
+            for b, (ar, gr, zr, sr) in enumerate(zip(al, gl, zl, sl)):
+                if first is not None and sr[i]:
+                    out[b][i] = first
+                    continue
+                out[b][i] = v = s * float(fl(s * ar[i], s * gr[i], zr[i], pressure=p))
+                if first is None:
+                    first = v
+    return np.array(out)
 
 
 class Assembly:
