@@ -40,7 +40,7 @@ def slip_angles(speed, beta, yaw_rate, x, y, steer):
     vy = speed * np.sin(beta) + yaw_rate * x
     c, s = np.cos(steer), np.sin(steer)
     vxw = vx * c + vy * s
-    vyw = -vx * s + vy * c
+    vyw = vy * c - vx * s
     return np.arctan2(vyw, vxw)
 
 

@@ -18,6 +18,8 @@ def torsion_moments(phi_front, phi_rear, stiffness_N_m_per_rad: float):
     the front and its opposite on the rear; zero for a rigid chassis (K_ch = inf).
 
     ``stiffness_N_m_per_rad`` may be an array (a batch of setups) that broadcasts with the rolls.
+    Given (front, rear) pairs of rolls as ``phi_front`` and the same pairs reversed as
+    ``phi_rear``, the first result is each half's moment ``K_ch (φ_other - φ_own)``.
     """
     k = stiffness_N_m_per_rad
     if np.ndim(k) == 0:

@@ -67,7 +67,7 @@ def wheel_travel(heave_m, roll_rad, load_N, static_load_N, y_static_m, tyre_comp
     ``s_i = -(Fz_i - Fz_static,i) / k_tyre,i - (z_axle + y_i sin(phi_axle))`` with ``y_i``
     the static contact-patch lateral position (left +) and heave z up +.
     """
-    w = -tyre_compliance_m_per_N * (load_N - static_load_N)
+    w = tyre_compliance_m_per_N * (static_load_N - load_N)
     return w - (heave_m + y_static_m * np.sin(roll_rad))
 
 

@@ -46,6 +46,9 @@ _SCALAR_PER_ARRAY_CALL = 12
 """About this many scalar tyre calls cost one array call (on a few dozen points)."""
 
 _AXLE_OF_CORNER = np.array([0, 0, 1, 1])
+_HEAVE_ROLL_OF_CORNER = np.concatenate([np.arange(STATE.heave.start, STATE.heave.stop),
+                                        np.arange(STATE.roll.start, STATE.roll.stop)]
+                                       )[np.concatenate([_AXLE_OF_CORNER, 2 + _AXLE_OF_CORNER])]
 
 
 @dataclass(frozen=True)
@@ -374,8 +377,8 @@ class Assembly:
         body_on = o.loads == "full"
         kin_on = o.kinematics == "full"
         # roll block's travel (heave, roll, tyre deflection), then the kinematics block
-        zc = z[..., _AXLE_OF_CORNER]
-        phic = phi[..., _AXLE_OF_CORNER]
+        zp = X[..., _HEAVE_ROLL_OF_CORNER]  # each corner's axle heave, then its axle roll
+        zc, phic = zp[..., :4], zp[..., 4:]
         travel = roll.wheel_travel(zc, phic, Fz, self.Fz_static, self.y0, self.compliance)
         travel_k = travel if kin_on else np.zeros_like(travel)
         chs = self.axle_channels(travel_k, delta, static=not kin_on)
