@@ -30,6 +30,8 @@ in a left turn; its three parts sum to it exactly.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -174,17 +176,22 @@ def rigid_chassis_estimate(*, accel, half_mass_kg, sprung_cg_height_m, roll_stif
     axle transfer is ``(M_g + K (phi - theta) + M_u) / t``. Only a seed for the solver:
     the answer comes from the full equations above.
     """
-    m_half = half_mass_kg
-    ms = float(m_half.sum())
-    K, rc, Kt = roll_stiffness_N_m_per_rad, roll_centre_height_m, tyre_roll_stiffness_N_m_per_rad
+    # two axles: plain floats (the same operations, in the same order, as on arrays)
+    m_half, K, rc, Kt, mu, hu, track = (
+        np.broadcast_to(np.asarray(x, float), (2,)).tolist() for x in
+        (half_mass_kg, roll_stiffness_N_m_per_rad, roll_centre_height_m,
+         tyre_roll_stiffness_N_m_per_rad, unsprung_axle_kg, unsprung_cg_height_m, track_m))
+    accel = float(accel)
+    ms = m_half[0] + m_half[1]
     h_ra = (m_half[0] * rc[0] + m_half[1] * rc[1]) / ms
-    h1 = sprung_cg_height_m - h_ra
-    Mu = unsprung_axle_kg * accel * np.asarray(unsprung_cg_height_m)
-    Mg = m_half * accel * rc
-    c = np.where(np.isinf(Kt), 0.0, K / np.where(np.isinf(Kt), 1.0, Kt + K))
-    d = np.where(np.isinf(Kt), 0.0, (Mu + Mg) / np.where(np.isinf(Kt), 1.0, Kt + K))
-    denom = float(np.sum(K * (1 - c))) - ms * g * h1
-    phi = (ms * accel * h1 + float(np.sum(K * d))) / denom if denom > 0 else 0.0
-    theta = c * phi + d
-    lt = [(Mg[i] + K[i] * (phi - theta[i]) + Mu[i]) / track_m[i] for i in range(2)]
+    h1 = float(sprung_cg_height_m) - h_ra
+    Mu = [mu[i] * accel * hu[i] for i in range(2)]
+    Mg = [m_half[i] * accel * rc[i] for i in range(2)]
+    # a rigid tyre (K_t = inf) takes no roll: c = d = 0
+    c = [0.0 if math.isinf(Kt[i]) else K[i] / (Kt[i] + K[i]) for i in range(2)]
+    d = [0.0 if math.isinf(Kt[i]) else (Mu[i] + Mg[i]) / (Kt[i] + K[i]) for i in range(2)]
+    denom = (K[0] * (1 - c[0]) + K[1] * (1 - c[1])) - ms * g * h1
+    phi = (ms * accel * h1 + (K[0] * d[0] + K[1] * d[1])) / denom if denom > 0 else 0.0
+    theta = [c[i] * phi + d[i] for i in range(2)]
+    lt = [(Mg[i] + K[i] * (phi - theta[i]) + Mu[i]) / track[i] for i in range(2)]
     return phi, lt

@@ -539,7 +539,7 @@ class Assembly:
         load transfer (``roll.rigid_chassis_estimate``), then steer/slip from the real tyres."""
         a = op.lateral_acceleration_m_s2
         Fzs = self.Fz_static
-        df, dr_ = self.aero.downforce_N(op.speed_m_s)
+        df, dr_ = self._downforce(op.speed_m_s)
         Fz0 = Fzs + np.array([df / 2, df / 2, dr_ / 2, dr_ / 2])
         # cornering stiffness at static load, scaled with the load: only a seed for the
         # tyre-aware refinement below
