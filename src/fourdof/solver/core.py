@@ -77,7 +77,7 @@ def _batch_with_jacobian(asm: Assembly, X, op):
 _MAX_STALLS = 3
 """Newton stops after this many steps in a row that cut the residual by less than 0.1 %."""
 
-_NEAR_CONVERGED = 1e-4
+_NEAR_CONVERGED = 1e-3
 """Scaled residual below which the next Newton point is evaluated on its own (its Jacobian
 then carried by Broyden's update while the residual keeps falling tenfold a step)."""
 
@@ -174,7 +174,7 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
     Every trial point is evaluated together with the forward-difference
     perturbations of its Jacobian in one batched residual call, so an accepted
     step already carries the exact Jacobian for the next one. Close to the
-    answer (scaled residual < 1e-4) the point is evaluated alone and the
+    answer (scaled residual < 1e-3) the point is evaluated alone and the
     Jacobian updated by Broyden's rank-one formula, refreshed by a batch as
     soon as a step fails to cut the residual tenfold.
     ``restart`` (optional, a callable giving a new start) replaces a start X0 that is itself
