@@ -113,7 +113,7 @@ def suspension_roll_moment(y_static_m, phi, static_sprung_load_N, elastic_N, y_c
     """
     lever = y_static_m * np.cos(phi)[..., None]
     return ((lever * (static_sprung_load_N + elastic_N)).sum(-1)
-            + np.sum(y_cp_m * jacking_N, -1))
+            + (np.asarray(y_cp_m) * jacking_N).sum(-1))
 
 
 def wheel_loads(static_load_N, elastic_N, jacking_N, unsprung_N):
