@@ -25,7 +25,6 @@ attributes a leading setup axis and runs this same chain.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -33,96 +32,20 @@ from .. import balance, chassis, roll, springs
 from ..conventions import G0, SIDE_SIGN
 from ..errors import InputError, KinematicsError
 from ..kinematics import wheel
-from ..kinematics.base import static_state
+from ..kinematics.base import AxleChannels, static_state
 from ..registry import reused
 from ..state import STATE
-from ..tire.base import MirroredTire, TireForces
+from ..tire.base import TireForces
 from . import constants
 from .options import OperatingPoint, SolveOptions
+from .tyres import TireGroup, group_tire_forces, tire_groups
 
-_SCALAR_LOOP_MAX = 8
-"""Up to this many contact patches a tyre with a scalar path is called point by point."""
+__all__ = ["Assembly", "TireGroup", "get_assembly", "group_tire_forces", "linkage_steer", "tire_groups"]
 
 _AXLE_OF_CORNER = np.array([0, 0, 1, 1])
-
-
-@dataclass(frozen=True)
-class TireGroup:
-    """Corners that share one base tyre model, so that it is called once per residual.
-
-    idx : corner indices (into FL FR RL RR); sign : +1, or -1 where mounted mirrored
-    pressure : each corner's inflation pressure [Pa], or None (the tyre's nominal)
-    scalar : the model declares an exact scalar path (cheaper for a handful of points)
-    """
-
-    tire: object
-    idx: np.ndarray
-    sign: np.ndarray
-    pressure: np.ndarray | None
-    scalar: bool
-
-    def __iter__(self):
-        # unpacks as (tire, idx, sign), the form the limit diagnosis reads
-        return iter((self.tire, self.idx, self.sign))
-
-
-def tire_groups(axles, source_file=None) -> list[TireGroup]:
-    """The vehicle's tyres grouped by base model (mirrored tyres share their base)."""
-    groups: list[list] = []
-    for i in range(4):
-        a = axles[i // 2]
-        t = a.tires[i % 2]
-        sign = 1.0
-        if isinstance(t, MirroredTire):
-            t, sign = t.base, -1.0
-        for g in groups:
-            if g[0] is t:
-                break
-        else:
-            g = [t, [], [], []]
-            groups.append(g)
-        g[1].append(i)
-        g[2].append(sign)
-        g[3].append(a.pressure_Pa[i % 2])
-    out = []
-    for t, idx, sg, ps in groups:
-        if all(p is None for p in ps):
-            p = None
-        elif any(p is None for p in ps):
-            raise InputError("give the tyre pressure at every corner that shares a tyre "
-                             "model, or at none", file=source_file, key="tire_pressure_kPa")
-        else:
-            p = np.array(ps, float)
-        out.append(TireGroup(t, np.array(idx), np.array(sg), p, bool(t.fast_scalar)))
-    return out
-
-
-def group_tire_forces(groups, alpha, gamma, fz, aligning_moment: bool):
-    """Fy and Mz (..., 4) of the four corners from their tyre groups (ISO-W of each tyre)."""
-    fy = np.empty(np.broadcast(alpha, gamma, fz).shape)
-    mz = np.zeros_like(fy)
-    for g in groups:
-        idx, sign, p = g.idx, g.sign, g.pressure
-        a = alpha[..., idx] * sign
-        gm = gamma[..., idx] * sign
-        tire = g.tire
-        if aligning_moment:
-            f = tire.forces(a, gm, fz[..., idx], pressure=p)
-            fy[..., idx] = f.fy * sign
-            mz[..., idx] = f.mz * sign
-        elif a.size <= _SCALAR_LOOP_MAX and g.scalar:
-            # a handful of contact patches: the tyre's scalar path is several times
-            # cheaper than its array path (same equations, same results)
-            fl = tire.lateral_force
-            fzi = fz[..., idx]
-            pp = (None if p is None else np.broadcast_to(p, a.shape).ravel().tolist())
-            vals = [float(fl(aa, gg, ff, pressure=None if pp is None else pp[k]))
-                    for k, (aa, gg, ff) in
-                    enumerate(zip(a.ravel().tolist(), gm.ravel().tolist(), fzi.ravel().tolist()))]
-            fy[..., idx] = np.array(vals).reshape(a.shape) * sign
-        else:
-            fy[..., idx] = tire.lateral_force(a, gm, fz[..., idx], pressure=p) * sign
-    return fy, mz
+_HEAVE_ROLL_OF_CORNER = np.concatenate([np.arange(STATE.heave.start, STATE.heave.stop),
+                                        np.arange(STATE.roll.start, STATE.roll.stop)]
+                                       )[np.concatenate([_AXLE_OF_CORNER, 2 + _AXLE_OF_CORNER])]
 
 
 class Assembly:
@@ -251,6 +174,24 @@ class Assembly:
         """Axle ``i``'s (left, right) pair of the per-corner parameter ``name``."""
         return getattr(self, name)[..., 2 * i:2 * i + 2]
 
+    def _pair_constants(self):
+        """Per-corner constants as (..., 2 axles, 2 sides) pairs, the sprung CG height and the
+        chassis stiffness with an axle axis, and both axles' springs & bars constants in one
+        (``springs.axle_pair``), for the blocks' whole-array calls (built on first use from
+        this assembly's own attributes, so a stack of setups gets its own)."""
+        c = self.__dict__.get("_pairs")
+        if c is None:
+            def pair(a):
+                a = np.asarray(a, float)
+                return a.reshape(a.shape[:-1] + (2, 2))
+
+            k = self.k_ch  # a number, or (N, 1) over a stack: then with an axle axis
+            c = self.__dict__["_pairs"] = (pair(self.y0), pair(self.Q_static),
+                                           np.asarray(self.h_s, float)[..., None],
+                                           k if np.ndim(k) == 0 else np.asarray(k)[..., None],
+                                           springs.axle_pair(*self.elastic))
+        return c
+
     # -- the chain --------------------------------------------------------------------
     def evaluate(self, X, op: OperatingPoint, *, full: bool = False):
         """Residuals (..., N) in physical units at states X (..., N); with ``full`` the details.
@@ -266,15 +207,15 @@ class Assembly:
         a = op.lateral_acceleration_m_s2
         V = op.speed_m_s
         r = op.yaw_rate_rad_s
-        if np.ndim(V) or np.ndim(r):
+        if not (type(V) is float and type(r) is float) and (np.ndim(V) or np.ndim(r)):
             V = np.asarray(V, float)[..., None]
             r = np.asarray(r, float)[..., None]
         ay_v = a * np.cos(beta)
         body_on = o.loads == "full"
         kin_on = o.kinematics == "full"
         # roll block's travel (heave, roll, tyre deflection), then the kinematics block
-        zc = z[..., _AXLE_OF_CORNER]
-        phic = phi[..., _AXLE_OF_CORNER]
+        zp = X[..., _HEAVE_ROLL_OF_CORNER]  # each corner's axle heave, then its axle roll
+        zc, phic = zp[..., :4], zp[..., 4:]
         travel = roll.wheel_travel(zc, phic, Fz, self.Fz_static, self.y0, self.compliance)
         travel_k = travel if kin_on else np.zeros_like(travel)
         chs = self.axle_channels(travel_k, delta, static=not kin_on)
@@ -306,28 +247,41 @@ class Assembly:
         f_link = roll.link_forces(fy_v, self.m_u, ay_v)
         unspr = self._unsprung_coef * ay_v[..., None]
         if body_on:
-            dq = np.empty_like(Fz)
-            jack = np.empty_like(Fz)
-            for i in range(2):
-                sl = slice(2 * i, 2 * i + 2)
-                dq[..., sl] = self.elastic_forces(i, chs[i], travel[..., sl])
-                jack[..., sl] = roll.jacking_loads(chs[i], f_link[..., sl])
+            y0_p, q_p, h_s, k_ch, elastic_p = self._pair_constants()
+            pair = Fz.shape[:-1] + (2, 2)
+            if all(c.spring_jacobian is None and c.bar_jacobian is None
+                   and c.jacking_matrix is None for c in chs):
+                # uncoupled corners: both axles' springs & bars and jacking in one call each,
+                # on (..., 2 axles, 2 sides) pairs
+                ch_p = AxleChannels(kv.reshape(pair + kv.shape[-1:]), None, None, None,
+                                    None, None)
+                dq_p = springs.elastic_total_from(elastic_p, ch_p, travel.reshape(pair))
+                jack_p = roll.jacking_loads(ch_p, f_link.reshape(pair))
+                y_cp_p = ch_p.values[..., 2]
+                dq, jack = dq_p.reshape(Fz.shape), jack_p.reshape(Fz.shape)
+            else:
+                dq = np.empty_like(Fz)
+                jack = np.empty_like(Fz)
+                for i in range(2):
+                    sl = slice(2 * i, 2 * i + 2)
+                    dq[..., sl] = self.elastic_forces(i, chs[i], travel[..., sl])
+                    jack[..., sl] = roll.jacking_loads(chs[i], f_link[..., sl])
+                dq_p, jack_p, y_cp_p = dq.reshape(pair), jack.reshape(pair), y_cp.reshape(pair)
             vert, pitch = roll.heave_pitch_residuals(dq + jack, self.x, self.L, df, dr_)
             R[..., STATE.vertical_force] = vert
             R[..., STATE.pitch_moment] = pitch
-            torsion = chassis.torsion_moments(phi[..., 0], phi[..., 1], self.k_ch)
-            rr = []
-            for i in range(2):
-                sl = slice(2 * i, 2 * i + 2)
-                m_susp = roll.suspension_roll_moment(
-                    self.y0[..., sl], phi[..., i], self.Q_static[..., sl], dq[..., sl],
-                    y_cp[..., sl], jack[..., sl])
-                rr.append(roll.half_body_roll_residual(
-                    self.m_half[..., i], ay_v, self.h_s, chs[i].roll_centre_height_m,
-                    phi[..., i], m_susp, self.y_cg_half[..., i], torsion[i], G0))
+            # both half-bodies' roll balance in one call each: the chassis moment on each half
+            # is K (phi_other - phi_own), the block's front moment on (own, other) pairs
+            torsion = chassis.torsion_moments(phi, phi[..., ::-1], k_ch)[0]
+            m_susp = roll.suspension_roll_moment(y0_p, phi, q_p, dq_p, y_cp_p, jack_p)
+            rc = np.empty(phi.shape)
+            rc[..., 0] = chs[0].roll_centre_height_m
+            rc[..., 1] = chs[1].roll_centre_height_m
+            rr = roll.half_body_roll_residual(self.m_half, ay_v[..., None], h_s, rc, phi, m_susp,
+                                              self.y_cg_half, torsion, G0)
             R[..., STATE.roll_moment_front], R[..., STATE.roll_moment_rear] = \
-                chassis.roll_residuals(rr[0], rr[1], phi[..., 0], phi[..., 1], self.rigid,
-                                       self.W * self.L)
+                chassis.roll_residuals(rr[..., 0], rr[..., 1], phi[..., 0], phi[..., 1],
+                                       self.rigid, self.W * self.L)
             fz_model = roll.wheel_loads(self.Fz_static, dq, jack, unspr)
         else:
             (R[..., STATE.vertical_force], R[..., STATE.pitch_moment],
@@ -347,7 +301,7 @@ class Assembly:
         return R, dict(alpha=alpha, gamma=gamma, camber=camber, steer=steer, fy=fy, fy_v=fy_v,
                        fx_v=fx_v, mz=mz, travel=travel, dq=dq, jack=jack, unsprung=unspr,
                        y_cp=y_cp, Fz=Fz, f_link=f_link, downforce=(df, dr_), channels=chs,
-                       fx=np.broadcast_to(fx, fy.shape), kappa=kappa,
+                       fx=np.zeros_like(fy) if kappa is None else fx, kappa=kappa,
                        ay_vehicle=ay_v)
 
     def _combined_drive(self, alpha, gamma, fz, steer, fy, beta, a, V):
@@ -404,7 +358,7 @@ class Assembly:
         return TireForces(fx=fx, fy=fy, mz=np.zeros_like(fx))
 
     def _downforce(self, V):
-        if np.ndim(V):
+        if type(V) is not float and np.ndim(V):
             return self.aero.downforce_N(V)
         hit = self._aero_cache.get(V)
         if hit is None:
@@ -422,7 +376,7 @@ class Assembly:
         load transfer (``roll.rigid_chassis_estimate``), then steer/slip from the real tyres."""
         a = op.lateral_acceleration_m_s2
         Fzs = self.Fz_static
-        df, dr_ = self.aero.downforce_N(op.speed_m_s)
+        df, dr_ = self._downforce(op.speed_m_s)
         Fz0 = Fzs + np.array([df / 2, df / 2, dr_ / 2, dr_ / 2])
         # cornering stiffness at static load, scaled with the load: only a seed for the
         # tyre-aware refinement below
@@ -492,13 +446,21 @@ class Assembly:
                 wheels.append((tire.lateral_force, sign, float(cs.steer_rad), sign * gamma,
                                max(float(loads[i]), 0.0), p))
             al = alpha_ax[ax]
+            al_prev = f_prev = None
             for _ in range(8):
-                f0 = f1 = 0.0
+                f0 = 0.0
                 for fl, sign, off, g, fz, p in wheels:
-                    a0 = sign * (al - off)
-                    f0 += sign * float(fl(a0, g, fz, pressure=p))
-                    f1 += sign * float(fl(a0 + sign * h, g, fz, pressure=p))
-                k = (f1 - f0) / h
+                    f0 += sign * float(fl(sign * (al - off), g, fz, pressure=p))
+                if al_prev is None or al == al_prev:
+                    # the slope by a forward difference at the first point, then the secant
+                    # through the last two (half the tyre calls, superlinear all the same)
+                    f1 = 0.0
+                    for fl, sign, off, g, fz, p in wheels:
+                        f1 += sign * float(fl(sign * (al - off) + sign * h, g, fz, pressure=p))
+                    k = (f1 - f0) / h
+                else:
+                    k = (f0 - f_prev) / (al - al_prev)
+                al_prev, f_prev = al, f0
                 if not (k < 0.0 and math.isfinite(k)):
                     return  # past a peak: keep the linear estimate
                 step = min(max((demand - f0) / k, -0.02), 0.02)
