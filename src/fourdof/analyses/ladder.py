@@ -315,8 +315,8 @@ def safe_solve(vehicle, **kw) -> tuple[SolveResult | None, str]:
 def find_limit(vehicle, radius_m: float, *, options=None) -> float:
     """|Limit lateral acceleration| [g] at path radius ``radius_m`` [m], full model.
 
-    The one limit search of ``fourdof.limits`` (the sweep's: steps of 0.5 m/s^2, bisection
-    to 2.5e-4 g), so the ladder, the audit and the sweep give the same limit for a car.
+    The one limit search of ``fourdof.limits`` (the sweep's: steps of 0.5 m/s^2, the bracket
+    narrowed to 2.5e-4 g), so the ladder, the audit and the sweep give the same limit for a car.
     """
     return limits.find_limit(vehicle, radius_m=radius_m, options=options).magnitude_g
 

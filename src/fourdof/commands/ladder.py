@@ -36,7 +36,7 @@ def register(sub) -> None:
                     "frozen); 4: + motion-ratio variation and bar geometry. Each pass is solved "
                     "with the fixed-point method (iteration counts) and with Newton. Default "
                     "points: 25/60/90 %% of the car's limit at the radius (full model, "
-                    "bisection).")
+                    "the sweep's limit search).")
     _common.add_vehicle(p)
     p.add_argument("--ay-points", default=None, metavar="LOW,MID,HIGH",
                    help="the three lateral accelerations [g] (default: 25/60/90 %% of the limit)")

@@ -277,7 +277,7 @@ def sweep_section(sw) -> str:
         items.append(("critical speed (oversteer)", f"{num(g['critical_speed_m_s'], '.1f')} m/s"))
     parts = [para(f"{sw.spec.describe()}: lateral acceleration stepped by "
                   f"{sw.settings['step_m_s2']:g} m/s² from {sw.settings['start_m_s2']:g} m/s², "
-                  f"each point continued from the last; the limit bisected to "
+                  f"the steps solved together as one array problem; the limit narrowed to "
                   f"{sw.settings['limit_tolerance_g']:g} g between the last converged and the "
                   f"first failing point (bracket {lim['bracket_g'][0]:.4f}–{lim['bracket_g'][1]:.4f}"
                   " g). Gradients: least squares over the points below "
