@@ -28,6 +28,9 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 CAR = REPO / "examples" / "minimal" / "vehicle.toml"
+#: setups per chunk of the point plans (the explore default for these plan sizes is 50; 100
+#: gives each worker about 0.1 s of work between messages)
+CHUNK = 100
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 
@@ -57,7 +60,7 @@ def _plan(n_levels: int, analysis: str) -> object:
     from fourdof.explore.plan import parse_plan
 
     a = ({"type": "points", "point": [{"name": "mid", "ay_g": 0.8, "radius_m": 50}],
-          "chunk_size": 50} if analysis == "points" else
+          "chunk_size": CHUNK} if analysis == "points" else
          {"type": "sweep", "radius_m": 50, "chunk_size": 5})
     return parse_plan({"design": {"type": "full_factorial", "levels": n_levels}, "analysis": a,
                        "parameter": [
@@ -114,11 +117,11 @@ def main() -> None:
             times[k], _ = _timed(lambda c=client: run_plan(big, CAR, None, client=c), repeat=2)
         print(f"LocalCluster of {k} worker process(es): started in {t_start:.2f} s; "
               f"{nb} setups in {times[k]:.2f} s ({nb / times[k]:.0f} setups/s)")
-    chunks = -(-nb // 50)
+    chunks = -(-nb // CHUNK)
     print(f"in this process (no Dask): {nb} setups in {t_in:.2f} s ({nb / t_in:.0f} setups/s)")
     print(f"scaling 1 -> 2 workers: {times[1] / times[2]:.2f}x (issue target >= 1.7x)")
     print(f"Dask (1 worker) vs in-process: {times[1] / t_in:.2f}x, "
-          f"{(times[1] - t_in) / chunks * 1e3:.1f} ms per chunk of 50 setups")
+          f"{(times[1] - t_in) / chunks * 1e3:.1f} ms per chunk of {CHUNK} setups")
 
 
 if __name__ == "__main__":

@@ -76,7 +76,9 @@ def default_chunk_size(plan: Plan, n_setups: int) -> int:
     if "chunk_size" in plan.analysis:
         return int(plan.analysis["chunk_size"])
     if plan.analysis["type"] == "points":
-        return max(10, min(200, math.ceil(n_setups / 100)))
+        # a batched point-setup costs about a millisecond, a Dask message about 15 ms: at
+        # least 50 setups a chunk keeps a worker working between messages
+        return max(50, min(500, math.ceil(n_setups / 100)))
     return max(2, min(20, math.ceil(n_setups / 200)))
 
 
