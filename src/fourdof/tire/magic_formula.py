@@ -45,10 +45,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .base import FloatArray, TireForces, TireModel
+from .mf_kernel import EPS, coefficients, fy0_point, fy0_terms
 from .tir import MF_DEFAULTS, TirFile, read_tir
-
-EPS = 1e-6
-"""MFeval's small number (Pacejka eq. 4.E6a) guarding denominators."""
 
 _LIMIT_KEYS = ("FZMIN", "FZMAX", "ALPMIN", "ALPMAX", "CAMMIN", "CAMMAX", "KPUMIN", "KPUMAX",
                "PRESMIN", "PRESMAX")
@@ -155,6 +153,7 @@ class MagicFormula(TireModel):
         if not c.Fz0p > 0:
             raise ValueError("FNOMIN * LFZO must be positive")
         self.c = c
+        self._kc = coefficients(c, self.is_mf52)  # the Fy0 kernel's coefficients
         self.nominal_load_N = c.FNOMIN
         self.unloaded_radius_m = c.UNLOADED_RADIUS
         self.vertical_stiffness_N_per_m = c.VERTICAL_STIFFNESS
@@ -277,38 +276,15 @@ class MagicFormula(TireModel):
         return all(type(x) in _SCALAR_TYPES for x in xs)
 
     # -- the equations ---------------------------------------------------------------
-    def _fy0(self, ops, a, g, fz, dfz, dpi):
-        """Pure lateral force Fy0 and its terms (4.E19-4.E30, MF 5.2 where different)."""
-        c = self.c
-        if self.is_mf52:
-            g = g * c.LGAY
-            Kya = (c.PKY1 * c.Fz0p * (1.0 - c.PKY3 * ops.fabs(g))
-                   * ops.sin(2.0 * ops.atan(fz / (c.PKY2 * c.Fz0p))) * c.LKY)
-            SVyg = fz * (c.PVY3 + c.PVY4 * dfz) * g * c.LKYC * c.LMUY
-            SHy = (c.PHY1 + c.PHY2 * dfz) * c.LHY + c.PHY3 * g * c.LKYC
-        else:
-            Kya = (c.PKY1 * c.Fz0p * (1.0 + c.PPY1 * dpi) * (1.0 - c.PKY3 * ops.fabs(g))
-                   * ops.sin(c.PKY4 * ops.atan((fz / c.Fz0p)
-                                               / ((c.PKY2 + c.PKY5 * g * g)
-                                                  * (1.0 + c.PPY2 * dpi))))
-                   * c.LKY)
-            SVyg = fz * (c.PVY3 + c.PVY4 * dfz) * g * c.LKYC * c.LMUY
-            Kyg0 = fz * (c.PKY6 + c.PKY7 * dfz) * (1.0 + c.PPY5 * dpi) * c.LKYC
-            SHy = ((c.PHY1 + c.PHY2 * dfz) * c.LHY
-                   + (Kyg0 * g - SVyg) / (Kya + EPS * ops.sgn(Kya)))
-        SVy = fz * (c.PVY1 + c.PVY2 * dfz) * c.LVY * c.LMUY + SVyg
-        ay = a + SHy
-        Cy = c.PCY1 * c.LCY
-        muy = ((c.PDY1 + c.PDY2 * dfz) * (1.0 + c.PPY3 * dpi + c.PPY4 * dpi * dpi)
-               * (1.0 - c.PDY3 * g * g) * c.LMUY)
-        Dy = muy * fz
-        Ey = ((c.PEY1 + c.PEY2 * dfz)
-              * (1.0 + c.PEY5 * g * g - (c.PEY3 + c.PEY4 * g) * ops.sgn(ay)) * c.LEY)
-        Ey = ops.minimum(Ey, 1.0)
-        By = Kya / (Cy * Dy + EPS * ops.sgn(Dy))
-        Bay = By * ay
-        Fy0 = Dy * ops.sin(Cy * ops.atan(Bay - Ey * (Bay - ops.atan(Bay)))) + SVy
-        return Fy0, muy, Kya, SHy, SVy, By, Cy, Dy, Ey, g
+    def _fy0_arrays(self, a, g, fz, dpi, rows: int):
+        """The first ``rows`` terms of ``mf_kernel.TERMS`` (Fy0, muy, Kya, SHy, SVy, By, Cy,
+        Dy, Ey, g) over the broadcast inputs, each an array of the broadcast shape."""
+        shape = np.broadcast_shapes(np.shape(a), np.shape(g), np.shape(fz), np.shape(dpi))
+        args = [np.ascontiguousarray(np.broadcast_to(np.asarray(x, float), shape)).reshape(-1)
+                for x in (a, g, fz, dpi)]
+        out = np.empty((rows, args[0].size))
+        fy0_terms(self._kc, *args, out)
+        return out.reshape((rows,) + shape)
 
     def _gyk(self, ops, a, g, k, fz, dfz, muy):
         """Combined-slip weighting Gyk and the kappa-induced shift SVyk (4.E58-4.E67)."""
@@ -327,11 +303,18 @@ class MagicFormula(TireModel):
         return Gyk, SVyk
 
     def _fy(self, ops, a, g, fz, k, dpi, kappa_is_zero: bool):
+        """Combined lateral force Fy = Gyk Fy0 + SVyk, Fy0 from the compiled kernel (one
+        call on plain floats for ``_MathOps``, one over the broadcast arrays otherwise)."""
         c = self.c
-        dfz = (fz - c.Fz0p) / c.Fz0p
-        Fy0, muy, *_rest, gy = self._fy0(ops, a, g, fz, dfz, dpi)
+        if ops is _MathOps:
+            Fy0, muy, gy = fy0_point(self._kc, a, g, fz, dpi)
+        elif kappa_is_zero:
+            Fy0 = self._fy0_arrays(a, g, fz, dpi, 1)[0]
+        else:
+            Fy0, muy, gy = self._fy0_arrays(a, g, fz, dpi, 3)
         if kappa_is_zero:
             return Fy0  # Gyk = 1 and SVyk = 0 exactly at kappa = 0
+        dfz = (fz - c.Fz0p) / c.Fz0p
         Gyk, SVyk = self._gyk(ops, a, gy, k, fz, dfz, muy)
         return Gyk * Fy0 + SVyk
 
@@ -383,7 +366,7 @@ class MagicFormula(TireModel):
         c = self.c
         ops = _NpOps
         dfz = (fz - c.Fz0p) / c.Fz0p
-        Fy0, muy, Kya, SHy, SVy, By, Cy, _Dy, _Ey, gy = self._fy0(ops, a, g, fz, dfz, dpi)
+        Fy0, muy, gy, Kya, SHy, SVy, By, Cy = self._fy0_arrays(a, g, fz, dpi, 8)
         Gyk, SVyk = self._gyk(ops, a, gy, k, fz, dfz, muy)
         Fy = Gyk * Fy0 + SVyk
         Fx, Kxk = self._fx(ops, a, g, fz, k, dpi, g_raw)
@@ -420,7 +403,7 @@ class MagicFormula(TireModel):
         if self.is_mf52:
             return -t * (Fy - SVyk) + Mzr + s * Fx
         zero = np.zeros_like(g)
-        Fy0g0, muy0, *_ = self._fy0(ops, a, zero, fz, dfz, dpi)
+        Fy0g0, muy0 = self._fy0_arrays(a, zero, fz, dpi, 2)
         Gyk_g0, _ = self._gyk(ops, a, gy, k, fz, dfz, muy0)
         return -t * (Gyk_g0 * Fy0g0) + Mzr + s * Fx
 
@@ -509,9 +492,7 @@ class MagicFormula(TireModel):
         a, g, fz, _k, dpi = self._prep(zero, g, fz, zero, p, _NpOps)
         if self.limits == "clip" and not (self.c.ALPMIN <= 0.0 <= self.c.ALPMAX):
             return np.zeros_like(zero)  # clipped: Fy does not depend on alpha near 0
-        c = self.c
-        dfz = (fz - c.Fz0p) / c.Fz0p
-        _Fy0, _muy, _Kya, SHy, _SVy, By, Cy, Dy, Ey, _g = self._fy0(_NpOps, a, g, fz, dfz, dpi)
+        _Fy0, _muy, _g, _Kya, SHy, _SVy, By, Cy, Dy, Ey = self._fy0_arrays(a, g, fz, dpi, 10)
         x = a + SHy
         u = By * x - Ey * (By * x - np.arctan(By * x))
         du = By * (1.0 - Ey + Ey / (1.0 + (By * x) ** 2))
