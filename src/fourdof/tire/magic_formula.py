@@ -271,10 +271,6 @@ class MagicFormula(TireModel):
             return ops.tan(a), ops.sin(g)  # sign(Vx) = +1: the car goes forward
         return a, g
 
-    @staticmethod
-    def _is_scalar(*xs) -> bool:
-        return all(type(x) in _SCALAR_TYPES for x in xs)
-
     # -- the equations ---------------------------------------------------------------
     def _fy0_arrays(self, a, g, fz, dpi, rows: int):
         """The first ``rows`` terms of ``mf_kernel.TERMS`` (Fy0, muy, Kya, SHy, SVy, By, Cy,
@@ -416,14 +412,18 @@ class MagicFormula(TireModel):
         slip_angle [rad], inclination [rad], normal_load [N], longitudinal_slip [-],
         pressure [Pa] (None: INFLPRES).
         """
-        if self._is_scalar(slip_angle, inclination, normal_load, longitudinal_slip) and (
-                pressure is None or type(pressure) in _SCALAR_TYPES):
+        st = _SCALAR_TYPES
+        if (type(slip_angle) in st and type(inclination) in st and type(normal_load) in st
+                and type(longitudinal_slip) in st and (pressure is None or type(pressure) in st)):
+            # plain floats: the scalar path (inputs as _prep, Fy0 from the kernel in one call)
             k = float(longitudinal_slip)
             a, g, fz, k, dpi = self._prep(float(slip_angle), float(inclination),
                                           float(normal_load), k,
                                           None if pressure is None else float(pressure),
                                           _MathOps)
-            return np.float64(self._fy(_MathOps, a, g, fz, k, dpi, k == 0.0))
+            if k == 0.0:
+                return np.float64(fy0_point(self._kc, a, g, fz, dpi)[0])
+            return np.float64(self._fy(_MathOps, a, g, fz, k, dpi, False))
         a = np.asarray(slip_angle, float)
         g = np.asarray(inclination, float)
         fz = np.asarray(normal_load, float)
