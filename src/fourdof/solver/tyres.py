@@ -1,14 +1,16 @@
 """The tyre block as the assembly calls it: the corners grouped by base tyre model.
 
 Corners that share one tyre model (a mirrored tyre shares its base) are called together,
-once per residual evaluation; a handful of contact patches go through the model's exact
-scalar path on plain floats, which gives the array path's numbers at a fraction of its cost.
+once per residual evaluation. A model with a compiled corner call (the Magic Formula's Fy0
+kernel) takes every point of a group in one call; otherwise a handful of contact patches go
+through the model's exact scalar path on plain floats, which gives the array path's numbers
+at a fraction of its cost.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, partial
 
 import numpy as np
 
@@ -51,6 +53,20 @@ class TireGroup:
                          strict=True))
 
 
+    @cached_property
+    def compiled(self):
+        """The tyre's compiled call on this group's corners, ``f(alpha, gamma, fz, out)`` on
+        (B, 4) C-contiguous float64 arrays (``TireModel.lateral_force_corners``), or None."""
+        if self.pressure is not None and np.ndim(self.pressure) != 1:
+            return None  # a stack's pressures per member: the general path
+        ps = [None] * self.idx.size if self.pressure is None else self.pressure.tolist()
+        f = self.tire.lateral_force_corners(ps)
+        if f is None:
+            return None
+        return partial(f, np.ascontiguousarray(self.idx, np.int64),
+                       np.ascontiguousarray(self.sign, float))
+
+
 def tire_groups(axles, source_file=None) -> list[TireGroup]:
     """The vehicle's tyres grouped by base model (mirrored tyres share their base)."""
     groups: list[list] = []
@@ -84,6 +100,19 @@ def tire_groups(axles, source_file=None) -> list[TireGroup]:
 
 def group_tire_forces(groups, alpha, gamma, fz, aligning_moment: bool):
     """Fy and Mz (..., 4) of the four corners from their tyre groups (ISO-W of each tyre)."""
+    if (not aligning_moment and alpha.ndim in (1, 2)
+            and alpha.shape == gamma.shape == fz.shape and alpha.shape[-1] == 4):
+        calls = [g.compiled for g in groups]
+        if all(f is not None for f in calls):
+            # one compiled call per group on every point: the scalar path's numbers
+            fy = np.empty((alpha.size // 4, 4))
+            a2 = np.ascontiguousarray(alpha, float).reshape(fy.shape)
+            g2 = np.ascontiguousarray(gamma, float).reshape(fy.shape)
+            z2 = np.ascontiguousarray(fz, float).reshape(fy.shape)
+            for f in calls:
+                f(a2, g2, z2, fy)
+            fy = fy.reshape(alpha.shape)
+            return fy, np.zeros_like(fy)
     if (not aligning_moment and alpha.ndim <= 2 and alpha.shape == gamma.shape == fz.shape
             and all(g.scalar for g in groups)):
         fy = _scalar_tire_forces(groups, alpha, gamma, fz)

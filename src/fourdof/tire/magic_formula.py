@@ -39,13 +39,14 @@ Fz to [0, FZMAX]; FZMIN is a lower bound only for Mz).
 from __future__ import annotations
 
 import math
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .base import FloatArray, TireForces, TireModel
-from .mf_kernel import EPS, coefficients, fy0_point, fy0_terms
+from .mf_kernel import EPS, coefficients, fy0_corners, fy0_point, fy0_terms
 from .tir import MF_DEFAULTS, TirFile, read_tir
 
 _LIMIT_KEYS = ("FZMIN", "FZMAX", "ALPMIN", "ALPMAX", "CAMMIN", "CAMMAX", "KPUMIN", "KPUMAX",
@@ -255,15 +256,19 @@ class MagicFormula(TireModel):
                 k = np.clip(k, c.KPUMIN, c.KPUMAX)
                 if p is not None:
                     p = np.clip(p, c.PRESMIN, c.PRESMAX)
-        if self.is_mf52:
-            dpi = 0.0
-        else:
-            if p is None:
-                p = c.INFLPRES
-            dpi = (p - c.NOMPRES) / c.NOMPRES
+        dpi = self._dpi(p)
         if star and self.alpha_star:
             a, g = self._star(a, g, ops)
         return a, g, fz, k, dpi
+
+    def _dpi(self, p):
+        """dpi = (p - NOMPRES) / NOMPRES [-] at pressure p [Pa] (None: INFLPRES); 0 for MF 5.2."""
+        c = self.c
+        if self.is_mf52:
+            return 0.0
+        if p is None:
+            p = c.INFLPRES
+        return (p - c.NOMPRES) / c.NOMPRES
 
     def _star(self, a, g, ops):
         """alpha* = tan(alpha) sign(Vx), gamma* = sin(gamma) when ``alpha_star`` (4.E3, 4.E4)."""
@@ -477,6 +482,17 @@ class MagicFormula(TireModel):
             fx=np.asarray(self.longitudinal_force(slip_angle, inclination, normal_load, **kw)),
             fy=np.asarray(self.lateral_force(slip_angle, inclination, normal_load, **kw)),
             mz=np.asarray(self.aligning_moment(slip_angle, inclination, normal_load, **kw)))
+
+    def lateral_force_corners(self, pressure: list[float | None]):
+        """The compiled call of ``fourdof.solver.tyres`` for corners sharing this tyre:
+        ``f(idx, sign, alpha, gamma, fz, out)`` writes ``out[:, idx] = sign * Fy(sign *
+        alpha, sign * gamma, fz)`` at kappa = 0 for (B, 4) C-contiguous float64 inputs,
+        ``pressure[j]`` [Pa] (None: INFLPRES) at corner ``idx[j]``; the scalar path's
+        numbers. None where the inputs are clipped (limits='clip') or starred."""
+        if self.limits == "clip" or self.alpha_star:
+            return None
+        dpi = np.array([self._dpi(None if p is None else float(p)) for p in pressure], float)
+        return partial(fy0_corners, self._kc, dpi)
 
     def cornering_stiffness(self, normal_load: ArrayLike, inclination: ArrayLike = 0.0, *,
                             pressure: ArrayLike | None = None) -> FloatArray:

@@ -43,6 +43,8 @@ TERMS = ("Fy0", "muy", "g", "Kya", "SHy", "SVy", "By", "Cy", "Dy", "Ey")
 
 #: read-only C-contiguous 1-D float64 (a writable array converts to it; a broadcast view is it)
 _R1 = types.Array(types.float64, 1, "C", readonly=True)
+_R2 = types.Array(types.float64, 2, "C", readonly=True)
+_I1 = types.Array(types.int64, 1, "C", readonly=True)
 _F2 = types.float64[:, ::1]
 _F8 = types.float64
 
@@ -118,3 +120,18 @@ def fy0_terms(c, a, g, fz, dpi, out):  # pragma: no cover - compiled
         t = _fy0(c, a[i], g[i], fz[i], dpi[i])
         for r in range(rows):
             out[r, i] = t[r]
+
+
+@njit(types.void(_R1, _R1, _I1, _R1, _R2, _R2, _R2, _F2), cache=True, nogil=True,
+      error_model="numpy")
+def fy0_corners(c, dpi, idx, sign, alpha, gamma, fz, out):  # pragma: no cover - compiled
+    """The corners ``idx`` of (B, 4) inputs that share one tyre: out[b, i] = s Fy0(s alpha,
+    s gamma, max(Fz, 0), dpi) with i = idx[j], s = sign[j] (-1: mounted mirrored), dpi[j],
+    for every row b; the inputs as the scalar path prepares them (no clipping, no alpha*)."""
+    for b in range(alpha.shape[0]):
+        for j in range(idx.shape[0]):
+            i = idx[j]
+            s = sign[j]
+            f = fz[b, i]
+            out[b, i] = s * _fy0(c, s * alpha[b, i], s * gamma[b, i], f if f > 0.0 else 0.0,
+                                 dpi[j])[0]
