@@ -8,7 +8,8 @@ denominator of SHy, ``sign(x)`` taken as +1 at x = 0, ``Ey, Ex, Eyk, Exa, Et
 friction-speed decay LMUV = 0 and digressive-friction factor A_mu = 1.
 
 * Pure lateral slip with camber, load (dfz) and pressure (dpi) dependence and
-  the scaling factors LFZO, LMUY, LKY, LKYC, LCY, LEY, LHY, LVY.
+  the scaling factors LFZO, LMUY, LKY, LKYC, LCY, LEY, LHY, LVY: one compiled kernel
+  (``fourdof.tire.mf_kernel``) that every path here takes Fy0 and its terms from.
 * Combined slip: Fy = Gyk * Fy0 + SVyk, Fx = Gxa * Fx0 (LYKA, LVYKA, LXAL).
 * Pure longitudinal slip with LMUX, LKX, LCX, LEX, LHX, LVX.
 * Aligning moment Mz (combined slip, as MFeval's output Mz).
@@ -278,8 +279,8 @@ class MagicFormula(TireModel):
 
     # -- the equations ---------------------------------------------------------------
     def _fy0_arrays(self, a, g, fz, dpi, rows: int):
-        """The first ``rows`` terms of ``mf_kernel.TERMS`` (Fy0, muy, Kya, SHy, SVy, By, Cy,
-        Dy, Ey, g) over the broadcast inputs, each an array of the broadcast shape."""
+        """The first ``rows`` terms of ``mf_kernel.TERMS`` (Fy0, muy, g, Kya, SHy, SVy, By,
+        Cy, Dy, Ey) over the broadcast inputs, each an array of the broadcast shape."""
         shape = np.broadcast_shapes(np.shape(a), np.shape(g), np.shape(fz), np.shape(dpi))
         args = [np.ascontiguousarray(np.broadcast_to(np.asarray(x, float), shape)).reshape(-1)
                 for x in (a, g, fz, dpi)]
