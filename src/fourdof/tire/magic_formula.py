@@ -530,6 +530,9 @@ class MagicFormula(TireModel):
         if pressure is not None and not self.is_mf52:
             checks.append(("pressure", pressure, c.PRESMIN, c.PRESMAX, "PRESMIN/PRESMAX", "kPa"))
         for label, v, lo, hi, keys, unit in checks:
+            if type(v) in _SCALAR_TYPES or type(v) is np.float64:
+                if not (v < lo or v > hi):
+                    continue  # one value inside (or nan, as the array test below)
             v = np.asarray(v, float)
             bad = (v < lo) | (v > hi)
             if np.any(bad):
