@@ -1,4 +1,4 @@
-"""Tyre benchmark: MF 6.1 lateral force over 10^6 points and a scalar call.
+"""Tyre benchmark: MF 6.1 lateral force over 10^6 points, a scalar call, four corners.
 
 The array figures are ratios to the array unit (``np.sin(np.arctan(x))`` over 10^6 doubles),
 the scalar call a ratio to the overhead unit (1,000 small numpy calls), both timed in this
@@ -34,13 +34,20 @@ def main() -> dict:
     t_sc = best_time(lambda: tire.lateral_force(0.05, 0.01, 3500.0), 5, m)
     t_sck = best_time(lambda: tire.lateral_force(0.05, 0.01, 3500.0, longitudinal_slip=0.05),
                       5, m)
+    corners = tire.lateral_force_corners([None] * 4)
+    c4 = [np.array([[0.05, 0.04, 0.03, 0.02]]), np.full((1, 4), 0.01), np.full((1, 4), 3500.0)]
+    idx, sign, out = np.arange(4), np.array([1.0, -1.0, 1.0, -1.0]), np.empty((1, 4))
+    t_c4 = best_time(lambda: corners(idx, sign, *c4, out), 5, m)
     res = {"fy_array_s": t_arr, "fy_array_units": cal.ratio(t_arr, "array"),
            "fy_combined_array_s": t_comb, "fy_combined_array_units": cal.ratio(t_comb, "array"),
            "fy_scalar_s": t_sc, "fy_scalar_units": cal.ratio(t_sc),
-           "fy_combined_scalar_s": t_sck, "fy_combined_scalar_units": cal.ratio(t_sck)}
+           "fy_combined_scalar_s": t_sck, "fy_combined_scalar_units": cal.ratio(t_sck),
+           "fy_four_corners_s": t_c4, "fy_four_corners_units": cal.ratio(t_c4)}
     print(f"tyre: MF 6.1 Fy over a 1e6-element array: {cal.figure(t_arr, 'array')}; "
           f"with kappa: {cal.figure(t_comb, 'array')}")
     print(f"tyre: MF 6.1 Fy scalar call: {cal.figure(t_sc)}; with kappa: {cal.figure(t_sck)}")
+    print(f"tyre: MF 6.1 Fy of four corners in one compiled call (the solver's): "
+          f"{cal.figure(t_c4)}")
     return res
 
 
