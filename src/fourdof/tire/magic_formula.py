@@ -8,7 +8,8 @@ denominator of SHy, ``sign(x)`` taken as +1 at x = 0, ``Ey, Ex, Eyk, Exa, Et
 friction-speed decay LMUV = 0 and digressive-friction factor A_mu = 1.
 
 * Pure lateral slip with camber, load (dfz) and pressure (dpi) dependence and
-  the scaling factors LFZO, LMUY, LKY, LKYC, LCY, LEY, LHY, LVY.
+  the scaling factors LFZO, LMUY, LKY, LKYC, LCY, LEY, LHY, LVY: one compiled kernel
+  (``fourdof.tire.mf_kernel``) that every path here takes Fy0 and its terms from.
 * Combined slip: Fy = Gyk * Fy0 + SVyk, Fx = Gxa * Fx0 (LYKA, LVYKA, LXAL).
 * Pure longitudinal slip with LMUX, LKX, LCX, LEX, LHX, LVX.
 * Aligning moment Mz (combined slip, as MFeval's output Mz).
@@ -39,16 +40,15 @@ Fz to [0, FZMAX]; FZMIN is a lower bound only for Mz).
 from __future__ import annotations
 
 import math
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .base import FloatArray, TireForces, TireModel
+from .mf_kernel import EPS, coefficients, fy0_corners, fy0_point, fy0_terms
 from .tir import MF_DEFAULTS, TirFile, read_tir
-
-EPS = 1e-6
-"""MFeval's small number (Pacejka eq. 4.E6a) guarding denominators."""
 
 _LIMIT_KEYS = ("FZMIN", "FZMAX", "ALPMIN", "ALPMAX", "CAMMIN", "CAMMAX", "KPUMIN", "KPUMAX",
                "PRESMIN", "PRESMAX")
@@ -155,6 +155,7 @@ class MagicFormula(TireModel):
         if not c.Fz0p > 0:
             raise ValueError("FNOMIN * LFZO must be positive")
         self.c = c
+        self._kc = coefficients(c, self.is_mf52)  # the Fy0 kernel's coefficients
         self.nominal_load_N = c.FNOMIN
         self.unloaded_radius_m = c.UNLOADED_RADIUS
         self.vertical_stiffness_N_per_m = c.VERTICAL_STIFFNESS
@@ -256,15 +257,19 @@ class MagicFormula(TireModel):
                 k = np.clip(k, c.KPUMIN, c.KPUMAX)
                 if p is not None:
                     p = np.clip(p, c.PRESMIN, c.PRESMAX)
-        if self.is_mf52:
-            dpi = 0.0
-        else:
-            if p is None:
-                p = c.INFLPRES
-            dpi = (p - c.NOMPRES) / c.NOMPRES
+        dpi = self._dpi(p)
         if star and self.alpha_star:
             a, g = self._star(a, g, ops)
         return a, g, fz, k, dpi
+
+    def _dpi(self, p):
+        """dpi = (p - NOMPRES) / NOMPRES [-] at pressure p [Pa] (None: INFLPRES); 0 for MF 5.2."""
+        c = self.c
+        if self.is_mf52:
+            return 0.0
+        if p is None:
+            p = c.INFLPRES
+        return (p - c.NOMPRES) / c.NOMPRES
 
     def _star(self, a, g, ops):
         """alpha* = tan(alpha) sign(Vx), gamma* = sin(gamma) when ``alpha_star`` (4.E3, 4.E4)."""
@@ -272,43 +277,16 @@ class MagicFormula(TireModel):
             return ops.tan(a), ops.sin(g)  # sign(Vx) = +1: the car goes forward
         return a, g
 
-    @staticmethod
-    def _is_scalar(*xs) -> bool:
-        return all(type(x) in _SCALAR_TYPES for x in xs)
-
     # -- the equations ---------------------------------------------------------------
-    def _fy0(self, ops, a, g, fz, dfz, dpi):
-        """Pure lateral force Fy0 and its terms (4.E19-4.E30, MF 5.2 where different)."""
-        c = self.c
-        if self.is_mf52:
-            g = g * c.LGAY
-            Kya = (c.PKY1 * c.Fz0p * (1.0 - c.PKY3 * ops.fabs(g))
-                   * ops.sin(2.0 * ops.atan(fz / (c.PKY2 * c.Fz0p))) * c.LKY)
-            SVyg = fz * (c.PVY3 + c.PVY4 * dfz) * g * c.LKYC * c.LMUY
-            SHy = (c.PHY1 + c.PHY2 * dfz) * c.LHY + c.PHY3 * g * c.LKYC
-        else:
-            Kya = (c.PKY1 * c.Fz0p * (1.0 + c.PPY1 * dpi) * (1.0 - c.PKY3 * ops.fabs(g))
-                   * ops.sin(c.PKY4 * ops.atan((fz / c.Fz0p)
-                                               / ((c.PKY2 + c.PKY5 * g * g)
-                                                  * (1.0 + c.PPY2 * dpi))))
-                   * c.LKY)
-            SVyg = fz * (c.PVY3 + c.PVY4 * dfz) * g * c.LKYC * c.LMUY
-            Kyg0 = fz * (c.PKY6 + c.PKY7 * dfz) * (1.0 + c.PPY5 * dpi) * c.LKYC
-            SHy = ((c.PHY1 + c.PHY2 * dfz) * c.LHY
-                   + (Kyg0 * g - SVyg) / (Kya + EPS * ops.sgn(Kya)))
-        SVy = fz * (c.PVY1 + c.PVY2 * dfz) * c.LVY * c.LMUY + SVyg
-        ay = a + SHy
-        Cy = c.PCY1 * c.LCY
-        muy = ((c.PDY1 + c.PDY2 * dfz) * (1.0 + c.PPY3 * dpi + c.PPY4 * dpi * dpi)
-               * (1.0 - c.PDY3 * g * g) * c.LMUY)
-        Dy = muy * fz
-        Ey = ((c.PEY1 + c.PEY2 * dfz)
-              * (1.0 + c.PEY5 * g * g - (c.PEY3 + c.PEY4 * g) * ops.sgn(ay)) * c.LEY)
-        Ey = ops.minimum(Ey, 1.0)
-        By = Kya / (Cy * Dy + EPS * ops.sgn(Dy))
-        Bay = By * ay
-        Fy0 = Dy * ops.sin(Cy * ops.atan(Bay - Ey * (Bay - ops.atan(Bay)))) + SVy
-        return Fy0, muy, Kya, SHy, SVy, By, Cy, Dy, Ey, g
+    def _fy0_arrays(self, a, g, fz, dpi, rows: int):
+        """The first ``rows`` terms of ``mf_kernel.TERMS`` (Fy0, muy, g, Kya, SHy, SVy, By,
+        Cy, Dy, Ey) over the broadcast inputs, each an array of the broadcast shape."""
+        shape = np.broadcast_shapes(np.shape(a), np.shape(g), np.shape(fz), np.shape(dpi))
+        args = [np.ascontiguousarray(np.broadcast_to(np.asarray(x, float), shape)).reshape(-1)
+                for x in (a, g, fz, dpi)]
+        out = np.empty((rows, args[0].size))
+        fy0_terms(self._kc, *args, out)
+        return out.reshape((rows,) + shape)
 
     def _gyk(self, ops, a, g, k, fz, dfz, muy):
         """Combined-slip weighting Gyk and the kappa-induced shift SVyk (4.E58-4.E67)."""
@@ -327,11 +305,18 @@ class MagicFormula(TireModel):
         return Gyk, SVyk
 
     def _fy(self, ops, a, g, fz, k, dpi, kappa_is_zero: bool):
+        """Combined lateral force Fy = Gyk Fy0 + SVyk, Fy0 from the compiled kernel (one
+        call on plain floats for ``_MathOps``, one over the broadcast arrays otherwise)."""
         c = self.c
-        dfz = (fz - c.Fz0p) / c.Fz0p
-        Fy0, muy, *_rest, gy = self._fy0(ops, a, g, fz, dfz, dpi)
+        if ops is _MathOps:
+            Fy0, muy, gy = fy0_point(self._kc, a, g, fz, dpi)
+        elif kappa_is_zero:
+            Fy0 = self._fy0_arrays(a, g, fz, dpi, 1)[0]
+        else:
+            Fy0, muy, gy = self._fy0_arrays(a, g, fz, dpi, 3)
         if kappa_is_zero:
             return Fy0  # Gyk = 1 and SVyk = 0 exactly at kappa = 0
+        dfz = (fz - c.Fz0p) / c.Fz0p
         Gyk, SVyk = self._gyk(ops, a, gy, k, fz, dfz, muy)
         return Gyk * Fy0 + SVyk
 
@@ -383,7 +368,7 @@ class MagicFormula(TireModel):
         c = self.c
         ops = _NpOps
         dfz = (fz - c.Fz0p) / c.Fz0p
-        Fy0, muy, Kya, SHy, SVy, By, Cy, _Dy, _Ey, gy = self._fy0(ops, a, g, fz, dfz, dpi)
+        Fy0, muy, gy, Kya, SHy, SVy, By, Cy = self._fy0_arrays(a, g, fz, dpi, 8)
         Gyk, SVyk = self._gyk(ops, a, gy, k, fz, dfz, muy)
         Fy = Gyk * Fy0 + SVyk
         Fx, Kxk = self._fx(ops, a, g, fz, k, dpi, g_raw)
@@ -420,7 +405,7 @@ class MagicFormula(TireModel):
         if self.is_mf52:
             return -t * (Fy - SVyk) + Mzr + s * Fx
         zero = np.zeros_like(g)
-        Fy0g0, muy0, *_ = self._fy0(ops, a, zero, fz, dfz, dpi)
+        Fy0g0, muy0 = self._fy0_arrays(a, zero, fz, dpi, 2)
         Gyk_g0, _ = self._gyk(ops, a, gy, k, fz, dfz, muy0)
         return -t * (Gyk_g0 * Fy0g0) + Mzr + s * Fx
 
@@ -433,14 +418,18 @@ class MagicFormula(TireModel):
         slip_angle [rad], inclination [rad], normal_load [N], longitudinal_slip [-],
         pressure [Pa] (None: INFLPRES).
         """
-        if self._is_scalar(slip_angle, inclination, normal_load, longitudinal_slip) and (
-                pressure is None or type(pressure) in _SCALAR_TYPES):
+        st = _SCALAR_TYPES
+        if (type(slip_angle) in st and type(inclination) in st and type(normal_load) in st
+                and type(longitudinal_slip) in st and (pressure is None or type(pressure) in st)):
+            # plain floats: the scalar path (inputs as _prep, Fy0 from the kernel in one call)
             k = float(longitudinal_slip)
             a, g, fz, k, dpi = self._prep(float(slip_angle), float(inclination),
                                           float(normal_load), k,
                                           None if pressure is None else float(pressure),
                                           _MathOps)
-            return np.float64(self._fy(_MathOps, a, g, fz, k, dpi, k == 0.0))
+            if k == 0.0:
+                return np.float64(fy0_point(self._kc, a, g, fz, dpi)[0])
+            return np.float64(self._fy(_MathOps, a, g, fz, k, dpi, False))
         a = np.asarray(slip_angle, float)
         g = np.asarray(inclination, float)
         fz = np.asarray(normal_load, float)
@@ -495,6 +484,17 @@ class MagicFormula(TireModel):
             fy=np.asarray(self.lateral_force(slip_angle, inclination, normal_load, **kw)),
             mz=np.asarray(self.aligning_moment(slip_angle, inclination, normal_load, **kw)))
 
+    def lateral_force_corners(self, pressure: list[float | None]):
+        """The compiled call of ``fourdof.solver.tyres`` for corners sharing this tyre:
+        ``f(idx, sign, alpha, gamma, fz, out)`` writes ``out[:, idx] = sign * Fy(sign *
+        alpha, sign * gamma, fz)`` at kappa = 0 for (B, 4) C-contiguous float64 inputs,
+        ``pressure[j]`` [Pa] (None: INFLPRES) at corner ``idx[j]``; the scalar path's
+        numbers. None where the inputs are clipped (limits='clip') or starred."""
+        if self.limits == "clip" or self.alpha_star:
+            return None
+        dpi = np.array([self._dpi(None if p is None else float(p)) for p in pressure], float)
+        return partial(fy0_corners, self._kc, dpi)
+
     def cornering_stiffness(self, normal_load: ArrayLike, inclination: ArrayLike = 0.0, *,
                             pressure: ArrayLike | None = None) -> FloatArray:
         """dFy/dalpha at alpha = 0, kappa = 0 [N/rad], analytic (negative for ISO files).
@@ -509,9 +509,7 @@ class MagicFormula(TireModel):
         a, g, fz, _k, dpi = self._prep(zero, g, fz, zero, p, _NpOps)
         if self.limits == "clip" and not (self.c.ALPMIN <= 0.0 <= self.c.ALPMAX):
             return np.zeros_like(zero)  # clipped: Fy does not depend on alpha near 0
-        c = self.c
-        dfz = (fz - c.Fz0p) / c.Fz0p
-        _Fy0, _muy, _Kya, SHy, _SVy, By, Cy, Dy, Ey, _g = self._fy0(_NpOps, a, g, fz, dfz, dpi)
+        _Fy0, _muy, _g, _Kya, SHy, _SVy, By, Cy, Dy, Ey = self._fy0_arrays(a, g, fz, dpi, 10)
         x = a + SHy
         u = By * x - Ey * (By * x - np.arctan(By * x))
         du = By * (1.0 - Ey + Ey / (1.0 + (By * x) ** 2))
@@ -532,6 +530,9 @@ class MagicFormula(TireModel):
         if pressure is not None and not self.is_mf52:
             checks.append(("pressure", pressure, c.PRESMIN, c.PRESMAX, "PRESMIN/PRESMAX", "kPa"))
         for label, v, lo, hi, keys, unit in checks:
+            if type(v) in _SCALAR_TYPES or type(v) is np.float64:
+                if not (v < lo or v > hi):
+                    continue  # one value inside (or nan, as the array test below)
             v = np.asarray(v, float)
             bad = (v < lo) | (v > hi)
             if np.any(bad):
