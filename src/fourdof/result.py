@@ -30,24 +30,51 @@ MODEL_SCOPE = (
 )
 
 
-@dataclass
+_VIEWS = ("body", "corners", "axles", "balance", "notes")
+
+
+def _lazy(name: str, doc: str) -> property:
+    """A table of the result, built (with the others) on first read; settable."""
+
+    def get(self):
+        return self._view(name)
+
+    def put(self, value) -> None:
+        self._view(name)
+        self._views[name] = value
+
+    return property(get, put, doc=doc)
+
+
+@dataclass(repr=False)
 class SolveResult:
-    """One solved steady-state point. All values SI unless the key names another unit."""
+    """One solved steady-state point. All values SI unless the key names another unit.
+
+    ``body``, ``corners``, ``axles``, ``balance`` and ``notes`` are built from the
+    solution's details on first read (a solve that only checks convergence or limits
+    never pays for them); they read, print and serialise as stored fields do.
+    """
 
     vehicle: str
     operating_point: dict
     converged: bool
     convergence: object  # ConvergenceRecord
     state: np.ndarray
-    body: dict
-    corners: dict
-    axles: dict
-    balance: dict
     limits: list[str] = field(default_factory=list)
     limit_causes: list[str] = field(default_factory=list)
-    notes: list[str] = field(default_factory=list)
     options: dict = field(default_factory=dict)
-    details: dict = field(default_factory=dict, repr=False)
+    details: dict = field(default_factory=dict)
+    # (assembly, operating point, residuals) the tables are built from, until they are
+    _source: tuple | None = field(default=None, compare=False)
+    _views: dict | None = field(default=None, compare=False)
+
+    body = _lazy("body", "Body outputs: steer, body slip, roll, heave, pitch, yaw rate "
+                 "[deg, m, deg/s], chassis torque [N m], rack travel [m] where steered so.")
+    corners = _lazy("corners", "Per-corner outputs (FL, FR, RL, RR), SI unless the key says.")
+    axles = _lazy("axles", "Per-axle outputs (front, rear): force, roll stiffness, load "
+                  "transfer, roll centre, downforce (SI unless the key says).")
+    balance = _lazy("balance", "The force and moment balance at the solution [N, N m].")
+    notes = _lazy("notes", "Sentences on tyre inputs outside a model's fitted range.")
 
     # -- construction ---------------------------------------------------------------
     @classmethod
@@ -55,154 +82,41 @@ class SolveResult:
         """The result at state X from the blocks' outputs there.
 
         ``details`` = (residuals, the blocks' named outputs) where the solver already
-        evaluated X; otherwise the assembly evaluates it once.
+        evaluated X; otherwise the assembly evaluates it once. The convergence record
+        gets its residuals here; the tables (``_VIEWS``) are built when first read.
         """
         R, d = details if details is not None else asm.evaluate(X, op, full=True)
         rec.residuals = STATE.residuals_as_dict(R)
         rec.max_scaled_residual = float(np.max(np.abs(R / asm.scale)))
-        v = asm.vehicle
-        corners = {}
-        chs = d["channels"]  # the kinematics block's packed state at the solution
-        # the springs & bars block's breakdown of the elastic forces (spring, bar, stop)
-        elastic = ([asm.elastic_parts(i, chs[i], d["travel"][2 * i:2 * i + 2]) for i in range(2)]
-                   if asm.options.loads == "full" else [None, None])
-        d = dict(d, elastic=elastic)
-        # plain Python lists once (cheaper than a float() per element): one array of the
-        # per-corner outputs, one of the angles
-        keys = ("Fz", "fy", "fy_v", "mz", "travel", "jack", "dq", "y_cp", "fx", "unsprung")
-        L = dict(zip(keys, np.array([d[k] for k in keys], float).reshape(len(keys), 4).tolist(),
-                     strict=True))
-        kappa = ([0.0] * 4 if d.get("kappa") is None
-                 else np.asarray(d["kappa"], float).tolist())
-        angles = ("alpha", "camber", "gamma", "steer")
-        deg = dict(zip(angles, (np.array([d[k] for k in angles], float).reshape(4, 4)
-                                * RAD2DEG).tolist(), strict=True))
-        parts = [None if el is None else
-                 np.array([el.spring, el.bar, el.bump_stop], float).reshape(3, 2).tolist()
-                 for el in elastic]
-        cvs = [ch.values.reshape(2, -1).tolist() for ch in chs]
-        fz_static = asm.Fz_static.tolist()
-        for i, name in enumerate(CORNERS):
-            ax, j = divmod(i, 2)
-            cv = cvs[ax][j]
-            axle = asm.axles[ax]
-            ir = cv[5]
-            k = axle.springs[j].rate_N_per_m
-            el = parts[ax]
-            corners[name] = {
-                "normal_load_N": L["Fz"][i],
-                "load_change_N": L["Fz"][i] - fz_static[i],
-                "lateral_force_N": L["fy"][i],
-                "lateral_force_vehicle_N": L["fy_v"][i],
-                "longitudinal_force_N": L["fx"][i],
-                "longitudinal_slip": kappa[i],
-                "aligning_moment_N_m": L["mz"][i],
-                "slip_angle_deg": deg["alpha"][i],
-                "camber_deg": deg["camber"][i],
-                "inclination_deg": deg["gamma"][i],
-                "steer_deg": deg["steer"][i],
-                "wheel_travel_m": L["travel"][i],
-                "installation_ratio": ir,
-                "bar_installation_ratio": cv[7],
-                "wheel_rate_N_per_m": k * ir * ir,
-                "jacking_force_N": L["jack"][i],
-                "elastic_force_N": L["dq"][i],
-                "spring_force_change_N": el[0][j] if el is not None else 0.0,
-                "bar_force_N": el[1][j] if el is not None else 0.0,
-                "bump_stop_force_N": el[2][j] if el is not None else 0.0,
-                "contact_patch_y_m": L["y_cp"][i],
-                "tire_model": axle.tires[j].name,
-                "pressure_Pa": (axle.pressure_Pa[j] if axle.pressure_Pa[j] is not None
-                                else axle.tires[j].inflation_pressure_Pa),
-            }
-        axles = {}
-        for ax, name in enumerate(AXLES):
-            sl = slice(2 * ax, 2 * ax + 2)
-            ch = chs[ax]
-            split = roll.load_transfer_split(L["Fz"][sl], fz_static[sl], L["jack"][sl],
-                                             L["dq"][sl], L["unsprung"][sl])
-            ks = springs.roll_stiffness(asm.axles[ax], ch)
-            fy_ax = L["fy_v"][sl]
-            axles[name] = {
-                "lateral_force_N": fy_ax[0] + fy_ax[1],
-                "roll_stiffness_N_m_per_deg": ks["total"] / RAD2DEG,
-                "spring_roll_stiffness_N_m_per_deg": ks["spring"] / RAD2DEG,
-                "bar_roll_stiffness_N_m_per_deg": ks["bar"] / RAD2DEG,
-                "roll_centre_height_m": float(ch.roll_centre_height_m),
-                "roll_centre_lateral_m": float(ch.roll_centre_lateral_m),
-                "load_transfer_N": split,
-                "track_m": float(asm.axles[ax].track_m),
-                "downforce_N": float(d["downforce"][ax]),
-            }
-        lt_f = axles["front"]["load_transfer_N"]["total"] * axles["front"]["track_m"]
-        lt_r = axles["rear"]["load_transfer_N"]["total"] * axles["rear"]["track_m"]
-        share = lt_f / (lt_f + lt_r) if abs(lt_f + lt_r) > 1e-9 else float("nan")
-        x = STATE.as_dict(X)
-        phi_f, phi_r = x["roll_front"], x["roll_rear"]
-        body = {
-            "steer_deg": x["steer"] * RAD2DEG,
-            "body_slip_deg": x["body_slip"] * RAD2DEG,
-            "roll_front_deg": phi_f * RAD2DEG,
-            "roll_rear_deg": phi_r * RAD2DEG,
-            "heave_front_m": x["heave_front"],
-            "heave_rear_m": x["heave_rear"],
-            "pitch_deg": float((x["heave_rear"] - x["heave_front"]) / asm.L * RAD2DEG),
-            "yaw_rate_deg_s": op.yaw_rate_rad_s * RAD2DEG,
-            "chassis_torque_N_m": float(chassis.torsion_moments(phi_f, phi_r, asm.k_ch)[0]),
-        }
-        if v.steering.steering_ratio:
-            body["steering_wheel_deg"] = body["steer_deg"] * v.steering.steering_ratio
-        body.update(_rack_and_steering_wheel(asm, x["steer"]))
-        beta = x["body_slip"]
-        a = op.lateral_acceleration_m_s2
-        drag = float(v.aero.drag_N(op.speed_m_s))
-        fx_v = float(np.sum(d["fx_v"]))
-        fy_sum = float(np.sum(d["fy_v"]))
-        # the drive force that holds speed: the x balance with the free-rolling forces; with
-        # drive = "combined" the driven tyres carry it and the x residual shows how well
-        fx_lat = float(-np.sum(np.asarray(d["fy"]) * np.sin(d["steer"])))
-        drive = -asm.m * a * math.sin(beta) - fx_lat + drag
-        x_residual = fx_v - (-asm.m * a * math.sin(beta) + drag)
-        balance = {
-            "sum_lateral_force_N": fy_sum,
-            "required_lateral_force_N": asm.m * a * math.cos(beta),
-            "sum_yaw_moment_N_m": float(R[STATE.yaw_moment]),
-            "sum_normal_load_N": float(np.sum(d["Fz"])),
-            "weight_plus_downforce_N": asm.W + float(sum(d["downforce"])),
-            "drag_N": drag,
-            "drive_force_N": drive,
-            "longitudinal_force_residual_N": x_residual if asm.options.drive == "combined" else None,
-            "lateral_load_transfer_front_share": share,
-            "lateral_acceleration_vehicle_m_s2": float(d["ay_vehicle"]),
-        }
         limits = list(MODEL_SCOPE)
         if not asm.options.aligning_moment:
             limits.append("tyre aligning moments are not in the yaw balance")
-        notes = []
-        for i, name in enumerate(CORNERS):
-            t = asm.axles[i // 2].tires[i % 2]
-            chk = getattr(t, "out_of_range", None)
-            if chk is not None:
-                try:
-                    msgs = chk(d["alpha"][i], d["gamma"][i], d["Fz"][i])
-                except TypeError:
-                    msgs = []
-                for m in msgs or []:
-                    notes.append(f"{name}: {m}")
+        o = asm.options
         return cls(
-            vehicle=v.name, operating_point={
+            vehicle=asm.vehicle.name, operating_point={
                 "lateral_acceleration_m_s2": op.lateral_acceleration_m_s2,
                 "lateral_acceleration_g": op.lateral_acceleration_m_s2 / G0,
                 "speed_m_s": op.speed_m_s, "radius_m": op.radius_m},
             converged=bool(rec.converged), convergence=rec, state=np.array(X, float),
-            body=body, corners=corners, axles=axles, balance=balance, limits=limits, notes=notes,
-            options={"method": asm.options.method, "loads": asm.options.loads,
-                     "drive": asm.options.drive,
-                     "kinematics": asm.options.kinematics,
-                     "freeze_motion_ratio": asm.options.freeze_motion_ratio,
-                     "relaxation": asm.options.relaxation},
-            details=d,
+            limits=limits,
+            options={"method": o.method, "loads": o.loads, "drive": o.drive,
+                     "kinematics": o.kinematics, "freeze_motion_ratio": o.freeze_motion_ratio,
+                     "relaxation": o.relaxation},
+            details=dict(d), _source=(asm, op, R),
         )
+
+    def _view(self, name: str):
+        """The table ``name``; all of them are built on the first call."""
+        if self._views is None:
+            asm, op, R = self._source
+            self._views = _tables(asm, op, self.state, R, self.details)
+            self._source = None
+        return self._views[name]
+
+    def __repr__(self) -> str:
+        shown = ("vehicle", "operating_point", "converged", "convergence", "state", "body",
+                 "corners", "axles", "balance", "limits", "limit_causes", "notes", "options")
+        return f"SolveResult({', '.join(f'{k}={getattr(self, k)!r}' for k in shown)})"
 
     # -- views ------------------------------------------------------------------------
     @property
@@ -235,6 +149,140 @@ class SolveResult:
 
     def summary(self) -> str:
         return force_path_summary(self)
+
+
+def _tables(asm, op, X, R, d: dict) -> dict:
+    """The result's tables at state X from the blocks' outputs ``d`` there (residuals R):
+    body, corners, axles, balance and the tyres' range notes. Adds the springs block's
+    breakdown of the elastic forces to ``d`` as ``d["elastic"]``."""
+    v = asm.vehicle
+    corners = {}
+    chs = d["channels"]  # the kinematics block's packed state at the solution
+    # the springs & bars block's breakdown of the elastic forces (spring, bar, stop)
+    elastic = ([asm.elastic_parts(i, chs[i], d["travel"][2 * i:2 * i + 2]) for i in range(2)]
+               if asm.options.loads == "full" else [None, None])
+    d["elastic"] = elastic
+    # plain Python lists once (cheaper than a float() per element): one array of the
+    # per-corner outputs, one of the angles
+    keys = ("Fz", "fy", "fy_v", "mz", "travel", "jack", "dq", "y_cp", "fx", "unsprung")
+    L = dict(zip(keys, np.array([d[k] for k in keys], float).reshape(len(keys), 4).tolist(),
+                 strict=True))
+    kappa = ([0.0] * 4 if d.get("kappa") is None
+             else np.asarray(d["kappa"], float).tolist())
+    angles = ("alpha", "camber", "gamma", "steer")
+    deg = dict(zip(angles, (np.array([d[k] for k in angles], float).reshape(4, 4)
+                            * RAD2DEG).tolist(), strict=True))
+    parts = [None if el is None else
+             np.array([el.spring, el.bar, el.bump_stop], float).reshape(3, 2).tolist()
+             for el in elastic]
+    cvs = [ch.values.reshape(2, -1).tolist() for ch in chs]
+    fz_static = asm.Fz_static.tolist()
+    for i, name in enumerate(CORNERS):
+        ax, j = divmod(i, 2)
+        cv = cvs[ax][j]
+        axle = asm.axles[ax]
+        ir = cv[5]
+        k = axle.springs[j].rate_N_per_m
+        el = parts[ax]
+        corners[name] = {
+            "normal_load_N": L["Fz"][i],
+            "load_change_N": L["Fz"][i] - fz_static[i],
+            "lateral_force_N": L["fy"][i],
+            "lateral_force_vehicle_N": L["fy_v"][i],
+            "longitudinal_force_N": L["fx"][i],
+            "longitudinal_slip": kappa[i],
+            "aligning_moment_N_m": L["mz"][i],
+            "slip_angle_deg": deg["alpha"][i],
+            "camber_deg": deg["camber"][i],
+            "inclination_deg": deg["gamma"][i],
+            "steer_deg": deg["steer"][i],
+            "wheel_travel_m": L["travel"][i],
+            "installation_ratio": ir,
+            "bar_installation_ratio": cv[7],
+            "wheel_rate_N_per_m": k * ir * ir,
+            "jacking_force_N": L["jack"][i],
+            "elastic_force_N": L["dq"][i],
+            "spring_force_change_N": el[0][j] if el is not None else 0.0,
+            "bar_force_N": el[1][j] if el is not None else 0.0,
+            "bump_stop_force_N": el[2][j] if el is not None else 0.0,
+            "contact_patch_y_m": L["y_cp"][i],
+            "tire_model": axle.tires[j].name,
+            "pressure_Pa": (axle.pressure_Pa[j] if axle.pressure_Pa[j] is not None
+                            else axle.tires[j].inflation_pressure_Pa),
+        }
+    axles = {}
+    for ax, name in enumerate(AXLES):
+        sl = slice(2 * ax, 2 * ax + 2)
+        ch = chs[ax]
+        split = roll.load_transfer_split(L["Fz"][sl], fz_static[sl], L["jack"][sl],
+                                         L["dq"][sl], L["unsprung"][sl])
+        ks = springs.roll_stiffness(asm.axles[ax], ch)
+        fy_ax = L["fy_v"][sl]
+        axles[name] = {
+            "lateral_force_N": fy_ax[0] + fy_ax[1],
+            "roll_stiffness_N_m_per_deg": ks["total"] / RAD2DEG,
+            "spring_roll_stiffness_N_m_per_deg": ks["spring"] / RAD2DEG,
+            "bar_roll_stiffness_N_m_per_deg": ks["bar"] / RAD2DEG,
+            "roll_centre_height_m": float(ch.roll_centre_height_m),
+            "roll_centre_lateral_m": float(ch.roll_centre_lateral_m),
+            "load_transfer_N": split,
+            "track_m": float(asm.axles[ax].track_m),
+            "downforce_N": float(d["downforce"][ax]),
+        }
+    lt_f = axles["front"]["load_transfer_N"]["total"] * axles["front"]["track_m"]
+    lt_r = axles["rear"]["load_transfer_N"]["total"] * axles["rear"]["track_m"]
+    share = lt_f / (lt_f + lt_r) if abs(lt_f + lt_r) > 1e-9 else float("nan")
+    x = STATE.as_dict(X)
+    phi_f, phi_r = x["roll_front"], x["roll_rear"]
+    body = {
+        "steer_deg": x["steer"] * RAD2DEG,
+        "body_slip_deg": x["body_slip"] * RAD2DEG,
+        "roll_front_deg": phi_f * RAD2DEG,
+        "roll_rear_deg": phi_r * RAD2DEG,
+        "heave_front_m": x["heave_front"],
+        "heave_rear_m": x["heave_rear"],
+        "pitch_deg": float((x["heave_rear"] - x["heave_front"]) / asm.L * RAD2DEG),
+        "yaw_rate_deg_s": op.yaw_rate_rad_s * RAD2DEG,
+        "chassis_torque_N_m": float(chassis.torsion_moments(phi_f, phi_r, asm.k_ch)[0]),
+    }
+    if v.steering.steering_ratio:
+        body["steering_wheel_deg"] = body["steer_deg"] * v.steering.steering_ratio
+    body.update(_rack_and_steering_wheel(asm, x["steer"]))
+    beta = x["body_slip"]
+    a = op.lateral_acceleration_m_s2
+    drag = float(v.aero.drag_N(op.speed_m_s))
+    fx_v = float(np.sum(d["fx_v"]))
+    fy_sum = float(np.sum(d["fy_v"]))
+    # the drive force that holds speed: the x balance with the free-rolling forces; with
+    # drive = "combined" the driven tyres carry it and the x residual shows how well
+    fx_lat = float(-np.sum(np.asarray(d["fy"]) * np.sin(d["steer"])))
+    drive = -asm.m * a * math.sin(beta) - fx_lat + drag
+    x_residual = fx_v - (-asm.m * a * math.sin(beta) + drag)
+    balance = {
+        "sum_lateral_force_N": fy_sum,
+        "required_lateral_force_N": asm.m * a * math.cos(beta),
+        "sum_yaw_moment_N_m": float(R[STATE.yaw_moment]),
+        "sum_normal_load_N": float(np.sum(d["Fz"])),
+        "weight_plus_downforce_N": asm.W + float(sum(d["downforce"])),
+        "drag_N": drag,
+        "drive_force_N": drive,
+        "longitudinal_force_residual_N": x_residual if asm.options.drive == "combined" else None,
+        "lateral_load_transfer_front_share": share,
+        "lateral_acceleration_vehicle_m_s2": float(d["ay_vehicle"]),
+    }
+    notes = []
+    for i, name in enumerate(CORNERS):
+        t = asm.axles[i // 2].tires[i % 2]
+        chk = getattr(t, "out_of_range", None)
+        if chk is not None:
+            try:
+                msgs = chk(d["alpha"][i], d["gamma"][i], d["Fz"][i])
+            except TypeError:
+                msgs = []
+            for m in msgs or []:
+                notes.append(f"{name}: {m}")
+    return {"body": body, "corners": corners, "axles": axles, "balance": balance,
+            "notes": notes}
 
 
 def _rack_and_steering_wheel(asm, delta_rad: float) -> dict:
