@@ -162,6 +162,9 @@ def axle_slopes(asm, d, h: float = 1e-5) -> np.ndarray:
     fz = np.maximum(d["Fz"], 0.0)
     fy1 = asm.lateral_forces(d["alpha"] + h, d["gamma"], fz, d.get("kappa"))
     slope = (fy1 - d["fy"]) / h * np.cos(d["steer"])
+    if slope.ndim == 1:  # one point: the two sums on plain floats (the same additions)
+        s = slope.tolist()
+        return np.array([s[0] + s[1], s[2] + s[3]])
     return np.stack([slope[..., 0] + slope[..., 1], slope[..., 2] + slope[..., 3]], -1)
 
 
