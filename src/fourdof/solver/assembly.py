@@ -377,16 +377,20 @@ class Assembly:
         a = op.lateral_acceleration_m_s2
         Fzs = self.Fz_static
         df, dr_ = self._downforce(op.speed_m_s)
-        Fz0 = Fzs + np.array([df / 2, df / 2, dr_ / 2, dr_ / 2])
+        # four corners on plain floats (the same operations, in the same order, as on arrays)
+        fzs = Fzs.tolist()
+        Fz0 = [f + d for f, d in zip(fzs, (df / 2, df / 2, dr_ / 2, dr_ / 2), strict=True)]
         # cornering stiffness at static load, scaled with the load: only a seed for the
         # tyre-aware refinement below
-        C = np.maximum(self._static_cornering_stiffness * Fz0 / Fzs, 1e-3 * self.W)
-        m_f = (Fzs[0] + Fzs[1]) / G0
-        m_r = self.m - m_f
+        c_min = float(1e-3 * self.W)
+        C = [max(c * f / s, c_min) for c, f, s in
+             zip(self._static_cornering_stiffness.tolist(), Fz0, fzs, strict=True)]
+        m_f = (fzs[0] + fzs[1]) / G0
+        m_r = float(self.m) - m_f
         Cf, Cr = C[0] + C[1], C[2] + C[3]
         alpha_r = -m_r * a / Cr
         alpha_f = -m_f * a / Cf
-        beta = alpha_r + self.L / op.radius_m
+        beta = alpha_r + float(self.L) / op.radius_m
         delta = beta - alpha_f
         X = np.zeros(STATE.size)
         X[STATE.steer], X[STATE.body_slip] = delta, beta
