@@ -83,7 +83,9 @@ class SolveResult:
 
         ``details`` = (residuals, the blocks' named outputs) where the solver already
         evaluated X; otherwise the assembly evaluates it once. The convergence record
-        gets its residuals here; the tables (``_VIEWS``) are built when first read.
+        gets its residuals here; the tables (``_VIEWS``) are built from ``details`` when
+        first read, so the arrays in them must not be changed afterwards (the limit
+        diagnosis reads them later too).
         """
         R, d = details if details is not None else asm.evaluate(X, op, full=True)
         rec.residuals = STATE.residuals_as_dict(R)

@@ -163,6 +163,12 @@ def load_transfer_split(load_N, static_load_N, jacking_N, elastic_N, unsprung_N)
             "unsprung": float(0.5 * (unsprung_N[1] - unsprung_N[0]))}
 
 
+def _two(x) -> list[float]:
+    """A per-axle value as two plain floats (a pair already, or one value for both)."""
+    a = np.asarray(x, float)
+    return (a if a.shape == (2,) else np.broadcast_to(a, (2,))).tolist()
+
+
 def rigid_chassis_estimate(*, accel, half_mass_kg, sprung_cg_height_m, roll_stiffness_N_m_per_rad,
                            roll_centre_height_m, tyre_roll_stiffness_N_m_per_rad,
                            unsprung_axle_kg, unsprung_cg_height_m, track_m, g: float):
@@ -178,7 +184,7 @@ def rigid_chassis_estimate(*, accel, half_mass_kg, sprung_cg_height_m, roll_stif
     """
     # two axles: plain floats (the same operations, in the same order, as on arrays)
     m_half, K, rc, Kt, mu, hu, track = (
-        np.broadcast_to(np.asarray(x, float), (2,)).tolist() for x in
+        _two(x) for x in
         (half_mass_kg, roll_stiffness_N_m_per_rad, roll_centre_height_m,
          tyre_roll_stiffness_N_m_per_rad, unsprung_axle_kg, unsprung_cg_height_m, track_m))
     accel = float(accel)
