@@ -429,26 +429,21 @@ class Assembly:
         estimate where an axle cannot carry its share (beyond the limit).
         """
         a = float(op.lateral_acceleration_m_s2)
-        share_f = float((self.x_cg - self.x[2]) / self.L)  # plain floats: the tyres' scalar path
-        st = self.static_kin
+        share_f, m, L, per_wheel = self._refine_constants()
         phi = ((float(X[STATE.roll_front]), float(X[STATE.roll_rear]))
                if self.options.loads == "full" else (0.0, 0.0))
-        loads = X[STATE.loads]
-        corners = self._corner_tyres
+        loads = X[STATE.loads].tolist()
         alpha_ax = [float(X[STATE.body_slip] - X[STATE.steer]),
-                    float(X[STATE.body_slip] - self.L / op.radius_m)]
-        m = float(self.m)
+                    float(X[STATE.body_slip] - L / op.radius_m)]
         h = 1e-6
         for ax in range(2):
             demand = m * a * (share_f if ax == 0 else 1.0 - share_f)
             wheels = []
-            for j, cs in enumerate((st[ax].left, st[ax].right)):
+            for j in range(2):
                 i = 2 * ax + j
-                side = float(SIDE_SIGN[i])
-                gamma = -side * (float(cs.camber_rad) - side * phi[ax])
-                tire, sign, p = corners[i]
-                wheels.append((tire.lateral_force, sign, float(cs.steer_rad), sign * gamma,
-                               max(float(loads[i]), 0.0), p))
+                fl, sign, off, camber, side, p = per_wheel[i]
+                gamma = -side * (camber - side * phi[ax])
+                wheels.append((fl, sign, off, sign * gamma, max(loads[i], 0.0), p))
             al = alpha_ax[ax]
             al_prev = f_prev = None
             for _ in range(8):
@@ -476,9 +471,27 @@ class Assembly:
             if abs(al) > 0.3:
                 return
             alpha_ax[ax] = al
-        beta = alpha_ax[1] + self.L / op.radius_m
+        beta = alpha_ax[1] + L / op.radius_m
         X[STATE.body_slip] = beta
         X[STATE.steer] = beta - alpha_ax[0]
+
+    def _refine_constants(self) -> tuple:
+        """The start refinement's constants as plain floats (the tyres' scalar path): the
+        front axle's share of m a, the mass [kg], the wheelbase [m] and per corner (lateral
+        force call, mirror sign, static steer [rad], static camber [rad], side sign,
+        pressure [Pa]); built on first use."""
+        c = self.__dict__.get("_refine_c")
+        if c is None:
+            st = self.static_kin
+            per_wheel = []
+            for i in range(4):
+                cs = (st[i // 2].left, st[i // 2].right)[i % 2]
+                tire, sign, p = self._corner_tyres[i]
+                per_wheel.append((tire.lateral_force, sign, float(cs.steer_rad),
+                                  float(cs.camber_rad), float(SIDE_SIGN[i]), p))
+            c = self.__dict__["_refine_c"] = (float((self.x_cg - self.x[2]) / self.L),
+                                              float(self.m), float(self.L), tuple(per_wheel))
+        return c
 
 
 def linkage_steer(kin, steered, source_file=None) -> tuple[tuple, tuple]:
