@@ -6,7 +6,8 @@ Each figure is printed as the ratio with the absolute time beside it.
 
 * one operating point, Newton, from the start estimate (assembly built once, as in a
   sweep): formula_ford_a 1 g, cart_indy 2.5 g, imsa_gts 1 g, winston_cup 1 g at R 50 m
-  (targets <= 1.0 unit, winston_cup <= 1.2); median of 30 solves;
+  (targets <= 1.0 unit, winston_cup <= 1.2); median of 30 solves; beside it the same solve
+  with its result's tables read (``to_dict()``), which are built on first read;
 * the constant-radius sweep to the limit, formula_ford_a at R 50 m (target <= 100 units);
   best of 3 (after a warm-up sweep);
 * batched setups: 1,000 setups of formula_ford_a (front spring, front bar, front pressure
@@ -56,7 +57,12 @@ def main() -> dict:
         t = _median_time(lambda v=v, g=g: fourdof.solve(v, ay=g * G0, radius=50.0), 30)
         it = fourdof.solve(v, ay=g * G0, radius=50.0).convergence.iterations
         out[f"point_{car}"] = cal.ratio(t)
-        print(f"one point {car:15s} {g:.1f} g: {cal.figure(t)}, {it} Newton iterations")
+        # the result's tables (corners, axles, body, balance) are built on first read: the
+        # same solve with them read, as a caller that prints or saves the result pays it
+        t_read = _median_time(
+            lambda v=v, g=g: fourdof.solve(v, ay=g * G0, radius=50.0).to_dict(), 30)
+        print(f"one point {car:15s} {g:.1f} g: {cal.figure(t)}, {it} Newton iterations; "
+              f"with the result read (to_dict) {cal.figure(t_read)}")
     v = fourdof.load_vehicle(EXAMPLES / "formula_ford_a" / "vehicle.toml")
     sw = sweep(v, radius_m=50.0)  # warm-up: builds the assembly
     t = best_time(lambda: sweep(v, radius_m=50.0), 3)
