@@ -15,13 +15,12 @@ its residual by less than half (:data:`MIN_DESCENT`) or it has taken ``max_itera
 steps: a point that converges in the batch converges quadratically, and one near or past
 the limit goes back to the single solve, which has the stall stop and the full cap.
 
-The batch is driven one Newton iteration at a time (``newton_stacked`` with an iteration
-cap of 1, continued from its own states), so that every point carries its own convergence
-record: its own iteration count, its own largest scaled residual at every iteration, the
-residual calls that evaluated it (``function_evaluations``; ``jacobian_evaluations``
-those that carried its Jacobian perturbations) and its share of the batch's wall time.
-Each call starts with the Jacobian at its states, which the previous call evaluated at
-the very same rows: those are remembered, not evaluated again.
+The batch is one call of ``newton_stacked`` (its iteration cap ``max_iterations``, its
+early give-up ``give_up_descent`` = :data:`MIN_DESCENT`), which keeps one convergence
+record per point: its own iteration count, its own largest scaled residual at every
+iteration, the residual calls that evaluated it (``function_evaluations``, plus the final
+evaluation of the answers here; ``jacobian_evaluations`` those that carried its Jacobian
+perturbations) and its share of the batch's wall time.
 
 :func:`narrow` is the batched limit search's narrowing
 (``fourdof.limits.search_limit``; the search is described there).
@@ -53,90 +52,6 @@ MAX_ITERATIONS = 8
 CLEAR_SLOPE_N_PER_RAD = 1.0
 
 
-class _BatchStack:
-    """The one-setup stack of ``asm`` (``fourdof.setups.SetupStack``), its residual calls
-    remembered and counted.
-
-    Driving the stacked Newton one iteration at a time makes each call start with the
-    Jacobian at its states, which the previous call evaluated at the very same rows (the
-    accepted step's Jacobian): a problem's rows evaluated before, at the same operating
-    point, are taken from the memory (the same numbers), and only the others are evaluated.
-    ``calls[p]`` / ``jacobian_calls[p]`` count the residual calls that evaluated rows of
-    problem p (``active`` gives the global index of each problem of the current call). A
-    problem with a row outside the kinematic tables is marked in ``out`` and its rows are
-    inf from then on (the batch gives it back, the single solve handles the tables), so
-    the others are not evaluated one by one.
-    """
-
-    def __init__(self, asm, m: int) -> None:
-        from .setups.stack import SetupStack
-        from .solver.core import ArrayPoint
-
-        one = [np.array([0])]
-        self.stack = SetupStack([asm], (one, one), one)
-        self.calls = np.zeros(m, int)
-        self.jacobian_calls = np.zeros(m, int)
-        self.active = np.arange(m)
-        #: problems with a row outside the kinematic tables: given back (their rows are inf)
-        self.out = np.zeros(m, bool)
-        self.memory: dict[bytes, np.ndarray] = {}  # a problem's rows of one call -> residuals
-        self.first_rows: dict[bytes, np.ndarray] = {}  # the first of those rows -> its residual
-        inner = self.stack.evaluate
-
-        def evaluate(Xs, op, **kw):
-            n, rows, ns = Xs.shape
-            m_act = self.active.size
-            if kw or n != 1 or rows % m_act:  # pragma: no cover - not the stacked Newton's
-                return inner(Xs, op, **kw)
-            per = rows // m_act  # each problem's rows, one after the other
-            A = np.broadcast_to(op.lateral_acceleration_m_s2, (n, rows)).reshape(rows)
-            V = np.broadcast_to(op.speed_m_s, (n, rows)).reshape(rows)
-            Xr = Xs.reshape(rows, ns)
-            Z = np.column_stack([Xr, A, V]).reshape(m_act, per * (ns + 2))
-            keys = [z.tobytes() for z in Z]
-            R = np.empty((m_act, per, ns))
-            miss = np.zeros(m_act, bool)
-            out = self.out[self.active]
-            for p, key in enumerate(keys):
-                got = self.memory.get(key)
-                if got is not None:
-                    R[p] = got
-                elif out[p]:
-                    R[p] = np.inf
-                else:
-                    miss[p] = True
-            if miss.any():
-                sel = np.repeat(miss, per)
-                try:
-                    R[miss] = inner(Xr[sel][None], ArrayPoint(A[sel][None], V[sel][None])
-                                    )[0].reshape(-1, per, ns)
-                except KinematicsError:  # find the problems outside their tables, once
-                    for p in np.nonzero(miss)[0]:
-                        sl = slice(p * per, (p + 1) * per)
-                        try:
-                            R[p] = inner(Xr[sl][None], ArrayPoint(A[sl][None], V[sl][None]))[0]
-                        except KinematicsError:
-                            R[p] = np.inf
-                            self.out[self.active[p]] = True
-                for p in np.nonzero(miss)[0]:
-                    if not self.out[self.active[p]]:
-                        self.memory[keys[p]] = R[p].copy()
-                        self.first_rows[Z[p, :ns + 2].tobytes()] = R[p, 0].copy()
-                hit = self.active[miss]
-                self.calls[hit] += 1
-                if per == ns + 1:
-                    self.jacobian_calls[hit] += 1
-            return R.reshape(1, rows, ns)
-
-        self.stack.evaluate = evaluate  # type: ignore[method-assign]
-
-    @staticmethod
-    def keys(X, A, V) -> list[bytes]:
-        """One key per row (``first_rows``): its state and operating point, bit for bit."""
-        Z = np.ascontiguousarray(np.column_stack([X, A, V]))
-        return [z.tobytes() for z in Z]
-
-
 def solve_held_batch(vehicle, ays, *, options, radius_m: float | None = None,
                      speed_m_s: float | None = None, start=None,
                      max_iterations: int = MAX_ITERATIONS, highest_only: bool = False) -> list:
@@ -152,9 +67,10 @@ def solve_held_batch(vehicle, ays, *, options, radius_m: float | None = None,
     """
     from .limits import axle_slopes
     from .result import SolveResult, diagnose_limit
+    from .setups.stack import SetupStack
     from .solver import get_assembly
     from .solver.core import ArrayPoint, newton_stacked
-    from .solver.options import ConvergenceRecord, OperatingPoint
+    from .solver.options import OperatingPoint
     from .solver.rows import row
 
     ays = [float(a) for a in ays]
@@ -180,43 +96,17 @@ def solve_held_batch(vehicle, ays, *, options, radius_m: float | None = None,
     else:
         x0 = np.array(getattr(start, "state", start), float)
         X = (np.repeat(x0[None, :], m, 0) if x0.ndim == 1 else x0[idx].copy())
-    cs = _BatchStack(asm, m)
+    one = [np.array([0])]
+    stack = SetupStack([asm], (one, one), one)
     tol = options.tolerance
-    hist: list[list[float]] = [[] for _ in range(m)]
-    done = np.zeros(m, bool)
-    active = np.ones(m, bool)
-    one = replace(options, max_iterations=1)
-    for it in range(max_iterations):
-        act = np.nonzero(active)[0]
-        if act.size == 0:
-            break
-        cs.active = act
-        # a point outside its tables has inf residual rows (given back): no warnings for them
-        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
-            Xa, na, steps, msgs, _ = newton_stacked(cs.stack, [asm], A[act], V[act],
-                                                    X[act][None], one)
-        if it == 0:  # the start's residual: the first call's first row of each point
-            for k, n0 in zip(act, _start_norms(cs, asm, X[act], A[act], V[act], ops, act),
-                             strict=True):
-                hist[k].append(n0)
-        for j, k in enumerate(act):
-            n = float(na[0, j])
-            prev = hist[k][-1]
-            if steps[0, j] == 0:  # no step: converged at the start, or a start it cannot use
-                active[k] = False
-                done[k] = prev < tol and not cs.out[k]
-                continue
-            hist[k].append(n)
-            X[k] = Xa[0, j]
-            if msgs[0][j].startswith("start moved") or cs.out[k]:  # the single solve's
-                active[k] = False
-            elif n < tol:
-                done[k], active[k] = True, False
-            elif not np.isfinite(n) or n > MIN_DESCENT * prev:
-                active[k] = False
-    calls, jac = cs.calls + 1, cs.jacobian_calls  # + the final evaluation of the answers
+    # a point outside its tables has inf residual rows (given up): no warnings for them
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        X, norm, _, _, _, recs = newton_stacked(
+            stack, [asm], A, V, X[None], options, max_iterations=max_iterations,
+            give_up_descent=MIN_DESCENT, broyden=False, records=True)
+    X, recs = X[0], recs[0]
     share = (time.perf_counter() - t0) / m
-    conv = np.nonzero(done)[0]
+    conv = np.nonzero(norm[0] < tol)[0]
     if conv.size == 0:
         return out
     try:  # the blocks' outputs at every converged state, in one call
@@ -233,34 +123,15 @@ def solve_held_batch(vehicle, ays, *, options, radius_m: float | None = None,
     for c in order:
         j = conv[c]
         op = ops[j]
-        rec = ConvergenceRecord(
-            method="newton", tolerance=tol, iterations=len(hist[j]) - 1, converged=True,
-            history=[{"iteration": i, "max_scaled_residual": h} for i, h in enumerate(hist[j])],
-            function_evaluations=int(calls[j]), jacobian_evaluations=int(jac[j]),
-            wall_time_s=share)
+        # + the final evaluation of the answers above
+        rec = replace(recs[j], function_evaluations=recs[j].function_evaluations + 1,
+                      wall_time_s=share)
         res = SolveResult.build(asm, op, X[j].copy(), rec, details=(Rc[c], row(dc, conv.size, c)))
         if not clear[c] and diagnose_limit(asm, op, res.state, res):
             continue  # converged where the car cannot hold it: the single solve says why
         out[idx[j]] = res
         if highest_only:
             break
-    return out
-
-
-def _start_norms(cs: _BatchStack, asm, X, A, V, ops, act) -> list[float]:
-    """Largest scaled residual at each start X [rows] (from the memory of the first call;
-    a start the stacked call could not evaluate, e.g. outside the kinematic tables, is
-    evaluated on its own, inf when it cannot be)."""
-    out: list[float] = []
-    for j, (x, key) in enumerate(zip(X, cs.keys(X, A, V), strict=True)):
-        r = cs.first_rows.get(key)
-        if r is None:
-            try:
-                r = asm.evaluate(x, ops[int(act[j])])
-            except KinematicsError:
-                out.append(float("inf"))
-                continue
-        out.append(float(np.max(np.abs(r / asm.scale))))
     return out
 
 

@@ -424,7 +424,9 @@ class ArrayPoint:
         return self.lateral_acceleration_m_s2 / self.speed_m_s
 
 
-def newton_stacked(stack, members, A, V, X0, options):
+def newton_stacked(stack, members, A, V, X0, options, *, max_iterations: int | None = None,
+                   give_up_descent: float | None = None, broyden: bool = True,
+                   records: bool = False):
     """Newton over (N, M) problems of a stack of setups, each following ``newton``'s steps.
 
     ``stack`` is a ``fourdof.setups.SetupStack`` (states (N, B, STATE.size)), ``members``
@@ -432,37 +434,62 @@ def newton_stacked(stack, members, A, V, X0, options):
     speeds [m/s], ``X0`` (N, M, STATE.size) the starts. The control flow is ``newton``'s,
     per problem and vectorised:
     the same step limit, backtracking, Broyden update near the answer and stall stop, so
-    each member lands where its single solve lands. Returns (X, norm, iterations,
-    messages, travel-limit texts).
+    each member lands where its single solve lands. A residual call evaluates only the
+    problems (the points of any setup) that need it.
+
+    ``max_iterations`` (default ``options.max_iterations`` or 60) caps each problem's
+    Newton steps. ``give_up_descent`` (optional, a factor in (0, 1)) gives a problem up
+    early: as soon as an accepted step leaves its largest scaled residual above this
+    factor times the one before (not converged), or one of its evaluations leaves the
+    kinematic tables (its start included, which is then not moved to static attitude);
+    its message says so (``"given up: ..."``) and it keeps the last state it reached.
+    ``broyden=False``: every full step is evaluated with its exact Jacobian in one call,
+    near the answer too (no Broyden update): a problem that converges then converges
+    quadratically, which the give-up test assumes.
+
+    Returns (X, norm, iterations, messages, travel-limit texts); with ``records`` also
+    one ``ConvergenceRecord`` per problem ((N, M) nested lists): its own iterations, its
+    largest scaled residual at every iterate (``history``, iteration 0 the start), the
+    residual calls that evaluated it (``function_evaluations``; ``jacobian_evaluations``
+    those that carried its Jacobian perturbations), its message and travel-limit text.
     """
     n, m, ns = X0.shape
     tol = options.tolerance
-    max_it = options.max_iterations or 60
+    max_it = max_iterations or options.max_iterations or 60
+    give_up = give_up_descent is not None
     hs = np.broadcast_to(np.full(ns, 1e-7), (n, ns)).copy()
     hs[:, STATE.loads] = 1e-7 * stack.W.reshape(n, 1)
     eye = np.eye(ns)
     msgs = [["" for _ in range(m)] for _ in range(n)]
     travel: list[list[str | None]] = [[None for _ in range(m)] for _ in range(n)]
+    hist: list[list[list[float]]] = [[[] for _ in range(m)] for _ in range(n)]
+    fev = np.zeros((n, m), int)  # residual calls that evaluated each problem
+    jev = np.zeros((n, m), int)  # ... with its Jacobian perturbations
+    gone = np.zeros((n, m), bool)  # given up (``give_up_descent``)
     scale = stack.scale.reshape(n, 1, ns)
-    ops = {}
 
-    def point(k):
-        if k not in ops:
-            ops[k] = ArrayPoint(np.repeat(A, k)[None, :].repeat(n, 0),
-                                 np.repeat(V, k)[None, :].repeat(n, 0))
-        return ops[k]
-
-    def resid(Xs, k, rows=None):
-        """Scaled residuals at Xs (n, m, k, ns); a problem outside its tables gets inf."""
+    def resid(Xs, k, rows):
+        """Scaled residuals at Xs (n, m, k, ns) of the problems ``rows`` (n, m): the points
+        any setup needs are evaluated (the others are NaN); a problem outside its tables
+        gets inf (and its error text)."""
+        cols = np.nonzero(rows.any(0))[0]
+        out = np.full((n, m, k, ns), np.nan)
+        if cols.size == 0:
+            return out, None
+        fev[:, cols] += 1
+        if k == ns + 1:
+            jev[:, cols] += 1
+        op = ArrayPoint(np.repeat(A[cols], k)[None, :].repeat(n, 0),
+                        np.repeat(V[cols], k)[None, :].repeat(n, 0))
         try:
-            R = stack.evaluate(Xs.reshape(n, m * k, ns), point(k))
-            return (R / scale).reshape(n, m, k, ns), None
+            R = stack.evaluate(Xs[:, cols].reshape(n, cols.size * k, ns), op)
+            out[:, cols] = (R / scale).reshape(n, cols.size, k, ns)
+            return out, None
         except KinematicsError:
             pass
-        out = np.full((n, m, k, ns), np.inf)
+        out[:, cols] = np.inf
         err = {}
-        idx = zip(*np.nonzero(rows), strict=True) if rows is not None else np.ndindex(n, m)
-        for i, j in idx:
+        for i, j in zip(*np.nonzero(rows), strict=True):
             a = members[i]
             opj = OperatingPoint(float(A[j]), float(V[j]), float(V[j] ** 2 / A[j]))
             try:
@@ -471,7 +498,7 @@ def newton_stacked(stack, members, A, V, X0, options):
                 err[(i, j)] = str(exc)
         return out, err
 
-    def with_jacobian(Xs, rows=None):
+    def with_jacobian(Xs, rows):
         Xb = np.empty((n, m, ns + 1, ns))
         Xb[:, :, 0] = Xs
         Xb[:, :, 1:] = Xs[:, :, None, :] + (eye[None] * hs[:, None, :])[:, None]
@@ -481,9 +508,18 @@ def newton_stacked(stack, members, A, V, X0, options):
             J = np.swapaxes(Rb[:, :, 1:] - R0[:, :, None, :], -1, -2) / hs[:, None, None, :]
         return R0, J, err
 
+    def given_up(err) -> None:
+        """Give up the problems whose evaluation left the kinematic tables."""
+        for (i, j), text in err.items():
+            if not gone[i, j]:
+                gone[i, j] = True
+                msgs[i][j] = f"given up: wheel travel limit: {text}"
+
     X = X0.copy()
-    R, J, err = with_jacobian(X)
-    if err:  # the start put a wheel outside its tables: those start from static attitude
+    R, J, err = with_jacobian(X, np.ones((n, m), bool))
+    if err and give_up:
+        given_up(err)
+    elif err:  # the start put a wheel outside its tables: those start from static attitude
         for (i, j), text in err.items():
             msgs[i][j] = f"start moved to static attitude ({text})"
             X[i, j, STATE.attitude] = 0.0
@@ -494,10 +530,12 @@ def newton_stacked(stack, members, A, V, X0, options):
         R2, J2, _ = with_jacobian(X, rows)
         R, J = np.where(rows[..., None], R2, R), np.where(rows[..., None, None], J2, J)
     norm = np.max(np.abs(R), -1)
+    for i, j in zip(*np.nonzero(np.isfinite(norm)), strict=True):
+        hist[i][j].append(float(norm[i, j]))
     iters = np.zeros((n, m), int)
     stalls = np.zeros((n, m), int)
-    active = np.isfinite(norm) & (norm >= tol)
-    for i, j in zip(*np.nonzero(~np.isfinite(norm)), strict=True):
+    active = np.isfinite(norm) & (norm >= tol) & ~gone
+    for i, j in zip(*np.nonzero(~np.isfinite(norm) & ~gone), strict=True):
         msgs[i][j] = "residual became non-finite"
     for it in range(max_it + 1):
         if it == max_it:
@@ -520,7 +558,7 @@ def newton_stacked(stack, members, A, V, X0, options):
         big = np.max(np.abs(dx[..., STATE.balance]), -1)
         dx = np.where((big > 0.05)[..., None], dx * (0.05 / np.where(big > 0.05, big, 1.0))[..., None],
                       dx)
-        final_guess = norm < _NEAR_CONVERGED
+        final_guess = (norm < _NEAR_CONVERGED) if broyden else np.zeros((n, m), bool)
         t = np.ones((n, m))
         pending = active.copy()
         Xn, Rn, Jn, nn = X.copy(), R.copy(), J.copy(), norm.copy()
@@ -528,29 +566,41 @@ def newton_stacked(stack, members, A, V, X0, options):
         terr: dict = {}
         while pending.any():
             Xt = np.where(pending[..., None], X + t[..., None] * dx, X)
-            Rt, e1 = resid(Xt[:, :, None, :], 1, pending)
-            Rt = Rt[:, :, 0]
+            if t[pending].min() == 1.0 and not final_guess[pending].any():
+                # every trial is a full step far from the answer: each carries its Jacobian
+                # (row 0 is the trial itself), one call
+                Rt, e1 = np.full(R.shape, np.nan), None
+                Rt[pending] = 0.0
+            else:
+                Rt, e1 = resid(Xt[:, :, None, :], 1, pending)
+                Rt = Rt[:, :, 0]
+            if e1 and give_up:
+                given_up(e1)
+                pending &= ~gone
             nt = np.max(np.abs(Rt), -1)
             Jt = J.copy()
             jt = np.zeros((n, m), bool)
             # which trials carry their Jacobian, as the single solve decides
-            broyden = pending & final_guess & (nt >= tol) & (nt < 0.1 * norm)
-            need = pending & ((final_guess & ~(nt < tol) & ~broyden) | (~final_guess & (t == 1.0)))
+            by_update = pending & final_guess & (nt >= tol) & (nt < 0.1 * norm)
+            need = pending & ((final_guess & ~(nt < tol) & ~by_update) | (~final_guess & (t == 1.0)))
             need &= np.isfinite(nt)
-            if broyden.any():
+            if by_update.any():
                 step = Xt - X
                 num = Rt - R - np.einsum("...ij,...j->...i", J, step)
                 den = np.einsum("...i,...i->...", step, step)
                 upd = J + num[..., :, None] * step[..., None, :] / np.where(den > 0, den, 1.0
                                                                             )[..., None, None]
-                Jt = np.where(broyden[..., None, None], upd, Jt)
-                jt |= broyden
+                Jt = np.where(by_update[..., None, None], upd, Jt)
+                jt |= by_update
             if need.any():
                 Rj, Jj, e2 = with_jacobian(Xt, need)
                 Rt = np.where(need[..., None], Rj, Rt)
                 nt = np.where(need, np.max(np.abs(Rj), -1), nt)
                 Jt = np.where(need[..., None, None], Jj, Jt)
                 jt |= need
+                if e2 and give_up:
+                    given_up(e2)
+                    pending &= ~gone
                 for key, text in (e2 or {}).items():
                     terr[key] = text
             jt |= pending & final_guess & (nt < tol)
@@ -564,6 +614,7 @@ def newton_stacked(stack, members, A, V, X0, options):
             pending &= ~take
             t = np.where(pending, 0.5 * t, t)
         iters[active] += 1
+        active &= ~gone
         bad = active & ~np.isfinite(nn)
         for i, j in zip(*np.nonzero(bad), strict=True):
             text = terr.get((i, j))
@@ -576,6 +627,15 @@ def newton_stacked(stack, members, A, V, X0, options):
             msgs[i][j] = (f"Newton stalled: {_MAX_STALLS} steps in a row cut the residual by "
                           f"less than 0.1 % (largest scaled residual {norm[i, j]:.1e})")
         move = active & ~bad & ~stop
+        if give_up:  # a step that cut the residual too little: given up at the new point
+            slow = move & (nn >= tol) & (nn > give_up_descent * norm)
+            for i, j in zip(*np.nonzero(slow), strict=True):
+                msgs[i][j] = (f"given up: a Newton step cut the largest scaled residual only "
+                              f"from {norm[i, j]:.1e} to {nn[i, j]:.1e}")
+                X[i, j], norm[i, j] = Xn[i, j], nn[i, j]
+                hist[i][j].append(float(nn[i, j]))
+            gone |= slow
+            move &= ~slow
         late = move & ~has_j  # accepted after backtracking: the exact Jacobian at the new point
         if late.any():
             Rl, Jl, _ = with_jacobian(Xn, late)
@@ -583,8 +643,19 @@ def newton_stacked(stack, members, A, V, X0, options):
             Jn = np.where(late[..., None, None], Jl, Jn)
             nn = np.where(late, np.max(np.abs(Rl), -1), nn)
         X[move], R[move], J[move], norm[move] = Xn[move], Rn[move], Jn[move], nn[move]
+        for i, j in zip(*np.nonzero(move & np.isfinite(norm)), strict=True):
+            hist[i][j].append(float(norm[i, j]))
         norm = np.where(bad, np.inf, norm)
         active = move & (norm >= tol)
         for i, j in zip(*np.nonzero(move & ~np.isfinite(norm)), strict=True):
             msgs[i][j] = "residual became non-finite"
-    return X, norm, iters, msgs, travel
+    if not records:
+        return X, norm, iters, msgs, travel
+    recs = [[ConvergenceRecord(
+        method="newton", tolerance=tol, iterations=int(iters[i, j]),
+        converged=bool(norm[i, j] < tol), max_scaled_residual=float(norm[i, j]),
+        history=[{"iteration": k, "max_scaled_residual": h} for k, h in enumerate(hist[i][j])],
+        message=msgs[i][j], function_evaluations=int(fev[i, j]),
+        jacobian_evaluations=int(jev[i, j]), travel_limit=travel[i][j])
+        for j in range(m)] for i in range(n)]
+    return X, norm, iters, msgs, travel, recs
