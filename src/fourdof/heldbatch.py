@@ -1,7 +1,7 @@
 """Several held points of one car, solved together as one array problem (the limit search's).
 
 :func:`solve_held_batch` solves M operating points on one held radius (or at one held
-speed) with the solver core's stacked Newton (``fourdof.solver.core.newton_stacked``,
+speed) with the solver core's stacked Newton (``fourdof.solver.stacked.newton_stacked``,
 one setup x M points, each point its own problem with its own line search): one residual
 call evaluates every point at once, which costs about what a single point costs.
 
@@ -69,9 +69,10 @@ def solve_held_batch(vehicle, ays, *, options, radius_m: float | None = None,
     from .result import SolveResult, diagnose_limit
     from .setups.stack import SetupStack
     from .solver import get_assembly
-    from .solver.core import ArrayPoint, newton_stacked
+    from .solver.core import ArrayPoint
     from .solver.options import OperatingPoint
     from .solver.rows import row
+    from .solver.stacked import newton_stacked
 
     ays = [float(a) for a in ays]
     out: list = [None] * len(ays)

@@ -4,7 +4,7 @@ Each setup is the car rebuilt from its file with its own values of the
 overridden keys (``fourdof.vehicle.loader.with_overrides``, so every value is
 validated exactly as ``--set`` validates it). The setups' assemblies are
 stacked (``SetupStack``) and a vectorised Newton method
-(``fourdof.solver.core.newton_stacked``) solves all N × M problems together:
+(``fourdof.solver.stacked.newton_stacked``) solves all N × M problems together:
 each residual call evaluates every problem at once, a Jacobian call every
 problem with its forward-difference perturbations, as an array of shape
 (N, M × k, STATE.size). Each problem keeps its own line search, stall count and
@@ -28,8 +28,8 @@ from ..errors import FourDofError, InputError, KinematicsError
 from ..result import SolveResult, diagnose_limit
 from ..solver.assembly import Assembly
 from ..solver.core import ArrayPoint as _ArrayPoint
-from ..solver.core import newton_stacked
 from ..solver.options import ConvergenceRecord, OperatingPoint, SolveOptions
+from ..solver.stacked import newton_stacked
 from ..state import STATE
 from .stack import SetupStack
 
