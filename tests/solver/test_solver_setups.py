@@ -1,5 +1,6 @@
 """Batched setups (``fourdof.solve_setups``) equal N single solves, member by member."""
 
+import itertools
 from pathlib import Path
 
 import numpy as np
@@ -133,3 +134,58 @@ def test_setups_with_a_kinematic_key_on_a_hardpoint_car():
     # more negative front static camber: more negative front camber under load
     cam = [res.result(i, 0).corners["FR"]["camber_deg"] for i in range(2)]
     assert cam[1] < cam[0]
+
+
+def _stacked_one_car(ays, **kw):
+    """newton_stacked over one setup of formula_ford_a at R 50 m and the single solves."""
+    from fourdof.setups.stack import SetupStack
+    from fourdof.solver import get_assembly
+    from fourdof.solver.options import OperatingPoint, SolveOptions
+    from fourdof.solver.stacked import newton_stacked
+
+    v = fourdof.load_vehicle(REPO / "examples" / "formula_ford_a" / "vehicle.toml")
+    opts = SolveOptions()
+    asm = get_assembly(v, opts)
+    ops = [OperatingPoint.from_any(a * G, None, 50.0) for a in ays]
+    A = np.array([o.lateral_acceleration_m_s2 for o in ops])
+    V = np.array([o.speed_m_s for o in ops])
+    X0 = np.array([asm.initial_state(o) for o in ops])[None]
+    one = [np.array([0])]
+    stack = SetupStack([asm], (one, one), one)
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        out = newton_stacked(stack, [asm], A, V, X0, opts, records=True, **kw)
+    singles = [fourdof.solve(v, ay=a * G, radius=50.0, raise_on_failure=False) for a in ays]
+    return out, singles, opts.tolerance
+
+
+def test_stacked_newton_keeps_one_record_per_problem():
+    (_, norm, iters, msgs, _, recs), singles, tol = _stacked_one_car([0.3, 0.9, 1.2, 3.0])
+    for j, s in enumerate(singles):
+        rec = recs[0][j]
+        h = [e["max_scaled_residual"] for e in rec.history]
+        assert rec.iterations == iters[0, j] == s.convergence.iterations
+        assert rec.converged == bool(norm[0, j] < tol) == s.convergence.converged
+        assert rec.message == msgs[0][j]
+        assert rec.function_evaluations > rec.jacobian_evaluations >= 1
+        if rec.converged:
+            assert len(h) == rec.iterations + 1 and h[-1] == norm[0, j] < tol <= h[0]
+    # each problem counts its own calls: one that takes more steps is evaluated more often
+    by_steps = sorted((r.iterations, r.function_evaluations) for r in recs[0])
+    assert [f for _, f in by_steps] == sorted(f for _, f in by_steps)
+    assert by_steps[0][1] < by_steps[-1][1]
+
+
+def test_stacked_newton_gives_problems_up_early():
+    ays = [0.3, 0.9, 1.6, 3.0]
+    (X, norm, iters, msgs, _, recs), singles, tol = _stacked_one_car(
+        ays, max_iterations=8, give_up_descent=0.3, broyden=False)
+    assert norm[0, 0] < tol and norm[0, 1] < tol  # well below the limit: converged
+    for j in (2, 3):  # past the limit: given up (or capped), never converged
+        assert not norm[0, j] < tol
+        assert msgs[0][j].startswith(("given up", "no convergence in 8"))
+        assert iters[0, j] <= 8
+    for j in (0, 1):  # exact Newton steps: each step cuts the residual by far more than 0.3
+        h = [e["max_scaled_residual"] for e in recs[0][j].history]
+        assert all(b < 0.3 * a for a, b in itertools.pairwise(h))
+        s = singles[j]
+        assert np.allclose(X[0, j], s.state, rtol=1e-6, atol=1e-9)
