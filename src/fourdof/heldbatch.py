@@ -10,13 +10,15 @@ the car can hold (the same checks ``solve`` makes: converged to the tolerance an
 cause from ``fourdof.limits.diagnose``); every other point is returned as ``None``, and
 the caller solves it the ordinary way (``fourdof.limits.solve_held``, continued from its
 neighbour), which gives its answer, its flag and its causes. So the batch never decides
-that a point fails. It gives up on a point early (``None``) as soon as a Newton step cuts
-its residual by less than half (:data:`MIN_DESCENT`) or it has taken ``max_iterations``
-steps: a point that converges in the batch converges quadratically, and one near or past
-the limit goes back to the single solve, which has the stall stop and the full cap.
+that a point fails. It gives up on a point early (``None``) as soon as a Newton step leaves
+its residual above :data:`MIN_DESCENT` times what it was, an evaluation of it leaves the
+kinematic tables, or it has taken ``max_iterations`` steps: a point that converges in the
+batch converges quadratically, and one near or past the limit goes back to the single
+solve, which has the stall stop and the full cap.
 
 The batch is one call of ``newton_stacked`` (its iteration cap ``max_iterations``, its
-early give-up ``give_up_descent`` = :data:`MIN_DESCENT`), which keeps one convergence
+early give-up ``give_up_descent`` = :data:`MIN_DESCENT`, and ``broyden=False``: every step
+with its exact Jacobian, evaluated with the trial in one call), which keeps one convergence
 record per point: its own iteration count, its own largest scaled residual at every
 iteration, the residual calls that evaluated it (``function_evaluations``, plus the final
 evaluation of the answers here; ``jacobian_evaluations`` those that carried its Jacobian
