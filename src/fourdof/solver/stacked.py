@@ -1,0 +1,255 @@
+"""Newton over a stack of setups (``fourdof.setups``): ``newton``'s steps, problem by problem
+in one array, one convergence record per problem.
+
+``newton_stacked`` solves (N setups x M points) problems of a ``SetupStack`` together: one
+residual call evaluates every problem that needs it. The control flow is that of
+``fourdof.solver.core.newton`` per problem (step limit, backtracking, Broyden update near
+the answer, stall stop), so a member lands where its single solve lands. Optional for a
+caller that only accelerates (``fourdof.heldbatch``): an iteration cap, an early give-up
+per problem and exact Jacobians at every step.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import KinematicsError
+from ..state import STATE
+from .core import _MAX_STALLS, _NEAR_CONVERGED, ArrayPoint
+from .options import ConvergenceRecord, OperatingPoint
+
+
+def newton_stacked(stack, members, A, V, X0, options, *, max_iterations: int | None = None,
+                   give_up_descent: float | None = None, broyden: bool = True,
+                   records: bool = False):
+    """Newton over (N, M) problems of a stack of setups, each following ``newton``'s steps.
+
+    ``stack`` is a ``fourdof.setups.SetupStack`` (states (N, B, STATE.size)), ``members``
+    the setups' own assemblies, ``A``/``V`` the M points' lateral accelerations [m/s^2] and
+    speeds [m/s], ``X0`` (N, M, STATE.size) the starts. The control flow is ``newton``'s,
+    per problem and vectorised:
+    the same step limit, backtracking, Broyden update near the answer and stall stop, so
+    each member lands where its single solve lands. A residual call evaluates only the
+    problems (the points of any setup) that need it.
+
+    ``max_iterations`` (default ``options.max_iterations`` or 60) caps each problem's
+    Newton steps. ``give_up_descent`` (optional, a factor in (0, 1)) gives a problem up
+    early: as soon as an accepted step leaves its largest scaled residual above this
+    factor times the one before (not converged), or one of its evaluations leaves the
+    kinematic tables (its start included, which is then not moved to static attitude);
+    its message says so (``"given up: ..."``) and it keeps the last state it reached.
+    ``broyden=False``: every full step is evaluated with its exact Jacobian in one call,
+    near the answer too (no Broyden update): a problem that converges then converges
+    quadratically, which the give-up test assumes.
+
+    Returns (X, norm, iterations, messages, travel-limit texts); with ``records`` also
+    one ``ConvergenceRecord`` per problem ((N, M) nested lists): its own iterations, its
+    largest scaled residual at every iterate (``history``, iteration 0 the start), the
+    residual calls that evaluated it (``function_evaluations``; ``jacobian_evaluations``
+    those that carried its Jacobian perturbations), its message and travel-limit text.
+    """
+    n, m, ns = X0.shape
+    tol = options.tolerance
+    max_it = max_iterations or options.max_iterations or 60
+    give_up = give_up_descent is not None
+    hs = np.broadcast_to(np.full(ns, 1e-7), (n, ns)).copy()
+    hs[:, STATE.loads] = 1e-7 * stack.W.reshape(n, 1)
+    eye = np.eye(ns)
+    msgs = [["" for _ in range(m)] for _ in range(n)]
+    travel: list[list[str | None]] = [[None for _ in range(m)] for _ in range(n)]
+    fev = np.zeros((n, m), int)  # residual calls that evaluated each problem
+    jev = np.zeros((n, m), int)  # ... with its Jacobian perturbations
+    gone = np.zeros((n, m), bool)  # given up (``give_up_descent``)
+    scale = stack.scale.reshape(n, 1, ns)
+
+    def resid(Xs, k, rows):
+        """Scaled residuals at Xs (n, m, k, ns) of the problems ``rows`` (n, m): the points
+        any setup needs are evaluated (the others are NaN); a problem outside its tables
+        gets inf (and its error text)."""
+        cols = np.nonzero(rows.any(0))[0]
+        out = np.full((n, m, k, ns), np.nan)
+        if cols.size == 0:
+            return out, None
+        fev[:, cols] += 1
+        if k == ns + 1:
+            jev[:, cols] += 1
+        op = ArrayPoint(np.repeat(A[cols], k)[None, :].repeat(n, 0),
+                        np.repeat(V[cols], k)[None, :].repeat(n, 0))
+        try:
+            R = stack.evaluate(Xs[:, cols].reshape(n, cols.size * k, ns), op)
+            out[:, cols] = (R / scale).reshape(n, cols.size, k, ns)
+            return out, None
+        except KinematicsError:
+            pass
+        out[:, cols] = np.inf
+        err = {}
+        for i, j in zip(*np.nonzero(rows), strict=True):
+            a = members[i]
+            opj = OperatingPoint(float(A[j]), float(V[j]), float(V[j] ** 2 / A[j]))
+            try:
+                out[i, j] = a.evaluate(Xs[i, j], opj) / a.scale
+            except KinematicsError as exc:
+                err[(i, j)] = str(exc)
+        return out, err
+
+    def with_jacobian(Xs, rows):
+        Xb = np.empty((n, m, ns + 1, ns))
+        Xb[:, :, 0] = Xs
+        Xb[:, :, 1:] = Xs[:, :, None, :] + (eye[None] * hs[:, None, :])[:, None]
+        Rb, err = resid(Xb, ns + 1, rows)
+        R0 = Rb[:, :, 0]
+        with np.errstate(invalid="ignore"):  # inf rows (outside the tables) stay non-finite
+            J = np.swapaxes(Rb[:, :, 1:] - R0[:, :, None, :], -1, -2) / hs[:, None, None, :]
+        return R0, J, err
+
+    def given_up(err) -> None:
+        """Give up the problems whose evaluation left the kinematic tables."""
+        for (i, j), text in err.items():
+            if not gone[i, j]:
+                gone[i, j] = True
+                msgs[i][j] = f"given up: wheel travel limit: {text}"
+
+    X = X0.copy()
+    R, J, err = with_jacobian(X, np.ones((n, m), bool))
+    if err and give_up:
+        given_up(err)
+    elif err:  # the start put a wheel outside its tables: those start from static attitude
+        for (i, j), text in err.items():
+            msgs[i][j] = f"start moved to static attitude ({text})"
+            X[i, j, STATE.attitude] = 0.0
+            X[i, j, STATE.loads] = members[i].Fz_static
+        rows = np.zeros((n, m), bool)
+        for i, j in err:
+            rows[i, j] = True
+        R2, J2, _ = with_jacobian(X, rows)
+        R, J = np.where(rows[..., None], R2, R), np.where(rows[..., None, None], J2, J)
+    norm = np.max(np.abs(R), -1)
+    log = [np.where(np.isfinite(norm), norm, np.nan)]  # each iterate's norm (NaN: none)
+    iters = np.zeros((n, m), int)
+    stalls = np.zeros((n, m), int)
+    active = np.isfinite(norm) & (norm >= tol) & ~gone
+    for i, j in zip(*np.nonzero(~np.isfinite(norm) & ~gone), strict=True):
+        msgs[i][j] = "residual became non-finite"
+    for it in range(max_it + 1):
+        if it == max_it:
+            for i, j in zip(*np.nonzero(active), strict=True):
+                msgs[i][j] = f"no convergence in {max_it} Newton iterations"
+            break
+        if not active.any():
+            break
+        Jr = np.where(active[..., None, None], J, eye)
+        Rr = np.where(active[..., None], R, 0.0)
+        try:
+            dx = np.linalg.solve(Jr, -Rr[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            dx = np.zeros_like(X)
+            for i, j in zip(*np.nonzero(active), strict=True):
+                try:
+                    dx[i, j] = np.linalg.solve(J[i, j], -R[i, j])
+                except np.linalg.LinAlgError:
+                    dx[i, j] = np.linalg.lstsq(J[i, j], -R[i, j], rcond=None)[0]
+        big = np.max(np.abs(dx[..., STATE.balance]), -1)
+        dx = np.where((big > 0.05)[..., None], dx * (0.05 / np.where(big > 0.05, big, 1.0))[..., None],
+                      dx)
+        final_guess = (norm < _NEAR_CONVERGED) if broyden else np.zeros((n, m), bool)
+        t = np.ones((n, m))
+        pending = active.copy()
+        Xn, Rn, Jn, nn = X.copy(), R.copy(), J.copy(), norm.copy()
+        has_j = np.zeros((n, m), bool)
+        terr: dict = {}
+        while pending.any():
+            Xt = np.where(pending[..., None], X + t[..., None] * dx, X)
+            if t[pending].min() == 1.0 and not final_guess[pending].any():
+                # every trial is a full step far from the answer: each carries its Jacobian
+                # (row 0 is the trial itself), one call
+                Rt, e1 = np.full(R.shape, np.nan), None
+                Rt[pending] = 0.0
+            else:
+                Rt, e1 = resid(Xt[:, :, None, :], 1, pending)
+                Rt = Rt[:, :, 0]
+            if e1 and give_up:
+                given_up(e1)
+                pending &= ~gone
+            nt = np.max(np.abs(Rt), -1)
+            Jt = J.copy()
+            jt = np.zeros((n, m), bool)
+            # which trials carry their Jacobian, as the single solve decides
+            by_update = pending & final_guess & (nt >= tol) & (nt < 0.1 * norm)
+            need = pending & ((final_guess & ~(nt < tol) & ~by_update) | (~final_guess & (t == 1.0)))
+            need &= np.isfinite(nt)
+            if by_update.any():
+                step = Xt - X
+                num = Rt - R - np.einsum("...ij,...j->...i", J, step)
+                den = np.einsum("...i,...i->...", step, step)
+                upd = J + num[..., :, None] * step[..., None, :] / np.where(den > 0, den, 1.0
+                                                                            )[..., None, None]
+                Jt = np.where(by_update[..., None, None], upd, Jt)
+                jt |= by_update
+            if need.any():
+                Rj, Jj, e2 = with_jacobian(Xt, need)
+                Rt = np.where(need[..., None], Rj, Rt)
+                nt = np.where(need, np.max(np.abs(Rj), -1), nt)
+                Jt = np.where(need[..., None, None], Jj, Jt)
+                jt |= need
+                if e2 and give_up:
+                    given_up(e2)
+                    pending &= ~gone
+                for key, text in (e2 or {}).items():
+                    terr[key] = text
+            jt |= pending & final_guess & (nt < tol)
+            for key, text in (e1 or {}).items():
+                terr[key] = text
+            ok = np.isfinite(nt) & (nt < (1 - 1e-4 * t) * norm)
+            take = pending & (ok | (t < 1.0 / 64))
+            Xn[take], Rn[take], nn[take] = Xt[take], Rt[take], nt[take]
+            Jn[take] = Jt[take]
+            has_j[take] = jt[take]
+            pending &= ~take
+            t = np.where(pending, 0.5 * t, t)
+        iters[active] += 1
+        active &= ~gone
+        bad = active & ~np.isfinite(nn)
+        for i, j in zip(*np.nonzero(bad), strict=True):
+            text = terr.get((i, j))
+            msgs[i][j] = f"wheel travel limit: {text}" if text else "residual became non-finite"
+            travel[i][j] = text
+        no_descent = active & ~bad & (nn > 0.999 * norm)
+        stalls = np.where(no_descent, stalls + 1, np.where(active & ~bad, 0, stalls))
+        stop = no_descent & (stalls >= _MAX_STALLS)
+        for i, j in zip(*np.nonzero(stop), strict=True):
+            msgs[i][j] = (f"Newton stalled: {_MAX_STALLS} steps in a row cut the residual by "
+                          f"less than 0.1 % (largest scaled residual {norm[i, j]:.1e})")
+        move = active & ~bad & ~stop
+        slow = np.zeros((n, m), bool)
+        if give_up:  # a step that cut the residual too little: given up at the new point
+            slow = move & (nn >= tol) & (nn > give_up_descent * norm)
+            for i, j in zip(*np.nonzero(slow), strict=True):
+                msgs[i][j] = (f"given up: a Newton step cut the largest scaled residual only "
+                              f"from {norm[i, j]:.1e} to {nn[i, j]:.1e}")
+                X[i, j], norm[i, j] = Xn[i, j], nn[i, j]
+            gone |= slow
+            move &= ~slow
+        late = move & ~has_j  # accepted after backtracking: the exact Jacobian at the new point
+        if late.any():
+            Rl, Jl, _ = with_jacobian(Xn, late)
+            Rn = np.where(late[..., None], Rl, Rn)
+            Jn = np.where(late[..., None, None], Jl, Jn)
+            nn = np.where(late, np.max(np.abs(Rl), -1), nn)
+        X[move], R[move], J[move], norm[move] = Xn[move], Rn[move], Jn[move], nn[move]
+        log.append(np.where((move & np.isfinite(norm)) | slow, norm, np.nan))
+        norm = np.where(bad, np.inf, norm)
+        active = move & (norm >= tol)
+        for i, j in zip(*np.nonzero(move & ~np.isfinite(norm)), strict=True):
+            msgs[i][j] = "residual became non-finite"
+    if not records:
+        return X, norm, iters, msgs, travel
+    hist = np.stack(log, -1)
+    recs = [[ConvergenceRecord(
+        method="newton", tolerance=tol, iterations=int(iters[i, j]),
+        converged=bool(norm[i, j] < tol), max_scaled_residual=float(norm[i, j]),
+        history=[{"iteration": k, "max_scaled_residual": float(h)}
+                 for k, h in enumerate(hist[i, j][~np.isnan(hist[i, j])])],
+        message=msgs[i][j], function_evaluations=int(fev[i, j]),
+        jacobian_evaluations=int(jev[i, j]), travel_limit=travel[i][j])
+        for j in range(m)] for i in range(n)]
+    return X, norm, iters, msgs, travel, recs
