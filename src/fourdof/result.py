@@ -89,7 +89,7 @@ class SolveResult:
         """
         R, d = details if details is not None else asm.evaluate(X, op, full=True)
         rec.residuals = STATE.residuals_as_dict(R)
-        rec.max_scaled_residual = float(np.max(np.abs(R / asm.scale)))
+        rec.max_scaled_residual = float(np.abs(R / asm.scale).max())
         limits = list(MODEL_SCOPE)
         if not asm.options.aligning_moment:
             limits.append("tyre aligning moments are not in the yaw balance")

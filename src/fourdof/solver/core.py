@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg.lapack import dgesv as _dgesv
 
 from ..errors import KinematicsError
 from ..state import STATE
@@ -81,6 +82,19 @@ _MAX_STALLS = 3
 _NEAR_CONVERGED = 1e-3
 """Scaled residual below which the next Newton point is evaluated on its own (its Jacobian
 then carried by Broyden's update while the residual keeps falling tenfold a step)."""
+
+
+def _newton_step(J, R) -> np.ndarray:
+    """The Newton step dx solving J dx = -R: LAPACK's dgesv called directly (the routine
+    ``numpy.linalg.solve`` runs, bit for bit, without its wrapper's cost); a singular J, or a
+    step that is not finite, takes ``numpy.linalg.solve`` (least squares where J is singular)."""
+    dx, info = _dgesv(J, -R)[2:]
+    if info == 0 and math.isfinite(float(dx @ dx)):
+        return dx
+    try:
+        return np.linalg.solve(J, -R)
+    except np.linalg.LinAlgError:
+        return np.linalg.lstsq(J, -R, rcond=None)[0]
 
 
 def _max_abs(R) -> float:
@@ -220,12 +234,11 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
         norm = _max_abs(R)
         if _record(rec, it, norm, o.tolerance, max_it, "Newton"):
             break
-        try:
-            dx = np.linalg.solve(J, -R)
-        except np.linalg.LinAlgError:
-            dx = np.linalg.lstsq(J, -R, rcond=None)[0]
+        dx = _newton_step(J, R)
         # limit the steer/slip step to keep the tyres in a sane range
-        big = float(np.abs(dx[STATE.balance]).max())
+        b0, b1 = dx[STATE.balance].tolist()  # the largest |step| of the two (NaN if one is)
+        b0, b1 = abs(b0), abs(b1)
+        big = b0 if b0 > b1 or b0 != b0 else b1
         if big > 0.05:
             dx *= 0.05 / big
         t = 1.0
@@ -257,7 +270,7 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
                     elif nn < 0.1 * norm:
                         # still converging fast: carry the Jacobian by Broyden's update
                         step = Xn - X
-                        Jn = J + np.outer(Rn - R - J @ step, step) / float(step @ step)
+                        Jn = J + (Rn - R - J @ step)[:, None] * step / float(step @ step)
                     elif _accepted(nn, norm, t):
                         # the batch's row 0 is this very evaluation (bit for bit): pay for the
                         # Jacobian only for a trial the line search keeps

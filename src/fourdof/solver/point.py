@@ -14,6 +14,9 @@ from .assembly import Assembly, get_assembly
 from .core import fixed_point, newton
 from .options import ConvergenceRecord, OperatingPoint, SolveOptions
 
+_DEFAULT = SolveOptions()
+"""The default options (frozen: one object serves every call that gives none)."""
+
 
 def solve(vehicle, ay: float | None = None, speed: float | None = None,
           radius: float | None = None, method: str = "newton", *,
@@ -33,7 +36,8 @@ def solve(vehicle, ay: float | None = None, speed: float | None = None,
     with ``raise_on_failure=False`` the flagged result is returned instead.
     """
     if options is None:
-        options = SolveOptions(method=method, **option_kwargs)
+        options = (_DEFAULT if method == "newton" and not option_kwargs
+                   else SolveOptions(method=method, **option_kwargs))
     elif option_kwargs or method != "newton":
         options = replace(options, method=method if method != "newton" else options.method,
                           **option_kwargs)
