@@ -89,7 +89,7 @@ def _newton_step(J, R) -> np.ndarray:
     ``numpy.linalg.solve`` runs, bit for bit, without its wrapper's cost); a singular J, or a
     step that is not finite, takes ``numpy.linalg.solve`` (least squares where J is singular)."""
     dx, info = _dgesv(J, -R)[2:]
-    if info == 0 and math.isfinite(float(dx @ dx)):
+    if info == 0 and math.isfinite(sum(dx.tolist())):  # a sum that overflows: numpy's way
         return dx
     try:
         return np.linalg.solve(J, -R)
@@ -99,7 +99,10 @@ def _newton_step(J, R) -> np.ndarray:
 
 def _max_abs(R) -> float:
     """The largest absolute residual (NaN if any is NaN)."""
-    return float(np.abs(R).max())
+    return float(_maximum(np.abs(R)))
+
+
+_maximum = np.maximum.reduce
 
 
 def _record(rec: ConvergenceRecord, it: int, norm: float, tol: float, max_it: int,
@@ -231,7 +234,7 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
     stalls = 0
     at_end = False  # the last iteration's line search ran to its end
     for it in range(max_it + 1):
-        norm = _max_abs(R)
+        # norm is _max_abs(R) (kept from the step that gave R)
         if _record(rec, it, norm, o.tolerance, max_it, "Newton"):
             break
         dx = _newton_step(J, R)
@@ -263,8 +266,8 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
                         detn = _BatchRow(detn)
                     Rn = Rpn / asm.scale
                     Jn = None  # a backtracking trial: its Jacobian is only wanted if it is kept
-                if final_guess:
                     nn = _max_abs(Rn)
+                if final_guess:
                     if nn < o.tolerance:
                         Jn = J  # converged: the Jacobian is not needed again
                     elif nn < 0.1 * norm:
@@ -277,12 +280,13 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
                         (Rn, Jn, Rpn, detn), calls = _kept_with_jacobian(asm, Xn, op, t, jac_last)
                         nfev += calls
                         n_jac += 1
-                elif t >= 1.0 and (t not in pre or _accepted(_max_abs(Rn), norm, t)):
+                        nn = _max_abs(Rn)
+                elif t >= 1.0 and (t not in pre or _accepted(nn, norm, t)):
                     # the full step with its Jacobian (a prefetched one only when it is kept:
                     # the Jacobian's perturbations may leave the tables, which rejects it)
                     Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
                     n_jac += 1
-                nn = _max_abs(Rn)
+                    nn = _max_abs(Rn)
             except KinematicsError as exc:  # a trial point outside the kinematic tables
                 travel_error, nn = str(exc), math.inf
             nfev += 1
@@ -310,7 +314,8 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
             (Rn, Jn, Rpn, detn), calls = _kept_with_jacobian(asm, Xn, op, t, jac_last)
             nfev += calls
             n_jac += 1
-        X, R, J, Rp, det = Xn, Rn, Jn, Rpn, detn
+            nn = _max_abs(Rn)
+        X, R, J, Rp, det, norm = Xn, Rn, Jn, Rpn, detn, nn
         at_end = t == _LAST
         rec.iterations = it + 1
     rec.function_evaluations = nfev
