@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg.lapack import dgesv as _dgesv
 
 from ..errors import KinematicsError
 from ..state import STATE
@@ -83,9 +84,25 @@ _NEAR_CONVERGED = 1e-3
 then carried by Broyden's update while the residual keeps falling tenfold a step)."""
 
 
+def _newton_step(J, R) -> np.ndarray:
+    """The Newton step dx solving J dx = -R: LAPACK's dgesv called directly (the routine
+    ``numpy.linalg.solve`` runs, bit for bit, without its wrapper's cost); a singular J, or a
+    step that is not finite, takes ``numpy.linalg.solve`` (least squares where J is singular)."""
+    dx, info = _dgesv(J, -R)[2:]
+    if info == 0 and math.isfinite(sum(dx.tolist())):  # a sum that overflows: numpy's way
+        return dx
+    try:
+        return np.linalg.solve(J, -R)
+    except np.linalg.LinAlgError:
+        return np.linalg.lstsq(J, -R, rcond=None)[0]
+
+
 def _max_abs(R) -> float:
     """The largest absolute residual (NaN if any is NaN)."""
-    return float(np.abs(R).max())
+    return float(_maximum(np.abs(R)))
+
+
+_maximum = np.maximum.reduce
 
 
 def _record(rec: ConvergenceRecord, it: int, norm: float, tol: float, max_it: int,
@@ -217,15 +234,14 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
     stalls = 0
     at_end = False  # the last iteration's line search ran to its end
     for it in range(max_it + 1):
-        norm = _max_abs(R)
+        # norm is _max_abs(R) (kept from the step that gave R)
         if _record(rec, it, norm, o.tolerance, max_it, "Newton"):
             break
-        try:
-            dx = np.linalg.solve(J, -R)
-        except np.linalg.LinAlgError:
-            dx = np.linalg.lstsq(J, -R, rcond=None)[0]
+        dx = _newton_step(J, R)
         # limit the steer/slip step to keep the tyres in a sane range
-        big = float(np.abs(dx[STATE.balance]).max())
+        b0, b1 = dx[STATE.balance].tolist()  # the largest |step| of the two (NaN if one is)
+        b0, b1 = abs(b0), abs(b1)
+        big = b0 if b0 > b1 or b0 != b0 else b1
         if big > 0.05:
             dx *= 0.05 / big
         t = 1.0
@@ -250,26 +266,27 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
                         detn = _BatchRow(detn)
                     Rn = Rpn / asm.scale
                     Jn = None  # a backtracking trial: its Jacobian is only wanted if it is kept
-                if final_guess:
                     nn = _max_abs(Rn)
+                if final_guess:
                     if nn < o.tolerance:
                         Jn = J  # converged: the Jacobian is not needed again
                     elif nn < 0.1 * norm:
                         # still converging fast: carry the Jacobian by Broyden's update
                         step = Xn - X
-                        Jn = J + np.outer(Rn - R - J @ step, step) / float(step @ step)
+                        Jn = J + (Rn - R - J @ step)[:, None] * step / float(step @ step)
                     elif _accepted(nn, norm, t):
                         # the batch's row 0 is this very evaluation (bit for bit): pay for the
                         # Jacobian only for a trial the line search keeps
                         (Rn, Jn, Rpn, detn), calls = _kept_with_jacobian(asm, Xn, op, t, jac_last)
                         nfev += calls
                         n_jac += 1
-                elif t >= 1.0 and (t not in pre or _accepted(_max_abs(Rn), norm, t)):
+                        nn = _max_abs(Rn)
+                elif t >= 1.0 and (t not in pre or _accepted(nn, norm, t)):
                     # the full step with its Jacobian (a prefetched one only when it is kept:
                     # the Jacobian's perturbations may leave the tables, which rejects it)
                     Rn, Jn, Rpn, detn = _batch_with_jacobian(asm, Xn, op)
                     n_jac += 1
-                nn = _max_abs(Rn)
+                    nn = _max_abs(Rn)
             except KinematicsError as exc:  # a trial point outside the kinematic tables
                 travel_error, nn = str(exc), math.inf
             nfev += 1
@@ -297,7 +314,8 @@ def newton(asm: Assembly, op, X0, rec: ConvergenceRecord, restart=None):
             (Rn, Jn, Rpn, detn), calls = _kept_with_jacobian(asm, Xn, op, t, jac_last)
             nfev += calls
             n_jac += 1
-        X, R, J, Rp, det = Xn, Rn, Jn, Rpn, detn
+            nn = _max_abs(Rn)
+        X, R, J, Rp, det, norm = Xn, Rn, Jn, Rpn, detn, nn
         at_end = t == _LAST
         rec.iterations = it + 1
     rec.function_evaluations = nfev
