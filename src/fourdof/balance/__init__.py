@@ -16,6 +16,11 @@ from __future__ import annotations
 import numpy as np
 
 
+def _sum(a):
+    """Sum over the last axis: ``a.sum(-1)``, the same reduction without the method's wrapper."""
+    return np.add.reduce(a, -1)
+
+
 def wheel_steer_front(delta, track_m: float, wheelbase_m: float, ackermann: float):
     """Road-wheel steer of the (left, right) front wheels [rad] from the steer input [rad].
 
@@ -62,8 +67,8 @@ def balance_residuals(fx_v, fy_v, mz, x, y, mass_kg: float, accel, beta, x_cg: f
     Moments are taken about the CG (x_cg, y_cg), where the inertial force acts,
     so the steady-state yaw balance is simply ΣMz = 0.
     """
-    r_y = fy_v.sum(-1) - mass_kg * accel * np.cos(beta)
-    r_mz = ((x - x_cg) * fy_v - (y - y_cg) * fx_v + mz).sum(-1)
+    r_y = _sum(fy_v) - mass_kg * accel * np.cos(beta)
+    r_mz = _sum((x - x_cg) * fy_v - (y - y_cg) * fx_v + mz)
     return r_y, r_mz
 
 

@@ -35,6 +35,11 @@ import math
 import numpy as np
 
 
+def _sum(a):
+    """Sum over the last axis: ``a.sum(-1)``, the same reduction without the method's wrapper."""
+    return np.add.reduce(a, -1)
+
+
 def unsprung_transfer(m_u_axle_kg: float, h_u_m: float, track_m: float, accel):
     """Unsprung load transfer (left, right) [N] of one axle at lateral acceleration [m/s^2]."""
     du = m_u_axle_kg * np.asarray(accel, float) * h_u_m / track_m
@@ -55,9 +60,24 @@ def half_body_roll_residual(mass_kg: float, accel, cg_height_m: float, rc_height
     travel lever arms ``y cos(phi)`` (virtual work) plus the jacking loads of
     the force lines at the contact patches.
     """
+    return half_body_roll_residual_from(half_body_weight_terms(mass_kg, cg_y_static_m, g), mass_kg,
+                                        accel, cg_height_m, rc_height, phi, suspension_moment,
+                                        torsion)
+
+
+def half_body_weight_terms(mass_kg, cg_y_static_m, g: float):
+    """The constant parts of ``half_body_roll_residual``: (weight ``m g`` [N], the static
+    weight's moment ``-m g y_cg`` [N m]), for ``half_body_roll_residual_from``."""
+    return mass_kg * g, -mass_kg * g * cg_y_static_m
+
+
+def half_body_roll_residual_from(weight_terms, mass_kg, accel, cg_height_m, rc_height, phi,
+                                 suspension_moment, torsion):
+    """``half_body_roll_residual`` [N m] with its constant parts (``half_body_weight_terms``)
+    computed once: inertia, overturning, suspension, static weight and torsion moments."""
+    mg, weight = weight_terms
     inertia = mass_kg * accel * cg_height_m
-    overturn = mass_kg * g * (cg_height_m - rc_height) * np.sin(phi)
-    weight = -mass_kg * g * cg_y_static_m
+    overturn = mg * (cg_height_m - rc_height) * np.sin(phi)
     return inertia + overturn + suspension_moment + weight + torsion
 
 
@@ -100,8 +120,8 @@ def heave_pitch_residuals(suspension_N, x_m, wheelbase_m, downforce_front_N, dow
     The change of suspension force (elastic + jacking) at each corner carries the
     downforce: ``Σ(dQ + J) = D_f + D_r`` and ``Σ x (dQ + J) = -L D_r`` (rear axle at x = -L).
     """
-    vertical = suspension_N.sum(-1) - (downforce_front_N + downforce_rear_N)
-    pitch = (x_m * suspension_N).sum(-1) + wheelbase_m * downforce_rear_N
+    vertical = _sum(suspension_N) - (downforce_front_N + downforce_rear_N)
+    pitch = _sum(x_m * suspension_N) + wheelbase_m * downforce_rear_N
     return vertical, pitch
 
 
@@ -112,8 +132,8 @@ def suspension_roll_moment(y_static_m, phi, static_sprung_load_N, elastic_N, y_c
     ``y cos(phi)`` (virtual work), the jacking loads at the contact patches.
     """
     lever = y_static_m * np.cos(phi)[..., None]
-    return ((lever * (static_sprung_load_N + elastic_N)).sum(-1)
-            + (np.asarray(y_cp_m) * jacking_N).sum(-1))
+    return (_sum(lever * (static_sprung_load_N + elastic_N))
+            + _sum(np.asarray(y_cp_m) * jacking_N))
 
 
 def wheel_loads(static_load_N, elastic_N, jacking_N, unsprung_N):

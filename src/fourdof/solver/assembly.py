@@ -14,7 +14,7 @@ the block that owns it and hands its named outputs to the next block::
       -> springs.elastic_total_from              travel, IR -> elastic wheel forces
       -> roll.heave_pitch_residuals              vertical and pitch equilibrium
       -> roll.suspension_roll_moment /
-         half_body_roll_residual, chassis.*      each half-body's roll balance, torsion
+         half_body_roll_residual_from, chassis.*  each half-body's roll balance, torsion
       -> roll.wheel_loads                        Fz = static + dQ + J + U
 
 Every residual sits at its family's index of ``fourdof.state.STATE``. Parameters
@@ -189,7 +189,10 @@ class Assembly:
             c = self.__dict__["_pairs"] = (pair(self.y0), pair(self.Q_static),
                                            np.asarray(self.h_s, float)[..., None],
                                            k if np.ndim(k) == 0 else np.asarray(k)[..., None],
-                                           springs.axle_pair(*self.elastic))
+                                           springs.axle_pair(*self.elastic),
+                                           roll.half_body_weight_terms(self.m_half,
+                                                                       self.y_cg_half, G0),
+                                           self.W * self.L)
         return c
 
     # -- the chain --------------------------------------------------------------------
@@ -247,7 +250,7 @@ class Assembly:
         f_link = roll.link_forces(fy_v, self.m_u, ay_v)
         unspr = self._unsprung_coef * ay_v[..., None]
         if body_on:
-            y0_p, q_p, h_s, k_ch, elastic_p = self._pair_constants()
+            y0_p, q_p, h_s, k_ch, elastic_p, weight_p, moment_scale = self._pair_constants()
             pair = Fz.shape[:-1] + (2, 2)
             if all(c.spring_jacobian is None and c.bar_jacobian is None
                    and c.jacking_matrix is None for c in chs):
@@ -277,11 +280,11 @@ class Assembly:
             rc = np.empty(phi.shape)
             rc[..., 0] = chs[0].roll_centre_height_m
             rc[..., 1] = chs[1].roll_centre_height_m
-            rr = roll.half_body_roll_residual(self.m_half, ay_v[..., None], h_s, rc, phi, m_susp,
-                                              self.y_cg_half, torsion, G0)
+            rr = roll.half_body_roll_residual_from(weight_p, self.m_half, ay_v[..., None], h_s,
+                                                   rc, phi, m_susp, torsion)
             R[..., STATE.roll_moment_front], R[..., STATE.roll_moment_rear] = \
                 chassis.roll_residuals(rr[..., 0], rr[..., 1], phi[..., 0], phi[..., 1],
-                                       self.rigid, self.W * self.L)
+                                       self.rigid, moment_scale)
             fz_model = roll.wheel_loads(self.Fz_static, dq, jack, unspr)
         else:
             (R[..., STATE.vertical_force], R[..., STATE.pitch_moment],
