@@ -8,6 +8,10 @@ The travel itself is the roll block's (``fourdof.roll.wheel_travel``).
 
 from __future__ import annotations
 
+from ..conventions import SIDE_SIGN
+
+_MINUS_SIDE_SIGN = -SIDE_SIGN  # the four corners' -side_sign, negated once
+
 
 def road_camber(body_camber_rad, roll_rad, side_sign):
     """Camber to the road [rad]: the body camber less the roll at the corner's side."""
@@ -16,4 +20,5 @@ def road_camber(body_camber_rad, roll_rad, side_sign):
 
 def inclination(camber_rad, side_sign):
     """Tyre inclination (ISO-W) [rad] from the vehicle camber of a corner on side ``side_sign``."""
-    return -side_sign * camber_rad
+    minus = _MINUS_SIDE_SIGN if side_sign is SIDE_SIGN else -side_sign
+    return minus * camber_rad

@@ -32,7 +32,7 @@ from .. import balance, chassis, roll, springs
 from ..conventions import G0, SIDE_SIGN
 from ..errors import InputError, KinematicsError
 from ..kinematics import wheel
-from ..kinematics.base import AxleChannels, static_state
+from ..kinematics.base import static_state
 from ..registry import reused
 from ..state import STATE
 from ..tire.base import TireForces
@@ -46,6 +46,18 @@ _AXLE_OF_CORNER = np.array([0, 0, 1, 1])
 _HEAVE_ROLL_OF_CORNER = np.concatenate([np.arange(STATE.heave.start, STATE.heave.stop),
                                         np.arange(STATE.roll.start, STATE.roll.stop)]
                                        )[np.concatenate([_AXLE_OF_CORNER, 2 + _AXLE_OF_CORNER])]
+
+
+class _UncoupledChannels:
+    """Both axles' packed channels (..., 2 axles, 2 sides, 8) as the springs and roll blocks
+    read an ``AxleChannels`` without installation Jacobians or jacking matrix (built once
+    per evaluation, so kept lighter than the frozen dataclass)."""
+
+    __slots__ = ("values",)
+    spring_jacobian = bar_jacobian = jacking_matrix = None
+
+    def __init__(self, values) -> None:
+        self.values = values
 
 
 class Assembly:
@@ -214,10 +226,11 @@ class Assembly:
             V = np.asarray(V, float)[..., None]
             r = np.asarray(r, float)[..., None]
         ay_v = a * np.cos(beta)
+        ay_c = ay_v[..., None]
         body_on = o.loads == "full"
         kin_on = o.kinematics == "full"
         # roll block's travel (heave, roll, tyre deflection), then the kinematics block
-        zp = X[..., _HEAVE_ROLL_OF_CORNER]  # each corner's axle heave, then its axle roll
+        zp = X.take(_HEAVE_ROLL_OF_CORNER, -1)  # each corner's axle heave, then its axle roll
         zc, phic = zp[..., :4], zp[..., 4:]
         travel = roll.wheel_travel(zc, phic, Fz, self.Fz_static, self.y0, self.compliance)
         travel_k = travel if kin_on else np.zeros_like(travel)
@@ -248,16 +261,17 @@ class Assembly:
         df, dr_ = self._downforce(V)
         # roll / load-transfer block (with springs & bars and chassis)
         f_link = roll.link_forces(fy_v, self.m_u, ay_v)
-        unspr = self._unsprung_coef * ay_v[..., None]
+        unspr = self._unsprung_coef * ay_c
         if body_on:
             y0_p, q_p, h_s, k_ch, elastic_p, weight_p, moment_scale = self._pair_constants()
             pair = Fz.shape[:-1] + (2, 2)
-            if all(c.spring_jacobian is None and c.bar_jacobian is None
-                   and c.jacking_matrix is None for c in chs):
+            c0, c1 = chs
+            if (c0.spring_jacobian is None and c0.bar_jacobian is None
+                    and c0.jacking_matrix is None and c1.spring_jacobian is None
+                    and c1.bar_jacobian is None and c1.jacking_matrix is None):
                 # uncoupled corners: both axles' springs & bars and jacking in one call each,
                 # on (..., 2 axles, 2 sides) pairs
-                ch_p = AxleChannels(kv.reshape(pair + kv.shape[-1:]), None, None, None,
-                                    None, None)
+                ch_p = _UncoupledChannels(kv.reshape(pair + kv.shape[-1:]))
                 dq_p = springs.elastic_total_from(elastic_p, ch_p, travel.reshape(pair))
                 jack_p = roll.jacking_loads(ch_p, f_link.reshape(pair))
                 y_cp_p = ch_p.values[..., 2]
@@ -280,7 +294,7 @@ class Assembly:
             rc = np.empty(phi.shape)
             rc[..., 0] = chs[0].roll_centre_height_m
             rc[..., 1] = chs[1].roll_centre_height_m
-            rr = roll.half_body_roll_residual_from(weight_p, self.m_half, ay_v[..., None], h_s,
+            rr = roll.half_body_roll_residual_from(weight_p, self.m_half, ay_c, h_s,
                                                    rc, phi, m_susp, torsion)
             R[..., STATE.roll_moment_front], R[..., STATE.roll_moment_rear] = \
                 chassis.roll_residuals(rr[..., 0], rr[..., 1], phi[..., 0], phi[..., 1],
