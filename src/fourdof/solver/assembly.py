@@ -216,7 +216,6 @@ class Assembly:
         o = self.options
         X = np.asarray(X, float)
         delta, beta = X[..., STATE.steer], X[..., STATE.body_slip]
-        z = X[..., STATE.heave]
         phi = X[..., STATE.roll]
         Fz = X[..., STATE.loads]
         a = op.lateral_acceleration_m_s2
@@ -303,7 +302,7 @@ class Assembly:
         else:
             (R[..., STATE.vertical_force], R[..., STATE.pitch_moment],
              R[..., STATE.roll_moment_front], R[..., STATE.roll_moment_rear]) = \
-                roll.held_attitude_residuals(z, phi, self.W, self.L)
+                roll.held_attitude_residuals(X[..., STATE.heave], phi, self.W, self.L)
             aero = roll.aero_corner_loads(df, dr_)
             if o.loads == "rigid_split":
                 fz_model, dq = roll.rigid_split_loads(fy_v, self.cg_height, self.track,
@@ -312,7 +311,7 @@ class Assembly:
                 fz_model, dq = roll.static_loads(self.Fz_static, aero, Fz.shape)
             unspr = np.zeros_like(Fz)
             jack = np.zeros_like(Fz)
-        R[..., STATE.wheel_loads] = Fz - fz_model
+        np.subtract(Fz, fz_model, out=R[..., STATE.wheel_loads])
         if not full:
             return R
         return R, dict(alpha=alpha, gamma=gamma, camber=camber, steer=steer, fy=fy, fy_v=fy_v,
