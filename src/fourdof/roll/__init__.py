@@ -104,9 +104,9 @@ def jacking_loads(ch, link_force_N):
     G = ch.jacking_matrix
     if G is None:
         return ch.values[..., 3] * link_force_N
-    f0, f1 = link_force_N[..., 0], link_force_N[..., 1]
-    return np.stack([G[..., 0, 0] * f0 + G[..., 0, 1] * f1,
-                     G[..., 1, 0] * f0 + G[..., 1, 1] * f1], -1)
+    # J_i = G_i0 F_0 + G_i1 F_1: the four products in one array, then the two sums
+    p = G * link_force_N[..., None, :]
+    return p[..., 0] + p[..., 1]
 
 
 def link_forces(fy_vehicle_N, unsprung_corner_kg, accel):

@@ -105,8 +105,11 @@ def elastic_terms(c: ElasticConstants, ch, travel):
     v = ch.values
     fs = c.preload_N + c.spring_rate_N_per_m * v[..., 4]
     J = ch.spring_jacobian
-    q = (fs * v[..., 5] if J is None
-         else fs[..., 0, None] * J[..., 0, :] + fs[..., 1, None] * J[..., 1, :])
+    if J is None:
+        q = fs * v[..., 5]
+    else:  # Q_j = F_0 J_0j + F_1 J_1j: the four products in one array, then the two sums
+        p = fs[..., None] * J
+        q = p[..., 0, :] + p[..., 1, :]
     spring = q - c.static_generalised_N
     bar = None
     if c.has_bar:
