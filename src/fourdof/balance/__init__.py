@@ -35,26 +35,34 @@ def wheel_steer_front(delta, track_m: float, wheelbase_m: float, ackermann: floa
     return d + extra, d - extra
 
 
-def slip_angles(speed, beta, yaw_rate, x, y, steer):
+def steer_rotation(steer):
+    """(cos, sin) of each wheel's steer [rad]: the rotation between the wheel's heading frame
+    and the vehicle frame, computed once for ``slip_angles`` and ``to_vehicle_frame``."""
+    return np.cos(steer), np.sin(steer)
+
+
+def slip_angles(speed, beta, yaw_rate, x, y, steer, rotation=None):
     """ISO-W slip angle [rad] of contact patches at (x, y) [m] of wheels steered by ``steer`` [rad].
 
     The contact-patch velocity is V (cos β, sin β) + r × p, expressed in the
-    wheel's heading frame; α = atan2(v_sy, v_x).
+    wheel's heading frame; α = atan2(v_sy, v_x). ``rotation`` is ``steer_rotation(steer)``
+    where the caller already has it.
     """
     vx = speed * np.cos(beta) - yaw_rate * y
     vy = speed * np.sin(beta) + yaw_rate * x
-    c, s = np.cos(steer), np.sin(steer)
+    c, s = steer_rotation(steer) if rotation is None else rotation
     vxw = vx * c + vy * s
     vyw = vy * c - vx * s
     return np.arctan2(vyw, vxw)
 
 
-def to_vehicle_frame(fx, fy, steer):
+def to_vehicle_frame(fx, fy, steer, rotation=None):
     """Wheel-frame (Fx, Fy) [N] rotated by the wheel's steer into the vehicle frame.
 
     ``fx`` may be the number 0 (free-rolling wheels): the rotation of Fy alone.
+    ``rotation`` is ``steer_rotation(steer)`` where the caller already has it.
     """
-    c, s = np.cos(steer), np.sin(steer)
+    c, s = steer_rotation(steer) if rotation is None else rotation
     if isinstance(fx, int | float) and fx == 0:
         return -(fy * s), fy * c
     return fx * c - fy * s, fx * s + fy * c

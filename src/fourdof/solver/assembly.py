@@ -242,7 +242,8 @@ class Assembly:
         camber = wheel.road_camber(kv[..., 0], phic if body_on else np.zeros_like(phic),
                                    SIDE_SIGN)
         gamma = wheel.inclination(camber, SIDE_SIGN)
-        alpha = balance.slip_angles(V, beta[..., None], r, self.x, y_cp, steer)
+        rot = balance.steer_rotation(steer)
+        alpha = balance.slip_angles(V, beta[..., None], r, self.x, y_cp, steer, rot)
         V = op.speed_m_s
         # tyre block
         fz_t = np.maximum(Fz, 0.0)
@@ -251,7 +252,7 @@ class Assembly:
             fx, fy, kappa = self._combined_drive(alpha, gamma, fz_t, steer, fy, beta, a, V)
         else:
             fx, kappa = 0.0, None
-        fx_v, fy_v = balance.to_vehicle_frame(fx, fy, steer)
+        fx_v, fy_v = balance.to_vehicle_frame(fx, fy, steer, rot)
         r_y, r_mz = balance.balance_residuals(fx_v, fy_v, mz, self.x, y_cp, self.m, a, beta,
                                               self.x_cg, self.y_cg)
         R = np.empty(delta.shape + (STATE.size,))
