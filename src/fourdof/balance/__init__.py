@@ -16,6 +16,11 @@ from __future__ import annotations
 import numpy as np
 
 
+def _sum(a):
+    """Sum over the last axis: ``a.sum(-1)``, the same reduction without the method's wrapper."""
+    return np.add.reduce(a, -1)
+
+
 def wheel_steer_front(delta, track_m: float, wheelbase_m: float, ackermann: float):
     """Road-wheel steer of the (left, right) front wheels [rad] from the steer input [rad].
 
@@ -30,26 +35,34 @@ def wheel_steer_front(delta, track_m: float, wheelbase_m: float, ackermann: floa
     return d + extra, d - extra
 
 
-def slip_angles(speed, beta, yaw_rate, x, y, steer):
+def steer_rotation(steer):
+    """(cos, sin) of each wheel's steer [rad]: the rotation between the wheel's heading frame
+    and the vehicle frame, computed once for ``slip_angles`` and ``to_vehicle_frame``."""
+    return np.cos(steer), np.sin(steer)
+
+
+def slip_angles(speed, beta, yaw_rate, x, y, steer, rotation=None):
     """ISO-W slip angle [rad] of contact patches at (x, y) [m] of wheels steered by ``steer`` [rad].
 
     The contact-patch velocity is V (cos β, sin β) + r × p, expressed in the
-    wheel's heading frame; α = atan2(v_sy, v_x).
+    wheel's heading frame; α = atan2(v_sy, v_x). ``rotation`` is ``steer_rotation(steer)``
+    where the caller already has it.
     """
     vx = speed * np.cos(beta) - yaw_rate * y
     vy = speed * np.sin(beta) + yaw_rate * x
-    c, s = np.cos(steer), np.sin(steer)
+    c, s = steer_rotation(steer) if rotation is None else rotation
     vxw = vx * c + vy * s
     vyw = vy * c - vx * s
     return np.arctan2(vyw, vxw)
 
 
-def to_vehicle_frame(fx, fy, steer):
+def to_vehicle_frame(fx, fy, steer, rotation=None):
     """Wheel-frame (Fx, Fy) [N] rotated by the wheel's steer into the vehicle frame.
 
     ``fx`` may be the number 0 (free-rolling wheels): the rotation of Fy alone.
+    ``rotation`` is ``steer_rotation(steer)`` where the caller already has it.
     """
-    c, s = np.cos(steer), np.sin(steer)
+    c, s = steer_rotation(steer) if rotation is None else rotation
     if isinstance(fx, int | float) and fx == 0:
         return -(fy * s), fy * c
     return fx * c - fy * s, fx * s + fy * c
@@ -62,8 +75,8 @@ def balance_residuals(fx_v, fy_v, mz, x, y, mass_kg: float, accel, beta, x_cg: f
     Moments are taken about the CG (x_cg, y_cg), where the inertial force acts,
     so the steady-state yaw balance is simply ΣMz = 0.
     """
-    r_y = fy_v.sum(-1) - mass_kg * accel * np.cos(beta)
-    r_mz = ((x - x_cg) * fy_v - (y - y_cg) * fx_v + mz).sum(-1)
+    r_y = _sum(fy_v) - mass_kg * accel * np.cos(beta)
+    r_mz = _sum((x - x_cg) * fy_v - (y - y_cg) * fx_v + mz)
     return r_y, r_mz
 
 

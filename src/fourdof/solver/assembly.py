@@ -14,7 +14,7 @@ the block that owns it and hands its named outputs to the next block::
       -> springs.elastic_total_from              travel, IR -> elastic wheel forces
       -> roll.heave_pitch_residuals              vertical and pitch equilibrium
       -> roll.suspension_roll_moment /
-         half_body_roll_residual, chassis.*      each half-body's roll balance, torsion
+         half_body_roll_residual_from, chassis.*  each half-body's roll balance, torsion
       -> roll.wheel_loads                        Fz = static + dQ + J + U
 
 Every residual sits at its family's index of ``fourdof.state.STATE``. Parameters
@@ -32,7 +32,7 @@ from .. import balance, chassis, roll, springs
 from ..conventions import G0, SIDE_SIGN
 from ..errors import InputError, KinematicsError
 from ..kinematics import wheel
-from ..kinematics.base import AxleChannels, static_state
+from ..kinematics.base import static_state
 from ..registry import reused
 from ..state import STATE
 from ..tire.base import TireForces
@@ -46,6 +46,18 @@ _AXLE_OF_CORNER = np.array([0, 0, 1, 1])
 _HEAVE_ROLL_OF_CORNER = np.concatenate([np.arange(STATE.heave.start, STATE.heave.stop),
                                         np.arange(STATE.roll.start, STATE.roll.stop)]
                                        )[np.concatenate([_AXLE_OF_CORNER, 2 + _AXLE_OF_CORNER])]
+
+
+class _UncoupledChannels:
+    """Both axles' packed channels (..., 2 axles, 2 sides, 8) as the springs and roll blocks
+    read an ``AxleChannels`` without installation Jacobians or jacking matrix (built once
+    per evaluation, so kept lighter than the frozen dataclass)."""
+
+    __slots__ = ("values",)
+    spring_jacobian = bar_jacobian = jacking_matrix = None
+
+    def __init__(self, values) -> None:
+        self.values = values
 
 
 class Assembly:
@@ -189,7 +201,10 @@ class Assembly:
             c = self.__dict__["_pairs"] = (pair(self.y0), pair(self.Q_static),
                                            np.asarray(self.h_s, float)[..., None],
                                            k if np.ndim(k) == 0 else np.asarray(k)[..., None],
-                                           springs.axle_pair(*self.elastic))
+                                           springs.axle_pair(*self.elastic),
+                                           roll.half_body_weight_terms(self.m_half,
+                                                                       self.y_cg_half, G0),
+                                           self.W * self.L)
         return c
 
     # -- the chain --------------------------------------------------------------------
@@ -201,7 +216,6 @@ class Assembly:
         o = self.options
         X = np.asarray(X, float)
         delta, beta = X[..., STATE.steer], X[..., STATE.body_slip]
-        z = X[..., STATE.heave]
         phi = X[..., STATE.roll]
         Fz = X[..., STATE.loads]
         a = op.lateral_acceleration_m_s2
@@ -211,10 +225,11 @@ class Assembly:
             V = np.asarray(V, float)[..., None]
             r = np.asarray(r, float)[..., None]
         ay_v = a * np.cos(beta)
+        ay_c = ay_v[..., None]
         body_on = o.loads == "full"
         kin_on = o.kinematics == "full"
         # roll block's travel (heave, roll, tyre deflection), then the kinematics block
-        zp = X[..., _HEAVE_ROLL_OF_CORNER]  # each corner's axle heave, then its axle roll
+        zp = X.take(_HEAVE_ROLL_OF_CORNER, -1)  # each corner's axle heave, then its axle roll
         zc, phic = zp[..., :4], zp[..., 4:]
         travel = roll.wheel_travel(zc, phic, Fz, self.Fz_static, self.y0, self.compliance)
         travel_k = travel if kin_on else np.zeros_like(travel)
@@ -227,7 +242,8 @@ class Assembly:
         camber = wheel.road_camber(kv[..., 0], phic if body_on else np.zeros_like(phic),
                                    SIDE_SIGN)
         gamma = wheel.inclination(camber, SIDE_SIGN)
-        alpha = balance.slip_angles(V, beta[..., None], r, self.x, y_cp, steer)
+        rot = balance.steer_rotation(steer)
+        alpha = balance.slip_angles(V, beta[..., None], r, self.x, y_cp, steer, rot)
         V = op.speed_m_s
         # tyre block
         fz_t = np.maximum(Fz, 0.0)
@@ -236,7 +252,7 @@ class Assembly:
             fx, fy, kappa = self._combined_drive(alpha, gamma, fz_t, steer, fy, beta, a, V)
         else:
             fx, kappa = 0.0, None
-        fx_v, fy_v = balance.to_vehicle_frame(fx, fy, steer)
+        fx_v, fy_v = balance.to_vehicle_frame(fx, fy, steer, rot)
         r_y, r_mz = balance.balance_residuals(fx_v, fy_v, mz, self.x, y_cp, self.m, a, beta,
                                               self.x_cg, self.y_cg)
         R = np.empty(delta.shape + (STATE.size,))
@@ -245,16 +261,17 @@ class Assembly:
         df, dr_ = self._downforce(V)
         # roll / load-transfer block (with springs & bars and chassis)
         f_link = roll.link_forces(fy_v, self.m_u, ay_v)
-        unspr = self._unsprung_coef * ay_v[..., None]
+        unspr = self._unsprung_coef * ay_c
         if body_on:
-            y0_p, q_p, h_s, k_ch, elastic_p = self._pair_constants()
+            y0_p, q_p, h_s, k_ch, elastic_p, weight_p, moment_scale = self._pair_constants()
             pair = Fz.shape[:-1] + (2, 2)
-            if all(c.spring_jacobian is None and c.bar_jacobian is None
-                   and c.jacking_matrix is None for c in chs):
+            c0, c1 = chs
+            if (c0.spring_jacobian is None and c0.bar_jacobian is None
+                    and c0.jacking_matrix is None and c1.spring_jacobian is None
+                    and c1.bar_jacobian is None and c1.jacking_matrix is None):
                 # uncoupled corners: both axles' springs & bars and jacking in one call each,
                 # on (..., 2 axles, 2 sides) pairs
-                ch_p = AxleChannels(kv.reshape(pair + kv.shape[-1:]), None, None, None,
-                                    None, None)
+                ch_p = _UncoupledChannels(kv.reshape(pair + kv.shape[-1:]))
                 dq_p = springs.elastic_total_from(elastic_p, ch_p, travel.reshape(pair))
                 jack_p = roll.jacking_loads(ch_p, f_link.reshape(pair))
                 y_cp_p = ch_p.values[..., 2]
@@ -277,16 +294,16 @@ class Assembly:
             rc = np.empty(phi.shape)
             rc[..., 0] = chs[0].roll_centre_height_m
             rc[..., 1] = chs[1].roll_centre_height_m
-            rr = roll.half_body_roll_residual(self.m_half, ay_v[..., None], h_s, rc, phi, m_susp,
-                                              self.y_cg_half, torsion, G0)
+            rr = roll.half_body_roll_residual_from(weight_p, self.m_half, ay_c, h_s,
+                                                   rc, phi, m_susp, torsion)
             R[..., STATE.roll_moment_front], R[..., STATE.roll_moment_rear] = \
                 chassis.roll_residuals(rr[..., 0], rr[..., 1], phi[..., 0], phi[..., 1],
-                                       self.rigid, self.W * self.L)
+                                       self.rigid, moment_scale)
             fz_model = roll.wheel_loads(self.Fz_static, dq, jack, unspr)
         else:
             (R[..., STATE.vertical_force], R[..., STATE.pitch_moment],
              R[..., STATE.roll_moment_front], R[..., STATE.roll_moment_rear]) = \
-                roll.held_attitude_residuals(z, phi, self.W, self.L)
+                roll.held_attitude_residuals(X[..., STATE.heave], phi, self.W, self.L)
             aero = roll.aero_corner_loads(df, dr_)
             if o.loads == "rigid_split":
                 fz_model, dq = roll.rigid_split_loads(fy_v, self.cg_height, self.track,
@@ -295,7 +312,7 @@ class Assembly:
                 fz_model, dq = roll.static_loads(self.Fz_static, aero, Fz.shape)
             unspr = np.zeros_like(Fz)
             jack = np.zeros_like(Fz)
-        R[..., STATE.wheel_loads] = Fz - fz_model
+        np.subtract(Fz, fz_model, out=R[..., STATE.wheel_loads])
         if not full:
             return R
         return R, dict(alpha=alpha, gamma=gamma, camber=camber, steer=steer, fy=fy, fy_v=fy_v,
