@@ -28,9 +28,11 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 CAR = REPO / "examples" / "minimal" / "vehicle.toml"
-#: setups per chunk of the point plans (the explore default for these plan sizes is 50; 100
-#: gives each worker about 0.1 s of work between messages)
-CHUNK = 100
+#: setups per chunk of the point plans: explore's default for a plan of this size (about
+#: 0.1-0.2 s of work for a worker between messages)
+CHUNK = 500
+#: levels of each of the two parameters of the scaling plan (LEVELS**2 setups, 9 chunks)
+LEVELS = 64
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 
@@ -104,8 +106,8 @@ def main() -> None:
           f"{r.summary.setups / ts:.1f} /s = {r.summary.setups / (ts / unit_o):.4f} per "
           "overhead unit")
 
-    big = _plan(28, "points")  # 784 setups, 16 chunks
-    nb = 28 * 28
+    big = _plan(LEVELS, "points")
+    nb = LEVELS * LEVELS
     t_in, _ = _timed(lambda: run_plan(big, CAR, workers=1), repeat=2)
     times = {}
     for k in (1, 2):

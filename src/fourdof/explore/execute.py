@@ -76,9 +76,9 @@ def default_chunk_size(plan: Plan, n_setups: int) -> int:
     if "chunk_size" in plan.analysis:
         return int(plan.analysis["chunk_size"])
     if plan.analysis["type"] == "points":
-        # a batched point-setup costs about a millisecond, a Dask message about 15 ms: at
-        # least 50 setups a chunk keeps a worker working between messages
-        return max(50, min(500, math.ceil(n_setups / 100)))
+        # a batched point-setup costs 0.4-0.8 ms, a Dask message and its Parquet write
+        # 15-30 ms: at least 250 setups a chunk keep a worker working between messages
+        return max(250, min(2000, math.ceil(n_setups / 100)))
     return max(2, min(20, math.ceil(n_setups / 200)))
 
 
