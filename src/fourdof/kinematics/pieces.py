@@ -160,6 +160,68 @@ def invert_pieces(c_inv, x_inv, c_fwd, x_fwd, d, lo, hi, n_iter, out):  # pragma
     return -1
 
 
+#: ``solid_axle``'s parameter vector: the names of its entries, in order
+SOLID_PARAMS = ("t", "half", "c0_l", "c0_r", "steer0_l", "steer0_r", "kappa", "sb_l", "sb_r",
+                "ir_l", "ir_r", "jl0", "jl1", "bar_ir", "sbb_l", "sbb_r", "jbl0", "jbl1",
+                "watts", "watts_on_axle", "h_watts", "h_body", "h_axle", "y_a", "y_b",
+                "lo", "hi")
+
+
+@njit(f"int64({_F1}, {_F1}, {_F1}, float64, {_F3}, float64[:, :, :, ::1], {_F2})",
+      cache=True, nogil=True)
+def solid_axle(p, sl, sr, tol, v, mats, hz):  # pragma: no cover - compiled
+    """A solid axle (:mod:`fourdof.kinematics.solid_axle`, whose docstring gives the
+    equations) at wheel travels (sl[a], sr[a]) [m]: corner channels v (n, 2, 10), spring
+    and bar Jacobians and jacking matrix mats (3, n, 2, 2), (roll-centre height, locating
+    link slope) hz (n, 2). ``p`` holds ``SOLID_PARAMS``. Returns -1, or the first a with
+    sl[a] (then n + a with sr[a]) outside [lo - tol, hi + tol] (nothing is written then)."""
+    n = sl.shape[0]
+    lo, hi = p[25] - tol, p[26] + tol
+    for a in range(n):
+        if not (sl[a] >= lo and sl[a] <= hi):
+            return a
+    for a in range(n):
+        if not (sr[a] >= lo and sr[a] <= hi):
+            return n + a
+    t, half, kappa, bar_ir = p[0], p[1], p[6], p[13]
+    for a in range(n):
+        z = 0.5 * (sl[a] + sr[a])
+        psi = (sl[a] - sr[a]) / t
+        if p[18] != 0.0:  # Watt's link: the centre pivot, on the axle or the body
+            h = p[20] + (z if p[19] != 0.0 else 0.0)
+            h, tan = h + 0.0 * psi, 0.0 * h
+        else:  # Panhard bar: its axle end moves with the axle
+            y_a = p[23]
+            z_b = p[21] + 0.0 * z
+            z_ax = p[22] + z + y_a * psi
+            tan = (z_b - z_ax) / (p[24] - y_a)
+            h = z_ax + tan * (0.0 - y_a)
+        for k in range(2):
+            sgn = 1.0 if k == 0 else -1.0
+            w = v[a, k]
+            w[0] = p[2 + k] - sgn * psi  # camber: the wheels stay square to the axle
+            w[1] = p[4 + k] + kappa * psi  # roll steer
+            w[2] = sgn * half
+            w[3] = -sgn * h / half
+            w[4] = p[9 + k] * (z + p[7 + k] * psi)
+            w[5] = p[9 + k] * p[11]
+            w[6] = bar_ir * (z + p[14 + k] * psi)
+            w[7] = bar_ir * p[16]
+            w[8] = 0.0
+            w[9] = h
+        m = mats[0, a]
+        m[0, 0], m[0, 1] = p[9] * p[11], p[9] * p[12]
+        m[1, 0], m[1, 1] = p[10] * p[12], p[10] * p[11]
+        m = mats[1, a]
+        m[0, 0], m[0, 1] = bar_ir * p[16], bar_ir * p[17]
+        m[1, 0], m[1, 1] = bar_ir * p[17], bar_ir * p[16]
+        m = mats[2, a]
+        m[0, 0] = m[0, 1] = -h / t + 0.5 * tan
+        m[1, 0] = m[1, 1] = h / t + 0.5 * tan
+        hz[a, 0], hz[a, 1] = h + 0.0, tan
+    return -1
+
+
 def flat(a, shape: tuple[int, ...]) -> np.ndarray:
     """``a`` broadcast to ``shape`` as a new C-contiguous float64 array, raveled."""
     out = np.empty(shape)

@@ -47,8 +47,8 @@ from numpy.typing import ArrayLike
 
 from ..errors import KinematicsError
 from .base import RAW_CHANNELS, AxleChannels, AxleKinematics, AxleState, CornerState
+from .pieces import SOLID_PARAMS, flat, solid_axle
 
-_SIDES = np.array([1.0, -1.0])
 _FIELDS = RAW_CHANNELS + ("ic_y_m", "ic_z_m")
 
 
@@ -118,71 +118,57 @@ class SolidAxle(AxleKinematics):
 
     def locator(self, sl, sr) -> tuple[np.ndarray, np.ndarray]:
         """Roll-centre height [m] and the locating link's slope dz/dy at travels (sl, sr)."""
-        return self._locator(0.5 * (sl + sr), (sl - sr) / self.t)
+        hz = self._packed(sl, sr, check=False)[5]
+        return hz[..., 0], hz[..., 1]
 
-    def _locator(self, z_a, psi) -> tuple[np.ndarray, np.ndarray]:
-        """``locator`` from the axle's heave z_a [m] and roll relative to the body psi [rad]."""
-        if self.locating == "watts":
-            h = self.h_watts + (z_a if self.watts_on == "axle" else 0.0)
-            return h + 0.0 * psi, 0.0 * h
-        sb = 1.0 if self.body_side == "left" else -1.0
-        y_b, y_a = sb * 0.5 * self.L_p, -sb * 0.5 * self.L_p
-        z_b = self.h_body + 0.0 * z_a
-        z_ax = self.h_axle + z_a + y_a * psi  # the axle end moves with the axle
-        tan = (z_b - z_ax) / (y_b - y_a)
-        h = z_ax + tan * (0.0 - y_a)
-        return h, tan
+    @property
+    def _params(self) -> np.ndarray:
+        """The compiled kernel's parameters (``pieces.SOLID_PARAMS``), built on first use."""
+        p = self.__dict__.get("_p")
+        if p is None:
+            t = self.t
+            sb = 1.0 if self.body_side == "left" else -1.0
+            rb, rbb = self.b / t, self.bar_b / t
+            vals = {"t": t, "half": 0.5 * t, "c0_l": self.c0[0], "c0_r": self.c0[1],
+                    "steer0_l": -self.toe0[0], "steer0_r": self.toe0[1], "kappa": self.kappa,
+                    "sb_l": 1.0 * 0.5 * self.b, "sb_r": -1.0 * 0.5 * self.b,
+                    "ir_l": self.ir[0], "ir_r": self.ir[1],
+                    "jl0": 0.5 * (1 + rb), "jl1": 0.5 * (1 - rb), "bar_ir": self.bar_ir,
+                    "sbb_l": 1.0 * 0.5 * self.bar_b, "sbb_r": -1.0 * 0.5 * self.bar_b,
+                    "jbl0": 0.5 * (1 + rbb), "jbl1": 0.5 * (1 - rbb),
+                    "watts": float(self.locating == "watts"),
+                    "watts_on_axle": float(self.watts_on == "axle"), "h_watts": self.h_watts,
+                    "h_body": self.h_body, "h_axle": self.h_axle,
+                    "y_a": -sb * 0.5 * self.L_p, "y_b": sb * 0.5 * self.L_p,
+                    "lo": self._range[0], "hi": self._range[1]}
+            p = self.__dict__["_p"] = np.array([float(vals[k]) for k in SOLID_PARAMS])
+        return p
 
-    def _check_range(self, sl: np.ndarray, sr: np.ndarray) -> None:
-        """Raise KinematicsError for a wheel travel outside ``travel_range_m``."""
-        lo, hi = self._range
-        tol = 1e-9
-        for side, s in (("left", sl), ("right", sr)):
-            if s.size and not (s.min() >= lo - tol and s.max() <= hi + tol):
-                bad = s[~((s >= lo - tol) & (s <= hi + tol))].flat[0]
-                raise KinematicsError(f"{self.name}: {side} wheel travel {bad * 1e3:.1f} mm is "
-                                      f"outside the axle's travel range {lo * 1e3:g}.."
-                                      f"{hi * 1e3:g} mm (travel_range_m)")
-
-    def _packed(self, travel_left: ArrayLike, travel_right: ArrayLike):
+    def _packed(self, travel_left: ArrayLike, travel_right: ArrayLike, check: bool = True):
         """Every quantity at the travels [m]: (corner channels (..., 2, 10) in
         ``RAW_CHANNELS`` + (ic_y, ic_z) order, spring and bar Jacobians and G (..., 2, 2),
-        roll-centre height (...)). Each side's equations are the module docstring's."""
+        roll-centre height (...), (roll-centre height, locating link slope) (..., 2)), in one
+        compiled pass (``pieces.solid_axle``: each side's equations are the module
+        docstring's). With ``check`` a wheel travel outside ``travel_range_m`` is a
+        KinematicsError naming the axle."""
         sl, sr = np.asarray(travel_left, float), np.asarray(travel_right, float)
-        self._check_range(sl, sr)
         shape = sl.shape if sl.shape == sr.shape else np.broadcast_shapes(sl.shape, sr.shape)
-        t, half = self.t, 0.5 * self.t
-        z_a = 0.5 * (sl + sr)
-        psi = (sl - sr) / t
-        h, tan = self._locator(z_a, psi)
-        rb = self.b / t
-        rbb = self.bar_b / t
-        jl = (0.5 * (1 + rb), 0.5 * (1 - rb))
-        jbl = (0.5 * (1 + rbb), 0.5 * (1 - rbb))
-        sgn = _SIDES  # left +1, right -1
-        v = np.empty(shape + (2, 10))
-        psi_, z_, h_ = psi[..., None], z_a[..., None], h[..., None]
-        v[..., 0] = np.array(self.c0) - sgn * psi_  # camber: the wheels stay square to the axle
-        v[..., 1] = np.array([-self.toe0[0], self.toe0[1]]) + self.kappa * psi_  # roll steer
-        v[..., 2] = sgn * half
-        v[..., 3] = -sgn * h_ / half
-        v[..., 4] = np.array(self.ir) * (z_ + sgn * 0.5 * self.b * psi_)
-        v[..., 5] = np.array(self.ir) * jl[0]
-        v[..., 6] = self.bar_ir * (z_ + sgn * 0.5 * self.bar_b * psi_)
-        v[..., 7] = self.bar_ir * jbl[0]
-        v[..., 8] = 0.0
-        v[..., 9] = h_
-        mats = np.empty((3,) + shape + (2, 2))
-        mats[0] = [[self.ir[0] * jl[0], self.ir[0] * jl[1]],
-                   [self.ir[1] * jl[1], self.ir[1] * jl[0]]]
-        mats[1] = self.bar_ir * np.array([[jbl[0], jbl[1]], [jbl[1], jbl[0]]])
-        mats[2, ..., 0, :] = (-h / t + 0.5 * tan)[..., None]
-        mats[2, ..., 1, :] = (h / t + 0.5 * tan)[..., None]
-        return v, mats[0], mats[1], mats[2], h + np.zeros(shape)
+        fl, fr = flat(sl, shape), flat(sr, shape)
+        n = fl.size
+        v, mats, hz = np.empty(shape + (2, 10)), np.empty((3,) + shape + (2, 2)), np.empty(shape + (2,))
+        bad = solid_axle(self._params, fl, fr, 1e-9 if check else np.inf, v.reshape(n, 2, 10),
+                         mats.reshape(3, n, 2, 2), hz.reshape(n, 2))
+        if bad >= 0:
+            side, s = ("left", fl[bad]) if bad < n else ("right", fr[bad - n])
+            lo, hi = self._range
+            raise KinematicsError(f"{self.name}: {side} wheel travel {s * 1e3:.1f} mm is "
+                                  f"outside the axle's travel range {lo * 1e3:g}.."
+                                  f"{hi * 1e3:g} mm (travel_range_m)")
+        return v, mats[0], mats[1], mats[2], hz[..., 0], hz
 
     def evaluate(self, travel_left: ArrayLike, travel_right: ArrayLike,
                  rack_m: ArrayLike = 0.0) -> AxleState:
-        v, sj, bj, G, h = self._packed(travel_left, travel_right)
+        v, sj, bj, G, h, _hz = self._packed(travel_left, travel_right)
         corners = [CornerState(**{name: v[..., i, k] for k, name in enumerate(_FIELDS)})
                    for i in range(2)]
         return AxleState(left=corners[0], right=corners[1], spring_jacobian=sj,
@@ -192,7 +178,7 @@ class SolidAxle(AxleKinematics):
 
     def evaluate_channels(self, travel_left: ArrayLike, travel_right: ArrayLike) -> AxleChannels:
         """The axle packed for the solver (``evaluate``'s values, from the same packing)."""
-        v, sj, bj, G, h = self._packed(travel_left, travel_right)
+        v, sj, bj, G, h, _hz = self._packed(travel_left, travel_right)
         return AxleChannels(values=v[..., :8], spring_jacobian=sj, bar_jacobian=bj,
                             jacking_matrix=G, roll_centre_height_m=h,
                             roll_centre_lateral_m=np.zeros(h.shape))
