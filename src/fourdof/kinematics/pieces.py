@@ -160,6 +160,20 @@ def invert_pieces(c_inv, x_inv, c_fwd, x_fwd, d, lo, hi, n_iter, out):  # pragma
     return -1
 
 
+@njit(f"int64({_C6}, {_F1}, {_C6}, {_F1}, {_F1}, float64, float64, int64, {_C6}, {_F1}, "
+      f"{_F1}, {_F2}, float64, {_F2}, {_F1}, {_F3}, {_F1}, {_F1})", cache=True, nogil=True)
+def steered_axle_pieces(c_inv, x_inv, c_fwd, x_fwd, d, lo, hi, n_iter, c, s_nodes, r_nodes,
+                        s, tol, shift, r, out, h, y):  # pragma: no cover - compiled
+    """A steered axle at road-wheel angles d[a]: the rack travel r[a] of ``invert_pieces``
+    (its first eight arguments), then ``axle_pieces`` at (s[a], r[a]) (the rest), in one
+    call. Returns -1; -2 - a for the first angle d[a] outside [lo, hi]; or, as
+    ``axle_pieces``, the first a with a travel or rack beyond the grid."""
+    bad = invert_pieces(c_inv, x_inv, c_fwd, x_fwd, d, lo, hi, n_iter, r)
+    if bad >= 0:
+        return -2 - bad
+    return axle_pieces(c, s_nodes, r_nodes, s, r, tol, shift, out, h, y)
+
+
 #: ``solid_axle``'s parameter vector: the names of its entries, in order
 SOLID_PARAMS = ("t", "half", "c0_l", "c0_r", "steer0_l", "steer0_r", "kappa", "sb_l", "sb_r",
                 "ir_l", "ir_r", "jl0", "jl1", "bar_ir", "sbb_l", "sbb_r", "jbl0", "jbl1",

@@ -30,7 +30,7 @@ from scipy.interpolate import CubicSpline
 
 from ..errors import KinematicsError
 from .base import RAW_CHANNELS, AxleChannels, CornerState, IndependentAxle, roll_centre_from_lines
-from .pieces import axle_pieces, evaluate_pieces, flat, invert_pieces, travel_layout
+from .pieces import axle_pieces, evaluate_pieces, flat, invert_pieces, steered_axle_pieces, travel_layout
 
 #: channels of the grid: the solver's RAW_CHANNELS, then the instant centre
 GRID_CHANNELS = RAW_CHANNELS + ("ic_y_m", "ic_z_m")
@@ -233,26 +233,46 @@ class SteeredAxle(IndependentAxle):
         order, diagonal matrices); the steer channel is each wheel's whole steer angle
         (static toe, bump steer and the rack's steer), so nothing is added to it.
         """
+        return self._pair_channels(travel_left, travel_right, rack_m, False)
+
+    def _pair_channels(self, travel_left, travel_right, x, road_wheel: bool) -> AxleChannels:
+        """``evaluate_channels_at_rack`` at rack travel ``x`` [m], or with ``road_wheel`` at
+        the rack travel of the road-wheel angle ``x`` [rad] (``rack_for_road_wheel_angle``),
+        found in the same compiled call where both grids share their nodes."""
         self.prepare()
         pair = self._grids["pair"]
         if pair is None:
+            rack_m = self.rack_for_road_wheel_angle(x) if road_wheel else x
             vl = self._corner_values(0, travel_left, rack_m)[..., :8]
             vr = self._corner_values(1, travel_right, rack_m)[..., :8]
             v = np.stack(np.broadcast_arrays(vl, vr), -2)
             h, y, _par = roll_centre_from_lines(v[..., 0, 2], v[..., 0, 3], v[..., 1, 2],
                                                 v[..., 1, 3])
         else:  # both corners, shims and roll centre in one compiled pass
-            tl, tr, rk = (np.asarray(a, float) for a in (travel_left, travel_right, rack_m))
-            shape = (tl.shape if tl.shape == tr.shape == rk.shape
-                     else np.broadcast_shapes(tl.shape, tr.shape, rk.shape))
+            tl, tr, xa = (np.asarray(a, float) for a in (travel_left, travel_right, x))
+            shape = (tl.shape if tl.shape == tr.shape == xa.shape
+                     else np.broadcast_shapes(tl.shape, tr.shape, xa.shape))
             s = np.empty(shape + (2,))
             s[..., 0], s[..., 1] = tl, tr
-            r = flat(rk, shape)
-            n = r.size
+            xf = flat(xa, shape)
+            n = xf.size
             v, h, y = np.empty(shape + (2, 8)), np.empty(shape), np.empty(shape)
             g = self._grids["left"]  # the pair shares its nodes (checked in prepare)
-            if axle_pieces(pair, g.s, g.r, s.reshape(n, 2), r, 1e-9, self._shims,
-                           v.reshape(n, 2, 8), h.reshape(n), y.reshape(n)) >= 0:
+            if road_wheel:
+                m = self._grids["map"]
+                lo, hi = m["range"]
+                r = np.empty(n)
+                bad = steered_axle_pieces(*m["inverse"], *m["forward"], xf, lo - 1e-12,
+                                          hi + 1e-12, 3, pair, g.s, g.r, s.reshape(n, 2), 1e-9,
+                                          self._shims, r, v.reshape(n, 2, 8), h.reshape(n),
+                                          y.reshape(n))
+                if bad <= -2:
+                    self.rack_for_road_wheel_angle(xa)  # raises the angle's error
+            else:
+                r = xf
+                bad = axle_pieces(pair, g.s, g.r, s.reshape(n, 2), r, 1e-9, self._shims,
+                                  v.reshape(n, 2, 8), h.reshape(n), y.reshape(n))
+            if bad >= 0:
                 g.check(s, r)
             for k, corner in enumerate((self.left, self.right)):
                 if corner._frozen:
@@ -376,8 +396,7 @@ class SteeredAxle(IndependentAxle):
         """Both corners' solver channels at their travels [m] and the rack travel that gives
         the road-wheel angle ``delta_rad`` [rad] (:meth:`rack_for_road_wheel_angle`); the
         steer channel is each wheel's whole steer (see :meth:`evaluate_channels_at_rack`)."""
-        return self.evaluate_channels_at_rack(travel_left, travel_right,
-                                              self.rack_for_road_wheel_angle(delta_rad))
+        return self._pair_channels(travel_left, travel_right, delta_rad, True)
 
     def steer_summary(self, delta_rad: float, steering_ratio: float | None = None) -> dict:
         """Rack travel [m] and steering-wheel angle [rad] at road-wheel angle ``delta_rad``.
