@@ -245,9 +245,10 @@ class IndependentAxle(AxleKinematics):
         self.roll_centre_method = left.roll_centre_method
         self._pair = None  # both corners' coefficients, where they can be evaluated as a pair
         if left.pairable_table and right.pairable_table:
-            from .table import pair_coefficients
+            from .table import pair_channels, pair_coefficients
 
             self._pair = pair_coefficients(left, right)
+            self._pair_fn = pair_channels
         s0l, s0r = left.evaluate(0.0), right.evaluate(0.0)
         self._camber_shift = (
             0.0 if static_camber_rad[0] is None else static_camber_rad[0] - float(s0l.camber_rad),
@@ -300,10 +301,8 @@ class IndependentAxle(AxleKinematics):
         """Both corners' raw channels stacked; the matrices are diagonal (independent corners)."""
         out = None
         if self._pair is not None:  # tables on one travel grid: one compiled pass
-            from .table import pair_channels
-
-            out = pair_channels(self.left, self.right, travel_left, travel_right, self._pair,
-                                self._shims)
+            out = self._pair_fn(self.left, self.right, travel_left, travel_right,
+                                self._pair, self._shims)
         if out is None:
             v = np.stack(np.broadcast_arrays(self.left.raw(travel_left),
                                              self.right.raw(travel_right)), -2)
