@@ -85,7 +85,8 @@ def test_roll_centre_from_lines_intersection_and_parallel_lines():
 
 
 @pytest.mark.parametrize("kernel", ["evaluate_pieces", "axle_pieces", "finish_axle",
-                                    "invert_pieces", "roll_centres"])
+                                    "invert_pieces", "roll_centres", "steered_axle_pieces",
+                                    "solid_axle"])
 def test_each_kernel_is_one_compiled_signature(kernel):
     """Scalars and batches of any leading shape go through the same machine code."""
     assert len(getattr(pieces, kernel).signatures) == 1
