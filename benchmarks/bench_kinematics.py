@@ -15,7 +15,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from calibration import calibrate
+from calibration import best_time, calibrate
 
 from fourdof.kinematics.builders import clear_corner_cache
 from fourdof.vehicle.loader import load_vehicle
@@ -38,15 +38,9 @@ def _first_load(path: Path, repeat: int = 3) -> tuple[float, float]:
     return first, cached
 
 
-def _best_per_call(fn, calls: int, repeat: int = 5) -> float:
-    """Best mean seconds per call of ``fn`` over ``repeat`` runs of ``calls`` calls."""
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        for _ in range(calls):
-            fn()
-        best = min(best, (time.perf_counter() - t0) / calls)
-    return best
+def _per_call(fn, calls: int) -> float:
+    """Best mean seconds per call of ``fn`` over 5 runs of ``calls`` calls."""
+    return best_time(fn, repeat=5, number=calls)
 
 
 def _steer_grid(path: Path, repeat: int = 3) -> dict | None:
@@ -71,10 +65,10 @@ def _steer_grid(path: Path, repeat: int = 3) -> dict | None:
     shape = (41 * 41, 9)
     tl, tr = rng.uniform(-0.01, 0.01, shape), rng.uniform(-0.01, 0.01, shape)
     d = rng.uniform(0.2 * lo, 0.2 * hi, shape)
-    batch = _best_per_call(lambda: ax.evaluate_channels_at_road_wheel_angle(tl, tr, d), 2)
+    batch = _per_call(lambda: ax.evaluate_channels_at_road_wheel_angle(tl, tr, d), 2)
     return {"grid_s": best,
-            "eval_s": _best_per_call(lambda: ax.evaluate_channels_at_rack(0.01, -0.01, 0.012), 100),
-            "eval_angle_s": _best_per_call(
+            "eval_s": _per_call(lambda: ax.evaluate_channels_at_rack(0.01, -0.01, 0.012), 100),
+            "eval_angle_s": _per_call(
                 lambda: ax.evaluate_channels_at_road_wheel_angle(0.01, -0.01, 0.1 * hi), 100),
             "batch_per_state_s": batch / tl.size}
 
