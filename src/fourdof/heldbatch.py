@@ -47,11 +47,6 @@ MIN_DESCENT = 0.3
 #: most Newton steps a point takes in the batch (held points continued from a neighbour
 #: or from the start estimate converge in 2-6)
 MAX_ITERATIONS = 8
-#: how far below zero both axles' cornering stiffness [N/rad] must be for a converged point
-#: to be passed without its own diagnosis (which flags a stiffness >= 0; an evaluation of
-#: many points may differ from one of a single point in the last bits, ~1e-4 N/rad at the
-#: difference step, so 1 N/rad leaves no doubt about the sign)
-CLEAR_SLOPE_N_PER_RAD = 1.0
 
 
 def solve_held_batch(vehicle, ays, *, options, radius_m: float | None = None,
@@ -67,7 +62,7 @@ def solve_held_batch(vehicle, ays, *, options, radius_m: float | None = None,
     ``highest_only``: return only the highest-|ay| held point (the others as ``None``), which
     saves building the results nobody asks for.
     """
-    from .limits import axle_slopes
+    from .limits import clearly_held
     from .result import SolveResult, diagnose_limit
     from .setups.stack import SetupStack
     from .solver import get_assembly
@@ -116,12 +111,10 @@ def solve_held_batch(vehicle, ays, *, options, radius_m: float | None = None,
         Rc, dc = asm.evaluate(X[conv], ArrayPoint(A[conv], V[conv]), full=True)
     except KinematicsError:  # pragma: no cover - each state was just evaluated in the batch
         return out
-    # the checks ``diagnose`` makes of a converged point, for all at once: every wheel
-    # loaded and both axles' cornering stiffness clearly negative (see CLEAR_SLOPE_N_PER_RAD);
-    # any other point is diagnosed on its own
+    # the checks ``diagnose`` makes of a converged point, for all at once; any other point
+    # is diagnosed on its own
     keys = ("Fz", "fy", "alpha", "gamma", "steer")
-    slopes = axle_slopes(asm, {k: dc[k] for k in keys} | {"kappa": dc.get("kappa")})
-    clear = np.all(dc["Fz"] > 0.0, -1) & np.all(slopes < -CLEAR_SLOPE_N_PER_RAD, -1)
+    clear = clearly_held(asm, {k: dc[k] for k in keys} | {"kappa": dc.get("kappa")})
     order = range(conv.size - 1, -1, -1) if highest_only else range(conv.size)
     for c in order:
         j = conv[c]

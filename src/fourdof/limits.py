@@ -168,6 +168,25 @@ def axle_slopes(asm, d, h: float = 1e-5) -> np.ndarray:
     return np.stack([slope[..., 0] + slope[..., 1], slope[..., 2] + slope[..., 3]], -1)
 
 
+CLEAR_SLOPE_MARGIN_N_PER_RAD = 1.0
+"""How far below zero both axles' cornering stiffness must be for a converged point to be
+passed without its own :func:`diagnose` (which flags a stiffness >= 0): an evaluation of many
+points may differ from one of a single point in the last bits (~1e-4 N/rad at the difference
+step), so 1 N/rad leaves no doubt about the sign."""
+
+
+def clearly_held(asm, d) -> np.ndarray:
+    """(...) True where :func:`diagnose` finds nothing of a converged point, shown for many
+    points at once from their details ``d`` (shape (..., 4); a stacked assembly for a stack):
+    every wheel carries load and each axle's cornering stiffness (:func:`axle_slopes`) is below
+    ``-CLEAR_SLOPE_MARGIN_N_PER_RAD``. These are all the checks ``diagnose`` makes of a
+    converged point; every other point must be diagnosed on its own."""
+    loaded = np.all(d["Fz"] > 0.0, axis=-1)
+    if not loaded.any():
+        return loaded
+    return loaded & np.all(axle_slopes(asm, d) < -CLEAR_SLOPE_MARGIN_N_PER_RAD, axis=-1)
+
+
 def diagnose(asm, ay_m_s2: float, result, converged: bool | None = None) -> list[LimitCause]:
     """Why the point ``result`` at lateral acceleration ``ay_m_s2`` cannot be held (empty if it can).
 

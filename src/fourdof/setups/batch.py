@@ -290,26 +290,13 @@ def solve_setups(vehicle, overrides: Mapping[str, ArrayLike], *, ay: ArrayLike |
 _DIAGNOSIS_KEYS = ("Fz", "fy", "alpha", "gamma", "steer")
 
 
-_SLOPE_MARGIN_N_PER_RAD = 1.0
-"""How far below zero both axles' cornering stiffness must be for a converged problem to be
-passed without its own diagnosis: the single diagnosis flags a stiffness >= 0, and a batched
-tyre evaluation may differ from a single one in the last bits (~1e-4 N/rad at the
-difference step), so 1 N/rad leaves no doubt about the sign."""
-
-
 def _clearly_held(stack: SetupStack, res: SetupBatchResult, d) -> np.ndarray:
     """(N, M) True where ``diagnose_limit`` finds nothing, shown for every problem at once: the
-    iteration converged, every wheel carries load and each axle's cornering stiffness
-    (``limits.axle_slopes`` on the stacked details) is below ``-_SLOPE_MARGIN_N_PER_RAD``.
-    These are all the checks the diagnosis makes of a converged point; every other
+    iteration converged and ``limits.clearly_held`` passes the stacked details; every other
     problem is diagnosed on its own."""
-    if d is None:
+    if d is None or not res.converged.any():
         return np.zeros(res.shape, bool)
-    ok = res.converged & np.all(d["Fz"] > 0.0, axis=-1)
-    if not ok.any():
-        return ok
-    slopes = limits.axle_slopes(stack, {k: d[k] for k in _DIAGNOSIS_KEYS})
-    return ok & np.all(slopes < -_SLOPE_MARGIN_N_PER_RAD, axis=-1)
+    return res.converged & limits.clearly_held(stack, {k: d[k] for k in _DIAGNOSIS_KEYS})
 
 
 def _diagnose(res: SetupBatchResult, d, i: int, j: int) -> list[str]:
