@@ -176,7 +176,7 @@ def _members(vehicle, arrays: dict[str, np.ndarray], n: int, options: SolveOptio
 
     members = []
     # the setups share every section (and model) whose raw table no override touches
-    with reusing_builds():
+    with reusing_builds(vehicle):
         for i in range(n):
             ov = {k: float(v[i]) for k, v in arrays.items()}
             try:

@@ -38,7 +38,7 @@ from .bounds import VEHICLE_BOUNDS
 from .mass import read_mass
 from .model import Aero, AntiRollBar, Axle, BumpStop, Spring, Steering, Vehicle
 from .overrides import apply_overrides, parse_set_options
-from .reuse import reusing_builds, section_once
+from .reuse import recording_sections, reusing_builds, section_once
 
 __all__ = ["DEFAULT_LOADED_RADIUS_M", "STEEL_SHEAR_MODULUS_PA", "load_vehicle",
            "load_vehicle_data", "parse_set_options", "reusing_builds", "with_overrides"]
@@ -502,6 +502,14 @@ def _default_name(file: str) -> str:
 
 
 def _build(data: dict[str, Any], file: str) -> Vehicle:
+    built: dict[Any, Any] = {}
+    with recording_sections(built):
+        car = _build_car(data, file)
+    car.section_builds.update(built)
+    return car
+
+
+def _build_car(data: dict[str, Any], file: str) -> Vehicle:
     root = Section(data, file=file, bounds=VEHICLE_BOUNDS)
     _known(root, _TOP_KEYS)
     notes: list[str] = []

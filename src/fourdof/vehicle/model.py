@@ -169,6 +169,11 @@ class Vehicle:
     #: the solver's assemblies of this car, by options (per instance: ``replace`` starts empty)
     solver_cache: dict[Any, Any] = field(default_factory=dict, init=False, repr=False,
                                          compare=False)
+    #: the loader's builds of this car's sections (``fourdof.vehicle.reuse.section_once``
+    #: entries), so that rebuilding it with overrides (``reusing_builds(vehicle)``) builds
+    #: again only the sections an override touches
+    section_builds: dict[Any, Any] = field(default_factory=dict, init=False, repr=False,
+                                           compare=False)
 
     # -- derived quantities -------------------------------------------------------
     @property

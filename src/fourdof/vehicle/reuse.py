@@ -11,11 +11,13 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any
 
+import numpy as np
+
 from ..registry import KINEMATICS_TYPES, TIRE_TYPES, reuse_memo, reusing_values
 
 
 @contextmanager
-def reusing_builds() -> Iterator[None]:
+def reusing_builds(base: Any = None) -> Iterator[None]:
     """Within the block, rebuilding one car with other setup values rebuilds only what they touch.
 
     Inside the block each section the loader builds (an axle, its tyres, kinematics and
@@ -27,9 +29,33 @@ def reusing_builds() -> Iterator[None]:
     builds (``Registry.reusing_builds``) and the solver its values derived from shared
     models (``fourdof.registry.reusing_values``). Every value an override sets is still
     read and validated as ``--set`` reads it.
+
+    ``base`` (a ``Vehicle``): its own sections, as the loader built them
+    (``Vehicle.section_builds``), serve the block from the start, so a car rebuilt from
+    its ``source_data`` with overrides reuses the base's kinematics, tyres and the rest.
     """
     with TIRE_TYPES.reusing_builds(), KINEMATICS_TYPES.reusing_builds(), reusing_values():
+        if base is not None:
+            memo = reuse_memo()
+            for k, entry in base.section_builds.items():
+                memo.setdefault(k, entry)
         yield
+
+
+@contextmanager
+def recording_sections(into: dict[Any, Any]) -> Iterator[None]:
+    """Within the block (a car's build outside any ``reusing_builds``), the sections the loader
+    builds are kept in ``into`` as ``section_once`` entries, for ``reusing_builds(base)``."""
+    if reuse_memo() is not None:  # inside a reuse block its memo keeps them already
+        yield
+        return
+    with reusing_values():
+        memo = reuse_memo()
+        yield
+        into.update((k, e) for k, e in memo.items() if k[0] == _SECTION)
+
+
+_SECTION = "loader section"  # the memo keys of ``section_once``
 
 
 def _frozen(raw: Any) -> Any:
@@ -44,6 +70,8 @@ def _frozen(raw: Any) -> Any:
         return (dict, *[(k, _frozen(v)) for k, v in raw.items()])
     if t is list:
         return (list, *map(_frozen, raw))
+    if t is np.ndarray:  # one value per setup (``fourdof.setups``): by its bytes
+        return (t, raw.dtype.str, raw.shape, raw.tobytes())
     if t is float and not raw:
         return (float, repr(raw))
     if t in (float, int, bool) or raw is None:
@@ -60,10 +88,10 @@ def section_once(raw: Any, key: tuple, build: Callable[[], Any], notes: list[str
     memo = reuse_memo()
     if memo is None:
         return build()
-    by_id = ("loader section", id(raw), key)
+    by_id = (_SECTION, id(raw), key)
     hit = memo.get(by_id)
     if hit is None or hit[0] is not raw:
-        by_content = ("loader section", key, _frozen(raw))
+        by_content = (_SECTION, key, _frozen(raw))
         found = memo.get(by_content)
         if found is None:
             n0 = 0 if notes is None else len(notes)
