@@ -20,11 +20,23 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from .errors import InputError, did_you_mean
 from .registry import reuse_memo
 from .units import Dim, parse_unit, to_si, unit_of_key
 
 _MISSING = object()
+
+
+class SetupValueError(InputError):
+    """A value of one setup of a batch refused by ``Section.number`` (``setup``: its index);
+    the batch rebuilds that setup on its own, which gives the error ``--set`` would give."""
+
+    def __init__(self, setup: int, message: str, **where: Any) -> None:
+        super().__init__(message, **where)
+        self.setup = setup
+
 
 _PLAIN = (float, int, str)  # the raw numbers ``Section.number`` may remember it accepted
 
@@ -125,6 +137,8 @@ class Section:
         raw = self._get(name, default)
         if raw is None:
             return None  # type: ignore[return-value]
+        if type(raw) is np.ndarray:
+            return self._per_setup(name, raw, unit, min, max, positive, allow_inf)
         key = self.key(name)
         # inside ``reusing_values`` (a car rebuilt many times, ``fourdof.setups``) a value
         # accepted before under the same checks is accepted again: the checks are pure (the
@@ -154,6 +168,32 @@ class Section:
         if seen is not None:
             memo[seen] = (self.bounds, value)  # the table kept alive: its id stays its own
         return value
+
+    def _per_setup(self, name: str, raw: np.ndarray, unit: str | None, min: float | None,
+                   max: float | None, positive: bool, allow_inf: bool) -> np.ndarray:
+        """``number`` of one value per setup (``fourdof.setups``): ``raw`` a 1-D float array
+        in the key's unit; the SI values as an (N, 1) array (a stack's setup axis), each
+        converted and checked exactly as ``number`` converts and checks one. The first value
+        it refuses raises ``SetupValueError`` naming its setup."""
+        u = unit or unit_of_key(name) or "1"
+        value = raw * parse_unit(u)[0]  # what ``to_si`` does to each float
+        bad = np.isnan(value)
+        if not allow_inf:
+            bad |= np.isinf(value)
+        if positive:
+            bad |= ~(value > 0)
+        if min is not None:
+            bad |= value < min
+        if max is not None:
+            bad |= value > max
+        if self.bounds is not None:
+            b, _ = self.bounds.lookup(self.key(name), u)
+            bad |= np.isfinite(value) & ~((b.lo <= value) & (value <= b.hi))
+        if bad.any():
+            i = int(np.argmax(bad))
+            raise SetupValueError(i, f"setup {i}: found {raw[i]!r}, which this key refuses",
+                                  file=self.file, key=self.key(name))
+        return value.reshape(-1, 1)
 
     def _check_bounds(self, name: str, raw: Any, value: float, unit: str) -> None:
         """Refuse a finite ``value`` [SI] outside the bounds table's range for this key."""

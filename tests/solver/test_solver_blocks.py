@@ -7,7 +7,7 @@ from pathlib import Path
 
 import fourdof
 from fourdof.blocks import BLOCKS
-from fourdof.solver import assembly
+from fourdof.solver import assembly, start
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -34,9 +34,10 @@ def test_every_listed_function_exists_in_its_block():
 
 
 def test_the_assembly_calls_the_blocks_equations():
-    tree = ast.parse(inspect.getsource(assembly))
+    # the chain (assembly) and its start estimate (solver.start)
+    trees = [ast.parse(inspect.getsource(m)) for m in (assembly, start)]
     called = set()
-    for node in ast.walk(tree):
+    for node in (n for tree in trees for n in ast.walk(tree)):
         if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
             base = node.func.value
             if isinstance(base, ast.Name):

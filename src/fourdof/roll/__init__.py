@@ -183,9 +183,12 @@ def load_transfer_split(load_N, static_load_N, jacking_N, elastic_N, unsprung_N)
             "unsprung": float(0.5 * (unsprung_N[1] - unsprung_N[0]))}
 
 
-def _two(x) -> list[float]:
-    """A per-axle value as two plain floats (a pair already, or one value for both)."""
+def _two(x) -> list:
+    """A per-axle value as two plain floats (a pair already, or one value for both), or as
+    two per-setup arrays where it is one pair per setup (..., 2) of a stack."""
     a = np.asarray(x, float)
+    if a.ndim > 1:
+        return [a[..., 0], a[..., 1]]
     return (a if a.shape == (2,) else np.broadcast_to(a, (2,))).tolist()
 
 
@@ -207,17 +210,33 @@ def rigid_chassis_estimate(*, accel, half_mass_kg, sprung_cg_height_m, roll_stif
         _two(x) for x in
         (half_mass_kg, roll_stiffness_N_m_per_rad, roll_centre_height_m,
          tyre_roll_stiffness_N_m_per_rad, unsprung_axle_kg, unsprung_cg_height_m, track_m))
-    accel = float(accel)
+    # per-setup arrays (a stack of setups, or points as an array): the same operations
+    # elementwise, each choice made per element
+    vec = any(isinstance(v, np.ndarray) for v in (accel, sprung_cg_height_m, *m_half, *K, *rc,
+                                                   *Kt, *mu, *hu, *track))
+    accel = accel if vec else float(accel)
+    h_s = sprung_cg_height_m if vec else float(sprung_cg_height_m)
     ms = m_half[0] + m_half[1]
     h_ra = (m_half[0] * rc[0] + m_half[1] * rc[1]) / ms
-    h1 = float(sprung_cg_height_m) - h_ra
+    h1 = h_s - h_ra
     Mu = [mu[i] * accel * hu[i] for i in range(2)]
     Mg = [m_half[i] * accel * rc[i] for i in range(2)]
     # a rigid tyre (K_t = inf) takes no roll: c = d = 0
-    c = [0.0 if math.isinf(Kt[i]) else K[i] / (Kt[i] + K[i]) for i in range(2)]
-    d = [0.0 if math.isinf(Kt[i]) else (Mu[i] + Mg[i]) / (Kt[i] + K[i]) for i in range(2)]
+    if vec:
+        with np.errstate(invalid="ignore"):  # inf / inf of a rigid tyre: not taken
+            c = [np.where(np.isinf(Kt[i]), 0.0, K[i] / (Kt[i] + K[i])) for i in range(2)]
+            d = [np.where(np.isinf(Kt[i]), 0.0, (Mu[i] + Mg[i]) / (Kt[i] + K[i]))
+                 for i in range(2)]
+    else:
+        c = [0.0 if math.isinf(Kt[i]) else K[i] / (Kt[i] + K[i]) for i in range(2)]
+        d = [0.0 if math.isinf(Kt[i]) else (Mu[i] + Mg[i]) / (Kt[i] + K[i]) for i in range(2)]
     denom = (K[0] * (1 - c[0]) + K[1] * (1 - c[1])) - ms * g * h1
-    phi = (ms * accel * h1 + (K[0] * d[0] + K[1] * d[1])) / denom if denom > 0 else 0.0
+    num = ms * accel * h1 + (K[0] * d[0] + K[1] * d[1])
+    if vec:
+        with np.errstate(divide="ignore", invalid="ignore"):  # denom <= 0: not taken
+            phi = np.where(denom > 0, num / denom, 0.0)
+    else:
+        phi = num / denom if denom > 0 else 0.0
     theta = [c[i] * phi + d[i] for i in range(2)]
     lt = [(Mg[i] + K[i] * (phi - theta[i]) + Mu[i]) / track[i] for i in range(2)]
     return phi, lt

@@ -1,9 +1,17 @@
 """``solve_setups``: N setups of one car × M operating points, solved as one array problem.
 
-Each setup is the car rebuilt from its file with its own values of the
-overridden keys (``fourdof.vehicle.loader.with_overrides``, so every value is
-validated exactly as ``--set`` validates it). The setups' assemblies are
-stacked (``SetupStack``) and a vectorised Newton method
+The car is built once with one value per setup where its file has one number
+(``fourdof.vehicle.loader.with_overrides`` with arrays: ``Section.number`` checks
+every value exactly as ``--set`` checks it, and the first it refuses raises that
+setup's own error). Where every overridden value then goes through the loader and
+the assembly elementwise (spring, bar and bump-stop rates and gaps, tyre pressures,
+aero, Ackermann, ...), the stack's constants come out as arrays over the setups
+(``SetupStack.from_assembly``), checked exactly against the first and last setups
+built on their own, and its start estimates in one call (``initial_states``); the
+setups' own assemblies are built only when one is asked for. Where a value does not
+go elementwise (a mass, a roll-centre height, an installation ratio: a section that
+branches on its numbers), each setup is built on its own and the assemblies are
+stacked (``SetupStack(members, ...)``). Either way a vectorised Newton method
 (``fourdof.solver.stacked.newton_stacked``) solves all N × M problems together:
 each residual call evaluates every problem at once, a Jacobian call every
 problem with its forward-difference perturbations, as an array of shape
@@ -16,7 +24,8 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Mapping
+import warnings
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from types import SimpleNamespace
 
@@ -24,6 +33,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import limits
+from ..config import SetupValueError
 from ..errors import FourDofError, InputError, KinematicsError
 from ..result import SolveResult, diagnose_limit
 from ..solver.assembly import Assembly
@@ -31,6 +41,8 @@ from ..solver.core import ArrayPoint as _ArrayPoint
 from ..solver.options import ConvergenceRecord, OperatingPoint, SolveOptions
 from ..solver.stacked import newton_stacked
 from ..state import STATE
+from .stack import _PER_SETUP as _STACKED_SCALARS
+from .stack import _PER_SIDE_OR_CORNER as _STACKED_VECTORS
 from .stack import SetupStack
 
 # keys that change the car's structure (which model, which file): refused
@@ -42,6 +54,8 @@ _STRUCTURAL = re.compile(r"(^|\.)(type|file|hardpoints|steered|driven|mirror_rig
 class SetupBatchResult:
     """N setups × M points. Arrays are (N, M); ``overrides`` maps each key to its N values.
 
+    build : "arrays" (the car built once with one value per setup, the stack's constants
+        derived as arrays) or "per setup" (each setup built on its own)
     converged, iterations, max_scaled_residual : per problem
     errors : (N, M) cause strings ("" where converged)
     states : (N, M, STATE.size) final states (STATE layout)
@@ -58,8 +72,9 @@ class SetupBatchResult:
     errors: np.ndarray
     states: np.ndarray
     columns: dict[str, np.ndarray]
-    _members: list
+    _members: Sequence
     _records: list
+    build: str = "per setup"
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -171,20 +186,121 @@ def _points(ay, speed, radius) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             np.array([o.speed_m_s for o in ops]), np.array([o.radius_m for o in ops]))
 
 
-def _members(vehicle, arrays: dict[str, np.ndarray], n: int, options: SolveOptions):
+def _member(vehicle, arrays: dict[str, np.ndarray], i: int, options: SolveOptions) -> Assembly:
+    """Setup ``i`` built on its own (inside a ``reusing_builds`` block); its error names it."""
+    from ..vehicle.loader import with_overrides
+
+    ov = {k: float(v[i]) for k, v in arrays.items()}
+    try:
+        vi = with_overrides(vehicle, ov)
+    except FourDofError as exc:
+        raise type(exc)(f"setup {i} ({', '.join(f'{k}={v:g}' for k, v in ov.items())}): "
+                        f"{exc}") from None
+    return Assembly(vi, options)
+
+
+class _Members(Sequence):
+    """The setups' own assemblies, each built on first use (the stack itself was built once
+    from per-setup values): for a full ``SolveResult`` of one member, its limit diagnosis,
+    or its own residual where the stack's evaluation leaves the kinematic tables."""
+
+    def __init__(self, vehicle, arrays: dict[str, np.ndarray], n: int,
+                 options: SolveOptions) -> None:
+        self._args = (vehicle, arrays, options)
+        self._n = n
+        self._built: dict[int, Assembly] = {}
+
+    def __len__(self) -> int:
+        return self._n
+
+    def __getitem__(self, i):
+        i = int(i)
+        a = self._built.get(i)
+        if a is None:
+            from ..vehicle.loader import reusing_builds
+
+            vehicle, arrays, options = self._args
+            with reusing_builds(vehicle):
+                a = self._built[i] = _member(vehicle, arrays, i, options)
+        return a
+
+
+def _array_stack(vehicle, arrays: dict[str, np.ndarray], n: int, options: SolveOptions):
+    """(stack, members): the stack built once from the car with one value per setup where
+    each overridden value goes through the loader and the assembly elementwise (checked
+    against the first and last setups built on their own); (None, None) where it does not,
+    and the setups are then built one by one. A value the loader refuses raises the error
+    that setup's own build gives."""
     from ..vehicle.loader import reusing_builds, with_overrides
 
-    members = []
+    try:
+        with reusing_builds(vehicle):
+            va = with_overrides(vehicle, {k: v.copy() for k, v in arrays.items()})
+        stack = SetupStack.from_assembly(Assembly(va, options), n)
+    except SetupValueError as exc:
+        with reusing_builds(vehicle):
+            _member(vehicle, arrays, exc.setup, options)  # raises the setup's own error
+        return None, None
+    except Exception:  # a value that does not go elementwise: each setup on its own
+        return None, None
+    members = _Members(vehicle, arrays, n, options)
+    for i in sorted({0, n - 1}):
+        differs = _first_difference(stack, members[i], i)
+        if differs:
+            warnings.warn(f"the batched build of these setups differs from setup {i}'s own "
+                          f"build in {differs}; the setups are built one by one",
+                          RuntimeWarning, stacklevel=3)
+            return None, None
+    return stack, members
+
+
+def _first_difference(stack: SetupStack, member: Assembly, i: int) -> str | None:
+    """The first constant of the stack's setup ``i`` that is not exactly ``member``'s, or None."""
+    sc, mc = stack.start_constants(), member.start_constants()
+    pairs = [(name, getattr(stack, name), getattr(member, name))
+             for name in (*_STACKED_SCALARS, *_STACKED_VECTORS)]
+    for ax in range(2):
+        for f in ("spring_rate_N_per_m", "bar_rate_N_per_m", "preload_N",
+                  "static_generalised_N", "stop_rate_N_per_m", "stop_gap_m"):
+            pairs.append((f"{('front', 'rear')[ax]} {f}", getattr(stack.elastic[ax], f),
+                          getattr(member.elastic[ax], f)))
+    for k, (gs, gm) in enumerate(zip(stack.tire_groups, member.tire_groups, strict=True)):
+        pairs.append((f"tyre group {k} pressure", gs.pressure, gm.pressure))
+    pairs += [("start heave rates", sc.heave_rate_N_per_m, mc.heave_rate_N_per_m),
+              ("start roll stiffness", sc.roll["roll_stiffness_N_m_per_rad"],
+               mc.roll["roll_stiffness_N_m_per_rad"]),
+              ("start tyre pressures", [w[5] for w in sc.wheels], [w[5] for w in mc.wheels])]
+    for name, s_val, m_val in pairs:
+        if not _same(_of_setup(s_val, i), m_val):
+            return name
+    return None
+
+
+def _of_setup(x, i: int):
+    """Setup ``i``'s value of a stack constant ((N, 1, ...) arrays; shared values as they are)."""
+    if isinstance(x, list | tuple):
+        return [_of_setup(e, i) for e in x]
+    if isinstance(x, np.ndarray) and x.ndim >= 2:
+        return x[i, 0]
+    return x
+
+
+def _same(a, b) -> bool:
+    """Exactly equal values (numbers, arrays, lists of them, None)."""
+    if isinstance(a, list | tuple) or isinstance(b, list | tuple):
+        return (isinstance(a, list | tuple) and isinstance(b, list | tuple)
+                and len(a) == len(b) and all(map(_same, a, b)))
+    if a is None or b is None:
+        return a is None and b is None
+    return np.array_equal(np.asarray(a, float), np.asarray(b, float))
+
+
+def _members(vehicle, arrays: dict[str, np.ndarray], n: int, options: SolveOptions):
+    from ..vehicle.loader import reusing_builds
+
     # the setups share every section (and model) whose raw table no override touches
     with reusing_builds(vehicle):
-        for i in range(n):
-            ov = {k: float(v[i]) for k, v in arrays.items()}
-            try:
-                vi = with_overrides(vehicle, ov)
-            except FourDofError as exc:
-                raise type(exc)(f"setup {i} ({', '.join(f'{k}={v:g}' for k, v in ov.items())}): "
-                                f"{exc}") from None
-            members.append(Assembly(vi, options))
+        members = [_member(vehicle, arrays, i, options) for i in range(n)]
     ref = members[0]
     for i, a in enumerate(members[1:], 1):
         for ax in range(2):
@@ -246,16 +362,22 @@ def solve_setups(vehicle, overrides: Mapping[str, ArrayLike], *, ay: ArrayLike |
     arrays, n = _override_arrays(overrides)
     A, V, Rad = _points(ay, speed, radius)
     m = A.size
-    members = _members(vehicle, arrays, n, options)
-    kin_groups = tuple(_groups_by_identity([(a.axles[ax].kinematics,) for a in members])
-                       for ax in range(2))
-    tyre_groups = _groups_by_identity([tuple(g.tire for g in a.tire_groups) for a in members])
-    stack = SetupStack(members, kin_groups, tyre_groups)
-    X0 = np.empty((n, m, STATE.size))
-    ops = [OperatingPoint(float(A[j]), float(V[j]), float(Rad[j])) for j in range(m)]
-    for i, a in enumerate(members):
-        for j, op in enumerate(ops):
-            X0[i, j] = a.initial_state(op)
+    stack, members = _array_stack(vehicle, arrays, n, options)
+    build = "arrays" if stack is not None else "per setup"
+    if stack is not None:
+        X0 = stack.initial_states(A, V, Rad)
+    else:
+        members = _members(vehicle, arrays, n, options)
+        kin_groups = tuple(_groups_by_identity([(a.axles[ax].kinematics,) for a in members])
+                           for ax in range(2))
+        tyre_groups = _groups_by_identity([tuple(g.tire for g in a.tire_groups)
+                                           for a in members])
+        stack = SetupStack(members, kin_groups, tyre_groups)
+        X0 = np.empty((n, m, STATE.size))
+        ops = [OperatingPoint(float(A[j]), float(V[j]), float(Rad[j])) for j in range(m)]
+        for i, a in enumerate(members):
+            for j, op in enumerate(ops):
+                X0[i, j] = a.initial_state(op)
     X, norm, iters, msgs, travel = newton_stacked(stack, members, A, V, X0, options)
     conv = norm < options.tolerance
     records = [[ConvergenceRecord(method="newton", tolerance=options.tolerance,
@@ -265,7 +387,8 @@ def solve_setups(vehicle, overrides: Mapping[str, ArrayLike], *, ay: ArrayLike |
     res = SetupBatchResult(overrides=arrays, speed_m_s=V, lateral_acceleration_m_s2=A,
                            radius_m=Rad, converged=conv.copy(), iterations=iters,
                            max_scaled_residual=norm, errors=np.full((n, m), "", dtype=object),
-                           states=X, columns={}, _members=members, _records=records)
+                           states=X, columns={}, _members=members, _records=records,
+                           build=build)
     try:  # the blocks' outputs at every final state, in one call
         d = stack.evaluate(X, _ArrayPoint(np.broadcast_to(A, (n, m)), np.broadcast_to(V, (n, m))),
                            full=True)[1]

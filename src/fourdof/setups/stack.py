@@ -14,8 +14,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..kinematics.base import AxleChannels
+from ..solver import start
 from ..solver.assembly import Assembly, TireGroup, group_tire_forces
 from ..springs import ElasticConstants
+from ..state import STATE
 from ..vehicle.model import Aero
 
 
@@ -90,23 +92,15 @@ class SetupStack(Assembly):
         # deliberately not Assembly.__init__: every parameter is the members' own, stacked
         m0 = members[0]
         n = len(members)
+        self._common(m0, n)
         self.members = members
-        self.n = n
-        self.vehicle = m0.vehicle
-        self.options = m0.options
-        self.rigid = m0.rigid
-        self.steered = m0.steered
-        self.linkage_steer, self.parametric_steer = m0.linkage_steer, m0.parametric_steer
-        self._drive_corners = None
-        self.axles = m0.axles
 
         def per(name, trailing=False):
             return _stack([getattr(a, name) for a in members], trailing)
 
-        for name in ("L", "W", "m", "h_s", "cg_height", "ackermann", "k_ch"):
+        for name in _PER_SETUP:
             setattr(self, name, per(name))
-        for name in ("x", "y0", "Fz_static", "m_u", "compliance", "Q_static", "_unsprung_coef",
-                     "m_half", "y_cg_half", "track", "scale"):
+        for name in _PER_SIDE_OR_CORNER:
             setattr(self, name, per(name, True))
         self.x_cg = per("x_cg").reshape(n, 1, 1)
         self.y_cg = per("y_cg").reshape(n, 1, 1)
@@ -127,6 +121,75 @@ class SetupStack(Assembly):
                 tg.append(TireGroup(grp.tire, grp.idx, grp.sign, p, grp.scalar))
             self._tyre_member_groups.append((g, tg))
         self.tire_groups = self._tyre_member_groups[0][1] if len(tyre_groups) == 1 else None
+
+    def _common(self, m0: Assembly, n: int) -> None:
+        self.n = n
+        self.vehicle = m0.vehicle
+        self.options = m0.options
+        self.rigid = m0.rigid
+        self.steered = m0.steered
+        self.linkage_steer, self.parametric_steer = m0.linkage_steer, m0.parametric_steer
+        self._drive_corners = None
+        self.axles = m0.axles
+
+    @classmethod
+    def from_assembly(cls, asm: Assembly, n: int) -> SetupStack:
+        """The stack of ``asm``, an assembly built once from a car whose overridden values are
+        one per setup (``fourdof.config.Section.number`` gives them as (N, 1) arrays): its
+        per-setup constants are already in the stack's layout, (N, 1) or (N, 1, k), and its
+        shared ones are repeated over the N setups. Every setup shares the kinematics and
+        tyre models. Raises ``NotStackableError`` where a constant has neither layout."""
+        self = cls.__new__(cls)
+        self._common(asm, n)
+        self.members = None
+        for name in _PER_SETUP:
+            setattr(self, name, _over(getattr(asm, name), n, (), name))
+        for name in _PER_SIDE_OR_CORNER:
+            v = getattr(asm, name)
+            setattr(self, name, _over(v, n, np.shape(v)[-1:], name))
+        self.x_cg = _over(asm.x_cg, n, (), "x_cg").reshape(n, 1, 1)
+        self.y_cg = _over(asm.y_cg, n, (), "y_cg").reshape(n, 1, 1)
+        self.aero = Aero(**{f: _over(getattr(asm.aero, f), n, (), f) for f in _AERO})
+        self.elastic = [_over_elastic(c, n) for c in asm.elastic]
+        self.kin = tuple(_GroupedAxleKinematics([(asm.kin[i], np.arange(n))], n)
+                         for i in range(2))
+        tg = [TireGroup(g.tire, g.idx, g.sign,
+                        None if g.pressure is None else _over(g.pressure, n, g.idx.shape,
+                                                              "tire_pressure_kPa"), g.scalar)
+              for g in asm.tire_groups]
+        self._tyre_member_groups = [(np.arange(n), tg)]
+        self.tire_groups = tg
+        # the start estimate's constants (``initial_states``): the assembly's own, per setup
+        self.static_kin = asm.static_kin
+        self.h_u = asm.h_u
+        self._tyre_roll_stiffness = asm._tyre_roll_stiffness
+        self._static_cornering_stiffness = _over(asm._static_cornering_stiffness, n, (4,),
+                                                 "cornering stiffness")
+        self._static_heave_rate = _over(asm._static_heave_rate, n, (2,), "heave rate")
+        self._static_roll = (_over(asm._static_roll[0], n, (2,), "roll stiffness"),
+                             asm._static_roll[1])
+        self._corner_tyres = asm._corner_tyres
+        return self
+
+    def initial_states(self, A, V, R) -> np.ndarray:
+        """Start estimates (N, M, STATE.size) of every setup at the M points (lateral
+        accelerations ``A`` [m/s^2], speeds ``V`` [m/s], radii ``R`` [m]): the single start
+        (``fourdof.solver.start.estimate``) elementwise, so each member starts exactly where
+        its single solve starts. Only for a stack built ``from_assembly``."""
+        if self.members is not None:
+            raise NotImplementedError("a stack of members starts from each member's own "
+                                      "initial_state")
+        shape = (self.n, np.size(A))
+        delta, beta, loads, heave, phi = start.estimate(self.start_constants(), A, V, R)
+        X = np.zeros(shape + (STATE.size,))
+        X[..., STATE.steer] = delta
+        X[..., STATE.body_slip] = beta
+        X[..., STATE.loads] = np.stack(np.broadcast_arrays(*loads), axis=-1)
+        if self.options.loads == "full":
+            X[..., STATE.heave] = np.stack([np.broadcast_to(h, shape) for h in heave], -1)
+            X[..., STATE.roll_front] = phi
+            X[..., STATE.roll_rear] = phi
+        return X
 
     @staticmethod
     def _stack_elastic(cs: list[ElasticConstants]) -> ElasticConstants:
@@ -163,5 +226,44 @@ class SetupStack(Assembly):
     def _downforce(self, V):
         return self.aero.downforce_N(V)
 
-    def initial_state(self, op):  # pragma: no cover - the members give their own
-        raise NotImplementedError("a stack's start is each member's own initial_state")
+    def initial_state(self, op):  # pragma: no cover - ``initial_states`` for a stack
+        raise NotImplementedError("a stack's starts are ``initial_states``")
+
+
+_PER_SETUP = ("L", "W", "m", "h_s", "cg_height", "ackermann", "k_ch")
+_PER_SIDE_OR_CORNER = ("x", "y0", "Fz_static", "m_u", "compliance", "Q_static", "_unsprung_coef",
+                       "m_half", "y_cg_half", "track", "scale")
+_AERO = ("downforce_area_m2", "front_share", "drag_area_m2", "air_density_kg_per_m3")
+
+
+class NotStackableError(Exception):
+    """An assembly built with per-setup values has a constant in neither stack layout: the
+    batch builds each setup on its own instead."""
+
+
+def _over(value, n: int, tail: tuple, name: str) -> np.ndarray:
+    """``value`` in the stack layout (n, 1, *tail): a shared value repeated over the setups,
+    a per-setup one as it is."""
+    a = np.asarray(value, float)
+    if a.shape == tuple(tail):
+        return np.array(np.broadcast_to(a, (n, 1, *tail)))
+    if a.shape == (n, 1, *tail):
+        return a
+    raise NotStackableError(f"{name} has shape {a.shape}, expected {tuple(tail)} or "
+                       f"{(n, 1, *tail)}")
+
+
+def _over_elastic(c: ElasticConstants, n: int) -> ElasticConstants:
+    """One axle's springs & bars constants in the stack layout (``_over`` of each field)."""
+    def pair(v, name):
+        return None if v is None else _over(v, n, (2,), name)
+
+    return ElasticConstants(
+        spring_rate_N_per_m=pair(c.spring_rate_N_per_m, "spring rate"),
+        bar_rate_N_per_m=_over(c.bar_rate_N_per_m, n, (), "bar rate"),
+        stop_rate_N_per_m=pair(c.stop_rate_N_per_m, "bump stop rate"),
+        stop_gap_m=pair(c.stop_gap_m, "bump stop gap"),
+        stop_force_static_N=pair(c.stop_force_static_N, "bump stop force"),
+        preload_N=pair(c.preload_N, "spring preload"),
+        static_generalised_N=pair(c.static_generalised_N, "static spring force"),
+        has_bar=c.has_bar)

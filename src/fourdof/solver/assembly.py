@@ -24,8 +24,6 @@ attributes a leading setup axis and runs this same chain.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from .. import balance, chassis, roll, springs
@@ -34,9 +32,10 @@ from ..errors import InputError, KinematicsError
 from ..kinematics import wheel
 from ..kinematics.base import static_state
 from ..registry import reused
+from ..stacking import side_by_side
 from ..state import STATE
 from ..tire.base import TireForces
-from . import constants
+from . import constants, start
 from .options import OperatingPoint, SolveOptions
 from .tyres import TireGroup, group_tire_forces, tire_groups
 
@@ -139,9 +138,10 @@ class Assembly:
             for i, sign in zip(g.idx.tolist(), g.sign.tolist(), strict=True):
                 self._corner_tyres[i] = (g.tire, float(sign), self.axles[i // 2].pressure_Pa[i % 2])
         self.pressure = [a.pressure_Pa[j] for a in self.axles for j in range(2)]
-        self._static_heave_rate = np.array([c[2] for c in per_axle])
+        self._static_heave_rate = side_by_side(*(c[2] for c in per_axle))
         self._static_roll = (
-            np.maximum(np.array([c[1]["roll_stiffness_N_m_per_rad"] for c in per_axle]), 1.0),
+            np.maximum(side_by_side(*(c[1]["roll_stiffness_N_m_per_rad"] for c in per_axle)),
+                       1.0),
             np.array([float(st.roll_centre_height_m) for st in st0]))
         self._aero_cache: dict[float, tuple] = {}
 
@@ -389,126 +389,53 @@ class Assembly:
 
     # -- initial estimate -----------------------------------------------------------
     def initial_state(self, op: OperatingPoint) -> np.ndarray:
-        """Start estimate: bicycle steer/slip, the roll block's linear closed form for roll and
-        load transfer (``roll.rigid_chassis_estimate``), then steer/slip from the real tyres."""
-        a = op.lateral_acceleration_m_s2
-        Fzs = self.Fz_static
-        df, dr_ = self._downforce(op.speed_m_s)
-        # four corners on plain floats (the same operations, in the same order, as on arrays)
-        fzs = Fzs.tolist()
-        Fz0 = [f + d for f, d in zip(fzs, (df / 2, df / 2, dr_ / 2, dr_ / 2), strict=True)]
-        # cornering stiffness at static load, scaled with the load: only a seed for the
-        # tyre-aware refinement below
-        c_min = float(1e-3 * self.W)
-        C = [max(c * f / s, c_min) for c, f, s in
-             zip(self._static_cornering_stiffness.tolist(), Fz0, fzs, strict=True)]
-        m_f = (fzs[0] + fzs[1]) / G0
-        m_r = float(self.m) - m_f
-        Cf, Cr = C[0] + C[1], C[2] + C[3]
-        alpha_r = -m_r * a / Cr
-        alpha_f = -m_f * a / Cf
-        beta = alpha_r + float(self.L) / op.radius_m
-        delta = beta - alpha_f
+        """Start estimate (``fourdof.solver.start.estimate``): bicycle steer/slip, the roll
+        block's linear closed form for roll and load transfer, then steer/slip from the real
+        tyres."""
+        delta, beta, loads, heave, phi = start.estimate(
+            self.start_constants(), op.lateral_acceleration_m_s2, op.speed_m_s, op.radius_m)
         X = np.zeros(STATE.size)
         X[STATE.steer], X[STATE.body_slip] = delta, beta
-        X[STATE.loads] = Fz0
-        loads = X[STATE.loads]  # a view: the load-transfer updates below write into X
+        X[STATE.loads] = loads
         if self.options.loads == "full":
-            # the downforce compresses each axle's suspension and tyres in series
-            for i, D in enumerate((df, dr_)):
-                if D:
-                    X[STATE.heave][i] = -D / self._static_heave_rate[i]
-            K, rc = self._static_roll
-            phi, lts = roll.rigid_chassis_estimate(
-                accel=a, half_mass_kg=self.m_half, sprung_cg_height_m=self.h_s,
-                roll_stiffness_N_m_per_rad=K, roll_centre_height_m=rc,
-                tyre_roll_stiffness_N_m_per_rad=self._tyre_roll_stiffness,
-                unsprung_axle_kg=2 * self.m_u[0::2], unsprung_cg_height_m=self.h_u,
-                track_m=self.track, g=G0)
+            X[STATE.heave] = heave
             X[STATE.roll_front] = X[STATE.roll_rear] = phi
-            for i, lt in enumerate(lts):
-                loads[2 * i] -= lt
-                loads[2 * i + 1] += lt
-        elif self.options.loads == "rigid_split":
-            for i in range(2):
-                lt = (m_f if i == 0 else m_r) * a * self.cg_height / self.track[i]
-                loads[2 * i] -= lt
-                loads[2 * i + 1] += lt
-        self._refine_balance_estimate(X, op)
         return X
 
-    def _refine_balance_estimate(self, X, op: OperatingPoint) -> None:
-        """Steer and slip of the start from the real tyres at the estimated loads.
-
-        Each axle's common slip angle is found (Newton on the tyre curve alone, a
-        few scalar tyre calls) so that it carries its yaw-balance share of m a; body
-        slip and steer follow from the bicycle kinematics. Left as the linear
-        estimate where an axle cannot carry its share (beyond the limit).
-        """
-        a = float(op.lateral_acceleration_m_s2)
-        share_f, m, L, per_wheel = self._refine_constants()
-        phi = ((float(X[STATE.roll_front]), float(X[STATE.roll_rear]))
-               if self.options.loads == "full" else (0.0, 0.0))
-        loads = X[STATE.loads].tolist()
-        alpha_ax = [float(X[STATE.body_slip] - X[STATE.steer]),
-                    float(X[STATE.body_slip] - L / op.radius_m)]
-        h = 1e-6
-        for ax in range(2):
-            demand = m * a * (share_f if ax == 0 else 1.0 - share_f)
-            wheels = []
-            for j in range(2):
-                i = 2 * ax + j
-                fl, sign, off, camber, side, p = per_wheel[i]
-                gamma = -side * (camber - side * phi[ax])
-                wheels.append((fl, sign, off, sign * gamma, max(loads[i], 0.0), p))
-            al = alpha_ax[ax]
-            al_prev = f_prev = None
-            for _ in range(8):
-                f0 = 0.0
-                for fl, sign, off, g, fz, p in wheels:
-                    f0 += sign * float(fl(sign * (al - off), g, fz, pressure=p))
-                if al_prev is None or al == al_prev:
-                    # the slope by a forward difference at the first point, then the secant
-                    # through the last two (half the tyre calls, superlinear all the same)
-                    f1 = 0.0
-                    for fl, sign, off, g, fz, p in wheels:
-                        f1 += sign * float(fl(sign * (al - off) + sign * h, g, fz, pressure=p))
-                    k = (f1 - f0) / h
-                else:
-                    k = (f0 - f_prev) / (al - al_prev)
-                al_prev, f_prev = al, f0
-                if not (k < 0.0 and math.isfinite(k)):
-                    return  # past a peak: keep the linear estimate
-                step = min(max((demand - f0) / k, -0.02), 0.02)
-                al += step
-                if abs(step) < 1e-5:  # a start, not the answer
-                    break
-            else:
-                return
-            if abs(al) > 0.3:
-                return
-            alpha_ax[ax] = al
-        beta = alpha_ax[1] + L / op.radius_m
-        X[STATE.body_slip] = beta
-        X[STATE.steer] = beta - alpha_ax[0]
-
-    def _refine_constants(self) -> tuple:
-        """The start refinement's constants as plain floats (the tyres' scalar path): the
-        front axle's share of m a, the mass [kg], the wheelbase [m] and per corner (lateral
-        force call, mirror sign, static steer [rad], static camber [rad], side sign,
-        pressure [Pa]); built on first use."""
-        c = self.__dict__.get("_refine_c")
+    def start_constants(self) -> start.StartConstants:
+        """What the start estimate reads of this assembly (built on first use from its own
+        attributes, so a stack of setups gets its own, per setup)."""
+        c = self.__dict__.get("_start_c")
         if c is None:
-            st = self.static_kin
-            per_wheel = []
-            for i in range(4):
-                cs = (st[i // 2].left, st[i // 2].right)[i % 2]
-                tire, sign, p = self._corner_tyres[i]
-                per_wheel.append((tire.lateral_force, sign, float(cs.steer_rad),
-                                  float(cs.camber_rad), float(SIDE_SIGN[i]), p))
-            c = self.__dict__["_refine_c"] = (float((self.x_cg - self.x[2]) / self.L),
-                                              float(self.m), float(self.L), tuple(per_wheel))
+            c = self.__dict__["_start_c"] = start.StartConstants(
+                loads=self.options.loads, static_load_N=_columns(self.Fz_static),
+                cornering_stiffness_N_per_rad=_columns(self._static_cornering_stiffness),
+                weight_N=_number(self.W), mass_kg=_number(self.m), wheelbase_m=_number(self.L),
+                cg_height_m=_number(self.cg_height),
+                front_share=_number((np.reshape(self.x_cg, np.shape(self.L))
+                                     - np.asarray(self.x)[..., 2].reshape(np.shape(self.L)))
+                                    / self.L),
+                downforce=self._downforce, heave_rate_N_per_m=_columns(self._static_heave_rate),
+                roll=dict(half_mass_kg=self.m_half, sprung_cg_height_m=self.h_s,
+                          roll_stiffness_N_m_per_rad=self._static_roll[0],
+                          roll_centre_height_m=self._static_roll[1],
+                          tyre_roll_stiffness_N_m_per_rad=self._tyre_roll_stiffness,
+                          unsprung_axle_kg=2 * self.m_u[..., 0::2],
+                          unsprung_cg_height_m=self.h_u, track_m=self.track),
+                track_m=_columns(self.track), wheels=self._start_wheels())
         return c
+
+    def _start_wheels(self) -> tuple:
+        """Per corner (lateral force call, mirror sign, static steer [rad], static camber
+        [rad], side sign, pressure [Pa] or None), for the start's tyre calls."""
+        st = self.static_kin
+        out = []
+        for i in range(4):
+            cs = (st[i // 2].left, st[i // 2].right)[i % 2]
+            tire, sign, p = self._corner_tyres[i]
+            out.append((tire.lateral_force, sign, float(cs.steer_rad), float(cs.camber_rad),
+                        float(SIDE_SIGN[i]), p))
+        return tuple(out)
 
 
 def linkage_steer(kin, steered, source_file=None) -> tuple[tuple, tuple]:
@@ -541,3 +468,17 @@ def get_assembly(vehicle, options: SolveOptions) -> Assembly:
     if asm is None:
         asm = cache[options] = Assembly(vehicle, options)
     return asm
+
+
+def _columns(a) -> list:
+    """The last axis of ``a`` as a list: plain floats for one car, per-setup (N, 1) arrays
+    for a stack."""
+    a = np.asarray(a, float)
+    return a.tolist() if a.ndim == 1 else [a[..., k] for k in range(a.shape[-1])]
+
+
+def _number(x):
+    """One car's value as a float (``x`` may be a 1-element array); a stack's (N, 1) as is."""
+    a = np.asarray(x, float)
+    return float(a.reshape(())) if a.size == 1 and a.ndim <= 1 else (
+        a.reshape(a.shape[0], 1) if a.ndim > 1 else a)

@@ -80,5 +80,6 @@ def axle_constants(axle, preload, q0, st_axle) -> tuple:
     rates = springs.static_rates(axle, st_axle)
     k_susp = rates["heave_rate_N_per_m"]
     k_tyre = sum(k for k in axle.tire_vertical_rate_N_per_m)
-    heave = springs.series(k_susp, k_tyre) if k_susp > 0 else 1.0
+    heave = (springs.series(k_susp, k_tyre) if k_susp > 0 else 1.0) if np.ndim(k_susp) == 0 \
+        else np.where(k_susp > 0, springs.series(k_susp, k_tyre), 1.0)
     return elastic, rates, heave

@@ -15,6 +15,7 @@ from functools import cached_property, partial
 import numpy as np
 
 from ..errors import InputError
+from ..stacking import side_by_side
 from ..tire.base import MirroredTire
 
 _SCALAR_LOOP_MAX = 8
@@ -93,7 +94,7 @@ def tire_groups(axles, source_file=None) -> list[TireGroup]:
             raise InputError("give the tyre pressure at every corner that shares a tyre "
                              "model, or at none", file=source_file, key="tire_pressure_kPa")
         else:
-            p = np.array(ps, float)
+            p = side_by_side(*ps)
         out.append(TireGroup(t, np.array(idx), np.array(sg), p, bool(t.fast_scalar)))
     return out
 

@@ -34,6 +34,7 @@ import numpy as np
 
 from ..kinematics.base import AxleState
 from ..kinematics.base import static_state as _static
+from ..stacking import side_by_side
 
 BUMP_STOP_SMOOTHING_M = 5e-4
 
@@ -84,9 +85,9 @@ class ElasticConstants:
 
 def elastic_constants(axle, preload_N, static_generalised_N) -> ElasticConstants:
     """The springs & bars block's constants of ``axle`` (rates, stops, static preloads)."""
-    k = np.array([axle.springs[0].rate_N_per_m, axle.springs[1].rate_N_per_m])
-    has_bar = axle.bar is not None and axle.bar.bench_rate_N_per_m > 0.0
-    kb = axle.bar.bench_rate_N_per_m if has_bar else 0.0
+    k = _spring_rates(axle)
+    kb = axle.bar.bench_rate_N_per_m if axle.bar is not None else 0.0
+    has_bar = axle.bar is not None and bool(np.any(kb > 0.0))
     stops = _stop_constants(axle)
     k_bs, gap, f0 = stops if stops is not None else (None, None, None)
     return ElasticConstants(spring_rate_N_per_m=k, bar_rate_N_per_m=kb, stop_rate_N_per_m=k_bs,
@@ -186,7 +187,8 @@ _LR = np.array([1.0, -1.0])
 
 
 def _spring_rates(axle) -> np.ndarray:
-    return np.array([axle.springs[0].rate_N_per_m, axle.springs[1].rate_N_per_m])
+    """(left, right) spring rates [N/m]: (2,), or (N, 1, 2) for one rate per setup."""
+    return side_by_side(axle.springs[0].rate_N_per_m, axle.springs[1].rate_N_per_m)
 
 
 def spring_preloads(axle, static_sprung_loads_N, static_state: AxleState | None = None
@@ -203,10 +205,10 @@ def spring_preloads(axle, static_sprung_loads_N, static_state: AxleState | None 
 
 def _stop_constants(axle):
     """(rates, gaps, force at static) of the axle's bump stops, or None without stops."""
-    if not any(st is not None and st.rate_N_per_m > 0 for st in axle.bump_stops):
+    if not any(st is not None and np.any(st.rate_N_per_m > 0) for st in axle.bump_stops):
         return None
-    k = np.array([st.rate_N_per_m if st is not None else 0.0 for st in axle.bump_stops])
-    g = np.array([st.gap_m if st is not None else 0.0 for st in axle.bump_stops])
+    k = side_by_side(*(st.rate_N_per_m if st is not None else 0.0 for st in axle.bump_stops))
+    g = side_by_side(*(st.gap_m if st is not None else 0.0 for st in axle.bump_stops))
     # remove the (tiny) smoothed force at static so that static stays static
     return k, g, k * _softplus(-g, BUMP_STOP_SMOOTHING_M)
 
@@ -241,12 +243,25 @@ def roll_stiffness(axle, ch) -> dict:
          else np.asarray(ch.spring_jacobian, float).reshape(2, 2))
     Jb = (np.diag(v[:, 7]) if ch.bar_jacobian is None
           else np.asarray(ch.bar_jacobian, float).reshape(2, 2))
-    k = np.diag(_spring_rates(axle))
+    k = _spring_rates(axle)
     kb = axle.bar.bench_rate_N_per_m if axle.bar is not None else 0.0
     y = v[:, 2]
-    ks = float(y @ (J.T @ k @ J) @ y)
-    kbar = float(y @ (Jb.T @ (kb * np.array([[1.0, -1.0], [-1.0, 1.0]])) @ Jb) @ y)
+    # y^T J^T diag(k) J y = sum_i k_i (J y)_i^2; the bar's [[1, -1], [-1, 1]] form gives
+    # k_b ((Jb y)_L - (Jb y)_R)^2 (either rate may be one per setup)
+    u, ub = J @ y, Jb @ y
+    ks = _number(np.sum(k * u**2, axis=-1))
+    kbar = _number(kb * (ub[0] - ub[1]) ** 2)
     return {"spring": ks, "bar": kbar, "total": ks + kbar}
+
+
+def _number(x):
+    """A plain float where ``x`` is one number; per-setup values stay an array."""
+    return float(x) if np.ndim(x) == 0 else x
+
+
+def _listed(x):
+    """(left, right) as a list where they are two numbers; per-setup values stay an array."""
+    return x.tolist() if np.ndim(x) == 1 else x
 
 
 def axle_static_generalised(axle, preload_N) -> np.ndarray:
@@ -268,28 +283,31 @@ def static_rates(axle, static_state: AxleState | None = None) -> dict:
 
     st = _static(axle.kinematics) if static_state is None else static_state
     J = np.asarray(st.spring_jacobian, float).reshape(2, 2)
-    k = np.diag([axle.springs[0].rate_N_per_m, axle.springs[1].rate_N_per_m])
-    Ks = J.T @ k @ J
+    k = _spring_rates(axle)
     kb = axle.bar.bench_rate_N_per_m if axle.bar is not None else 0.0
     roll = roll_stiffness(axle, channels_from_state(st))
     spring_roll, bar_roll = roll["spring"], roll["bar"]
-    ones = np.ones(2)
     ir = np.array([float(st.left.spring_ir), float(st.right.spring_ir)])
     irb = np.array([float(st.left.bar_ir), float(st.right.bar_ir)])
+    # heave: 1^T J^T diag(k) J 1 = sum_i k_i (J 1)_i^2 (both wheels up together)
+    heave = _number(np.sum(k * J.sum(axis=1) ** 2, axis=-1))
     return {
-        "wheel_rate_N_per_m": (k.diagonal() * ir**2).tolist(),
+        "wheel_rate_N_per_m": _listed(k * ir**2),
         "spring_installation_ratio": ir.tolist(),
         "bar_installation_ratio": irb.tolist(),
-        "bar_wheel_rate_N_per_m": (kb * irb**2).tolist(),
+        "bar_wheel_rate_N_per_m": _listed(kb * irb**2),
         "spring_roll_stiffness_N_m_per_rad": spring_roll,
         "bar_roll_stiffness_N_m_per_rad": bar_roll,
         "roll_stiffness_N_m_per_rad": spring_roll + bar_roll,
-        "heave_rate_N_per_m": float(ones @ Ks @ ones),
+        "heave_rate_N_per_m": heave,
     }
 
 
-def series(k1: float, k2: float) -> float:
-    """Two rates in series [same unit]; inf is rigid."""
+def series(k1, k2):
+    """Two rates in series [same unit]; inf is rigid (either may be one per setup)."""
+    if np.ndim(k1) or np.ndim(k2):
+        with np.errstate(invalid="ignore"):  # inf / inf where a rate is rigid: not taken
+            return np.where(np.isinf(k1), k2, np.where(np.isinf(k2), k1, k1 * k2 / (k1 + k2)))
     if np.isinf(k1):
         return k2
     if np.isinf(k2):
