@@ -31,17 +31,43 @@ def _setups(v):
     return ov
 
 
+def _elementwise_setups(v):
+    """Three setups varying only values that go through the loader elementwise (springs, bars,
+    bump stops, pressures, aero): the stack is built once with arrays."""
+    k0 = v.front.springs[0].rate_N_per_m
+    ov = {"front.spring.rate_N_per_m": np.array([1.0, 0.7, 1.4]) * k0,
+          "rear.spring.rate_N_per_m": np.array([1.1, 0.8, 1.0]) * v.rear.springs[0].rate_N_per_m,
+          "aero.downforce_area_m2": np.array([0.0, 0.4, 1.2]),
+          "aero.front_share": np.array([0.35, 0.45, 0.5])}
+    for axle, f in ((v.front, (1.0, 0.3, 5.0)), (v.rear, (0.5, 1.0, 2.0))):
+        if axle.bar is not None and "bench_rate_N_per_m" in v.source_data[axle.name]["bar"]:
+            ov[f"{axle.name}.bar.bench_rate_N_per_m"] = np.array(f) * max(
+                axle.bar.bench_rate_N_per_m, 1e4)
+        if axle.pressure_Pa[0] is not None:
+            ov[f"{axle.name}.tire_pressure_kPa"] = (np.array([0.9, 1.0, 1.1])
+                                                    * axle.pressure_Pa[0] / 1e3)
+    stops = v.front.bump_stops[0]
+    if stops is not None and "bump_stop" in v.source_data["front"]:
+        ov["front.bump_stop.gap_m"] = np.array([1.0, 0.5, 2.0]) * stops.gap_m
+    return ov
+
+
+_KEY_SETS = {"per setup": _setups, "arrays": _elementwise_setups}
+
+
 def _cause(res):
     return "" if res.converged else ("; ".join(res.limit_causes) or res.convergence.message)
 
 
+@pytest.mark.parametrize("build", sorted(_KEY_SETS))
 @pytest.mark.parametrize("car", CARS, ids=[p.parent.name for p in CARS])
-def test_batched_setups_equal_single_solves(car):
+def test_batched_setups_equal_single_solves(car, build):
     v = fourdof.load_vehicle(car)
-    ov = _setups(v)
+    ov = _KEY_SETS[build](v)
     # a low point, one near the limit and one far past it: some members must fail
     g = np.array([0.5, 1.0, 3.2])
     res = fourdof.solve_setups(v, ov, ay=g * G, radius=50.0)
+    assert res.build == build
     assert res.shape == (3, 3)
     assert not res.converged[:, 2].any()  # 3.2 g at R 50 m is beyond every shipped car
     assert res.converged[:, 0].all()
@@ -189,3 +215,74 @@ def test_stacked_newton_gives_problems_up_early():
         assert all(b < 0.3 * a for a, b in itertools.pairwise(h))
         s = singles[j]
         assert np.allclose(X[0, j], s.state, rtol=1e-6, atol=1e-9)
+
+
+@pytest.mark.parametrize("loads", ["full", "rigid_split", "static"])
+@pytest.mark.parametrize("car", CARS, ids=[p.parent.name for p in CARS])
+def test_a_stack_built_with_arrays_starts_where_each_single_solve_starts(car, loads):
+    from fourdof.setups.batch import _array_stack, _override_arrays
+    from fourdof.solver import get_assembly
+    from fourdof.solver.options import OperatingPoint, SolveOptions
+
+    v = fourdof.load_vehicle(car)
+    arrays, n = _override_arrays(_elementwise_setups(v))
+    opts = SolveOptions(loads=loads)
+    stack, _ = _array_stack(v, arrays, n, opts)
+    assert stack is not None
+    ops = [OperatingPoint.from_any(g * G, None, r) for g, r in
+           ((0.2, 30.0), (1.0, 50.0), (1.6, 120.0), (3.2, 50.0))]
+    X = stack.initial_states(*(np.array([getattr(o, f) for o in ops]) for f in
+                               ("lateral_acceleration_m_s2", "speed_m_s", "radius_m")))
+    for i in range(n):
+        vi = with_overrides(v, {k: float(a[i]) for k, a in arrays.items()})
+        asm = get_assembly(vi, opts)
+        for j, op in enumerate(ops):
+            assert np.array_equal(X[i, j], asm.initial_state(op)), (i, j)
+
+
+def test_a_value_refused_in_the_batched_build_gives_that_setups_own_error():
+    v = fourdof.load_vehicle(REPO / "examples/formula_ford_a/vehicle.toml")
+    bad = {"front.tire_pressure_kPa": [150.0, 160.0, 5e4, 150.0]}
+    with pytest.raises(InputError) as batched:
+        fourdof.solve_setups(v, bad, ay=5.0, radius=40.0)
+    with pytest.raises(InputError) as alone:
+        with_overrides(v, {"front.tire_pressure_kPa": 5e4})
+    assert str(batched.value) == f"setup 2 (front.tire_pressure_kPa=50000): {alone.value}"
+
+
+def test_section_number_of_one_value_per_setup_is_number_of_each():
+    from fourdof.config import Section, SetupValueError
+    from fourdof.vehicle.bounds import VEHICLE_BOUNDS
+
+    vals = np.array([120.0, 150.5, 175.25])
+    sec = Section({"tire_pressure_kPa": vals, "static_camber_deg": -vals / 100},
+                  file="car.toml", path="front", bounds=VEHICLE_BOUNDS)
+    one = [Section({"tire_pressure_kPa": float(x), "static_camber_deg": -float(x) / 100},
+                   file="car.toml", path="front", bounds=VEHICLE_BOUNDS) for x in vals]
+    got = sec.number("tire_pressure_kPa", positive=True)
+    assert got.shape == (3, 1)
+    assert got[:, 0].tolist() == [s.number("tire_pressure_kPa", positive=True) for s in one]
+    cam = sec.number("static_camber_deg", min=-0.3, max=0.3)
+    assert cam[:, 0].tolist() == [s.number("static_camber_deg", min=-0.3, max=0.3) for s in one]
+    with pytest.raises(SetupValueError, match="setup 1") as exc:
+        Section({"rate_N_per_m": np.array([5e4, -1.0, 0.0])}, file="car.toml",
+                path="front.spring").number("rate_N_per_m", positive=True)
+    assert exc.value.setup == 1
+
+
+def test_a_batched_build_that_differs_from_a_single_build_is_not_used(monkeypatch):
+    from fourdof.setups.stack import SetupStack
+
+    v = fourdof.load_vehicle(REPO / "examples/minimal/vehicle.toml")
+    built = SetupStack.from_assembly
+
+    def off_by_one_ulp(asm, n):
+        stack = built(asm, n)
+        stack.Fz_static = np.nextafter(stack.Fz_static, np.inf)
+        return stack
+
+    monkeypatch.setattr(SetupStack, "from_assembly", off_by_one_ulp)
+    ov = {"front.spring.rate_N_per_m": [50000.0, 70000.0]}
+    with pytest.warns(RuntimeWarning, match="differs from setup 0's own build in Fz_static"):
+        res = fourdof.solve_setups(v, ov, ay=5.0, radius=40.0)
+    assert res.build == "per setup" and res.converged.all()
