@@ -90,7 +90,8 @@ def solve_held_batch(vehicle, ays, *, options, radius_m: float | None = None,
     A = np.array([o.lateral_acceleration_m_s2 for o in ops])
     V = np.array([o.speed_m_s for o in ops])
     if start is None:
-        X = np.array([asm.initial_state(o) for o in ops])
+        X = asm.initial_states(*(np.array([getattr(o, f) for o in ops]) for f in
+                                 ("lateral_acceleration_m_s2", "speed_m_s", "radius_m")))
     else:
         x0 = np.array(getattr(start, "state", start), float)
         X = (np.repeat(x0[None, :], m, 0) if x0.ndim == 1 else x0[idx].copy())

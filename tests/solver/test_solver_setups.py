@@ -286,3 +286,19 @@ def test_a_batched_build_that_differs_from_a_single_build_is_not_used(monkeypatc
     with pytest.warns(RuntimeWarning, match="differs from setup 0's own build in Fz_static"):
         res = fourdof.solve_setups(v, ov, ay=5.0, radius=40.0)
     assert res.build == "per setup" and res.converged.all()
+
+
+@pytest.mark.parametrize("car", CARS, ids=[p.parent.name for p in CARS])
+def test_starts_at_many_points_are_each_points_own_start(car):
+    # the sweep's batches start from initial_states over their points
+    from fourdof.solver import get_assembly
+    from fourdof.solver.options import OperatingPoint, SolveOptions
+
+    asm = get_assembly(fourdof.load_vehicle(car), SolveOptions())
+    ops = [OperatingPoint.from_any(g * G, None, r) for g, r in
+           ((0.3, 50.0), (1.0, 30.0), (1.8, 80.0), (3.0, 50.0))]
+    X = asm.initial_states(*(np.array([getattr(o, f) for o in ops]) for f in
+                             ("lateral_acceleration_m_s2", "speed_m_s", "radius_m")))
+    assert X.shape == (4, 10)
+    for j, op in enumerate(ops):
+        assert np.array_equal(X[j], asm.initial_state(op))

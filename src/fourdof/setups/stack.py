@@ -14,7 +14,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..kinematics.base import AxleChannels
-from ..solver import start
 from ..solver.assembly import Assembly, TireGroup, group_tire_forces
 from ..springs import ElasticConstants
 from ..state import STATE
@@ -172,24 +171,14 @@ class SetupStack(Assembly):
         return self
 
     def initial_states(self, A, V, R) -> np.ndarray:
-        """Start estimates (N, M, STATE.size) of every setup at the M points (lateral
-        accelerations ``A`` [m/s^2], speeds ``V`` [m/s], radii ``R`` [m]): the single start
-        (``fourdof.solver.start.estimate``) elementwise, so each member starts exactly where
+        """Start estimates (N, M, STATE.size) of every setup at the M points: the single
+        start elementwise (``Assembly.initial_states``), so each member starts exactly where
         its single solve starts. Only for a stack built ``from_assembly``."""
         if self.members is not None:
             raise NotImplementedError("a stack of members starts from each member's own "
                                       "initial_state")
-        shape = (self.n, np.size(A))
-        delta, beta, loads, heave, phi = start.estimate(self.start_constants(), A, V, R)
-        X = np.zeros(shape + (STATE.size,))
-        X[..., STATE.steer] = delta
-        X[..., STATE.body_slip] = beta
-        X[..., STATE.loads] = np.stack(np.broadcast_arrays(*loads), axis=-1)
-        if self.options.loads == "full":
-            X[..., STATE.heave] = np.stack([np.broadcast_to(h, shape) for h in heave], -1)
-            X[..., STATE.roll_front] = phi
-            X[..., STATE.roll_rear] = phi
-        return X
+        return np.broadcast_to(super().initial_states(A, V, R),
+                               (self.n, np.size(A), STATE.size)).copy()
 
     @staticmethod
     def _stack_elastic(cs: list[ElasticConstants]) -> ElasticConstants:

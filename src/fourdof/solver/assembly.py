@@ -389,17 +389,33 @@ class Assembly:
 
     # -- initial estimate -----------------------------------------------------------
     def initial_state(self, op: OperatingPoint) -> np.ndarray:
-        """Start estimate (``fourdof.solver.start.estimate``): bicycle steer/slip, the roll
+        """Start estimate (STATE layout) at one operating point: ``initial_states`` of it."""
+        return self.initial_states(op.lateral_acceleration_m_s2, op.speed_m_s, op.radius_m)
+
+    def initial_states(self, A, V, R) -> np.ndarray:
+        """Start estimates (``fourdof.solver.start.estimate``): bicycle steer/slip, the roll
         block's linear closed form for roll and load transfer, then steer/slip from the real
-        tyres."""
-        delta, beta, loads, heave, phi = start.estimate(
-            self.start_constants(), op.lateral_acceleration_m_s2, op.speed_m_s, op.radius_m)
-        X = np.zeros(STATE.size)
-        X[STATE.steer], X[STATE.body_slip] = delta, beta
-        X[STATE.loads] = loads
+        tyres; at lateral accelerations ``A`` [m/s^2], speeds ``V`` [m/s] and radii ``R`` [m]
+        (numbers: one state; M points: (M, STATE.size); a stack of setups: (N, M,
+        STATE.size)), each exactly as at its point alone."""
+        delta, beta, loads, heave, phi = start.estimate(self.start_constants(), A, V, R)
+        if not isinstance(delta, np.ndarray):  # one point: plain floats
+            X = np.zeros(STATE.size)
+            X[STATE.steer], X[STATE.body_slip] = delta, beta
+            X[STATE.loads] = loads
+            if self.options.loads == "full":
+                X[STATE.heave] = heave
+                X[STATE.roll_front] = X[STATE.roll_rear] = phi
+            return X
+        shape = np.broadcast_shapes(*(np.shape(x) for x in (delta, beta, *loads)))
+        X = np.zeros(shape + (STATE.size,))
+        X[..., STATE.steer] = delta
+        X[..., STATE.body_slip] = beta
+        X[..., STATE.loads] = np.stack([np.broadcast_to(f, shape) for f in loads], axis=-1)
         if self.options.loads == "full":
-            X[STATE.heave] = heave
-            X[STATE.roll_front] = X[STATE.roll_rear] = phi
+            X[..., STATE.heave] = np.stack([np.broadcast_to(h, shape) for h in heave], -1)
+            X[..., STATE.roll_front] = phi
+            X[..., STATE.roll_rear] = phi
         return X
 
     def start_constants(self) -> start.StartConstants:
