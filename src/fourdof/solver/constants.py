@@ -46,7 +46,7 @@ def body_constants(v, st0) -> dict:
                                (y0[2] * q_s[2] + y0[3] * q_s[3]) / (q_s[2] + q_s[3])])
     c["h_s"] = v.sprung_cg[2]
     c["k_ch"] = v.chassis_torsional_stiffness_N_m_per_rad
-    c["rigid"] = math.isinf(c["k_ch"])
+    c["rigid"] = _rigid(c["k_ch"], v.source_file)
     axles = (v.front, v.rear)
     c["compliance"] = np.array([0.0 if math.isinf(k) else 1.0 / k
                                 for a in axles for k in a.tire_vertical_rate_N_per_m])
@@ -62,6 +62,18 @@ def body_constants(v, st0) -> dict:
         for ax in axles])
     c["scale"] = STATE.residual_scale(c["W"], c["L"])
     return c
+
+
+def _rigid(k_ch, file) -> bool:
+    """Whether the chassis is rigid (an infinite torsional stiffness [N m/rad]); one value per
+    setup must be rigid for every setup or for none."""
+    if np.ndim(k_ch) == 0:
+        return math.isinf(k_ch)
+    inf = np.isinf(k_ch)
+    if inf.any() and not inf.all():
+        raise InputError("a batch of setups must share rigid or flexible chassis", file=file,
+                         key="chassis")
+    return bool(inf.all())
 
 
 def spring_preloads(axle, q_s, st_axle, st0) -> tuple:

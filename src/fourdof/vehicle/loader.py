@@ -577,7 +577,7 @@ def _build_car(data: dict[str, Any], file: str) -> Vehicle:
 
     steering = section_once(data.get("steering"), ("steering", file), steering_section)
 
-    if math.isinf(k_ch):
+    if bool(np.all(np.isinf(k_ch))):  # (one value per setup: every setup's)
         notes.append("chassis torsional stiffness is infinite: front and rear roll together")
     return Vehicle(
         name=name, mass=mass, wheelbase_m=wheelbase, front=front, rear=rear,
