@@ -195,6 +195,18 @@ class Section:
                                   file=self.file, key=self.key(name))
         return value.reshape(-1, 1)
 
+    def require(self, ok: Any, name: str, message: Callable[[], str]) -> None:
+        """Refuse key ``name`` with ``message()`` unless ``ok``: a bool, or one per setup of a
+        batch (an array: the first setup it fails raises ``SetupValueError``, and that
+        setup's own build then gives its message)."""
+        if isinstance(ok, np.ndarray):
+            if not ok.all():
+                i = int(np.argmin(ok.reshape(-1)))
+                raise SetupValueError(i, f"setup {i}: refused", file=self.file,
+                                      key=self.key(name))
+        elif not ok:
+            raise self.error(name, message())
+
     def _check_bounds(self, name: str, raw: Any, value: float, unit: str) -> None:
         """Refuse a finite ``value`` [SI] outside the bounds table's range for this key."""
         if self.bounds is None or not math.isfinite(value):

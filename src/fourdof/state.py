@@ -69,15 +69,16 @@ class StateLayout:
 
     def residual_scale(self, weight_N: float, wheelbase_m: float) -> np.ndarray:
         """Scale of each residual family [N or N m]: forces / W, moments / (W L), loads / (W/4)."""
-        W, WL = float(weight_N), float(weight_N) * float(wheelbase_m)
-        scale = np.empty(self.size)
-        scale[self.lateral_force] = W
-        scale[self.yaw_moment] = WL
-        scale[self.vertical_force] = W
-        scale[self.pitch_moment] = WL
-        scale[self.roll_moment_front] = WL
-        scale[self.roll_moment_rear] = WL
-        scale[self.wheel_loads] = W / 4.0
+        W = np.asarray(weight_N, float)  # a number, or one per setup of a batch
+        WL = W * np.asarray(wheelbase_m, float)
+        scale = np.empty(np.broadcast_shapes(W.shape, WL.shape) + (self.size,))
+        scale[..., self.lateral_force] = W
+        scale[..., self.yaw_moment] = WL
+        scale[..., self.vertical_force] = W
+        scale[..., self.pitch_moment] = WL
+        scale[..., self.roll_moment_front] = WL
+        scale[..., self.roll_moment_rear] = WL
+        scale[..., self.wheel_loads] = (W / 4.0)[..., None]
         return scale
 
     def as_dict(self, X) -> dict[str, float]:

@@ -16,12 +16,12 @@ G = 9.80665
 
 
 def _setups(v):
-    """Three setups: front spring, chassis stiffness, CG height (a mass key: each setup built
-    on its own) and (where there is one) front bar varied."""
+    """Three setups: front spring, chassis stiffness, static toe (a kinematics input: each
+    setup built on its own) and (where there is one) front bar varied."""
     k0 = v.front.springs[0].rate_N_per_m
     ov = {"front.spring.rate_N_per_m": np.array([1.0, 0.7, 1.4]) * k0,
           "chassis.torsional_stiffness_N_m_per_deg": np.array([3000.0, 8000.0, 20000.0]),
-          "mass.cg_height_m": np.array([1.0, 0.95, 1.05]) * v.source_data["mass"]["cg_height_m"]}
+          "front.static_toe_in_deg": np.array([0.0, 0.1, -0.1])}
     if v.front.bar is not None:
         ov["front.bar.bench_rate_N_per_m"] = np.array([1.0, 0.3, 5.0]) * v.front.bar.bench_rate_N_per_m
     if v.front.kinematics_type == "linear":  # a kinematic key: the setups' kinematics differ
@@ -40,6 +40,8 @@ def _elementwise_setups(v):
     ov = {"front.spring.rate_N_per_m": np.array([1.0, 0.7, 1.4]) * k0,
           "rear.spring.rate_N_per_m": np.array([1.1, 0.8, 1.0]) * v.rear.springs[0].rate_N_per_m,
           "chassis.torsional_stiffness_N_m_per_deg": np.array([3000.0, 8000.0, 20000.0]),
+          "mass.cg_height_m": np.array([1.0, 0.95, 1.05]) * v.source_data["mass"]["cg_height_m"],
+          "mass.unsprung_front_kg": np.array([1.0, 0.9, 1.2]) * v.mass.unsprung_kg[0],
           "aero.downforce_area_m2": np.array([0.0, 0.4, 1.2]),
           "aero.front_share": np.array([0.35, 0.45, 0.5])}
     for axle, f in ((v.front, (1.0, 0.3, 5.0)), (v.rear, (0.5, 1.0, 2.0))):
@@ -49,6 +51,11 @@ def _elementwise_setups(v):
         if axle.pressure_Pa[0] is not None:
             ov[f"{axle.name}.tire_pressure_kPa"] = (np.array([0.9, 1.0, 1.1])
                                                     * axle.pressure_Pa[0] / 1e3)
+    m = v.source_data["mass"]
+    if "corner_weights_kg" in m:
+        ov["mass.corner_weights_kg.FL"] = np.array([1.0, 0.97, 1.04]) * m["corner_weights_kg"]["FL"]
+    else:
+        ov["mass.front_weight_fraction"] = np.array([1.0, 0.96, 1.03]) * m["front_weight_fraction"]
     stops = v.front.bump_stops[0]
     if stops is not None and "bump_stop" in v.source_data["front"]:
         ov["front.bump_stop.gap_m"] = np.array([1.0, 0.5, 2.0]) * stops.gap_m

@@ -96,8 +96,9 @@ class Assembly:
         # Jacobian, so setups that share the axle's kinematics and loads share them
         self.preload, self.Q0_gen = [], []
         for i, a in enumerate(self.axles):
-            q_i = q_s[2 * i:2 * i + 2]
-            pre, q0 = reused((a.kinematics, st_axle[i], st0[i]), ("spring preloads", *q_i.tolist()),
+            q_i = q_s[..., 2 * i:2 * i + 2]
+            pre, q0 = reused((a.kinematics, st_axle[i], st0[i]),
+                             ("spring preloads", q_i.shape, q_i.tobytes()),
                              lambda a=a, q_i=q_i, i=i: constants.spring_preloads(
                                  a, q_i, st_axle[i], st0[i]))
             self.preload.append(pre)
@@ -112,12 +113,13 @@ class Assembly:
             tuple(t for a in self.axles for t in a.tires),
             ("tyre groups", v.source_file, *(p for a in self.axles for p in a.pressure_Pa)),
             lambda: tire_groups(self.axles, v.source_file))
-        C0 = np.zeros(4)
+        C0 = np.zeros(np.shape(self.Fz_static))  # (4,), or (N, 1, 4) per setup
         for g in self.tire_groups:
-            fz_g = self.Fz_static[g.idx]
-            C0[g.idx] = reused((g.tire,), ("static cornering stiffness", *fz_g.tolist()),
-                               lambda t=g.tire, f=fz_g: np.abs(t.cornering_stiffness(
-                                   f, np.zeros(f.size))))
+            fz_g = self.Fz_static[..., g.idx]
+            C0[..., g.idx] = reused((g.tire,), ("static cornering stiffness", fz_g.shape,
+                                                 fz_g.tobytes()),
+                                    lambda t=g.tire, f=fz_g: np.abs(t.cornering_stiffness(
+                                        f, np.zeros(f.shape))))
         self._static_cornering_stiffness = C0
         # combined slip at the driven wheels, where the option asks and the tyres have Fx
         self._drive_corners = None

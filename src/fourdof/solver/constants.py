@@ -15,6 +15,7 @@ import numpy as np
 from .. import roll, springs
 from ..conventions import CORNERS, G0
 from ..errors import InputError
+from ..stacking import side_by_side
 from ..state import STATE
 
 
@@ -26,24 +27,26 @@ def body_constants(v, st0) -> dict:
     x = np.array([v.front.x_m, v.front.x_m, v.rear.x_m, v.rear.x_m])
     # CG from the static loads (consistent with corner weights)
     fzs = v.static_loads_N
-    c["x"], c["x_cg"], c["y_cg"] = x, float(np.sum(fzs * x) / np.sum(fzs)), v.mass.cg_y_m
+    c["x"], c["x_cg"], c["y_cg"] = (x, _number(np.sum(fzs * x, axis=-1) / np.sum(fzs, axis=-1)),
+                                    v.mass.cg_y_m)
     y0 = np.array([float(st0[0].left.cp_y_m), float(st0[0].right.cp_y_m),
                    float(st0[1].left.cp_y_m), float(st0[1].right.cp_y_m)])
     c["y0"] = y0
     c["Fz_static"] = v.static_loads_N.astype(float)
     c["m_u"] = m_u = v.unsprung_corner_kg
-    c["h_u"] = h_u = v.mass.unsprung_cg_height_m
+    c["h_u"] = h_u = side_by_side(*v.mass.unsprung_cg_height_m)
     q_s = v.static_sprung_loads_N
     if np.any(q_s <= 0):
-        bad = CORNERS[int(np.argmin(q_s))]
+        bad = CORNERS[int(np.argmin(q_s)) % 4]
         raise InputError(f"the static sprung load at {bad} is not positive: the unsprung mass "
                          "is larger than the corner weight", file=v.source_file, key="mass")
     c["Q_static"] = q_s
     # half bodies from the static sprung corner loads
-    c["m_half"] = m_half = np.array([q_s[0] + q_s[1], q_s[2] + q_s[3]]) / G0
-    c["ms"] = float(m_half.sum())
-    c["y_cg_half"] = np.array([(y0[0] * q_s[0] + y0[1] * q_s[1]) / (q_s[0] + q_s[1]),
-                               (y0[2] * q_s[2] + y0[3] * q_s[3]) / (q_s[2] + q_s[3])])
+    q = [q_s[..., k] for k in range(4)]
+    c["m_half"] = m_half = side_by_side(q[0] + q[1], q[2] + q[3]) / G0
+    c["ms"] = _number(m_half.sum(axis=-1))
+    c["y_cg_half"] = side_by_side((y0[0] * q[0] + y0[1] * q[1]) / (q[0] + q[1]),
+                                  (y0[2] * q[2] + y0[3] * q[3]) / (q[2] + q[3]))
     c["h_s"] = v.sprung_cg[2]
     c["k_ch"] = v.chassis_torsional_stiffness_N_m_per_rad
     c["rigid"] = _rigid(c["k_ch"], v.source_file)
@@ -52,9 +55,9 @@ def body_constants(v, st0) -> dict:
                                 for a in axles for k in a.tire_vertical_rate_N_per_m])
     c["track"] = track = np.array([v.front.track_m, v.rear.track_m])
     # unsprung load transfer per unit lateral acceleration (roll block's formula, a = 1)
-    c["_unsprung_coef"] = np.concatenate([
-        np.array(roll.unsprung_transfer(2 * m_u[2 * i], h_u[i], track[i], 1.0))
-        for i in range(2)])
+    c["_unsprung_coef"] = side_by_side(*(
+        side for i in range(2)
+        for side in roll.unsprung_transfer(2 * m_u[..., 2 * i], h_u[..., i], track[i], 1.0)))
     # roll stiffness of each axle's tyres [N m/rad] (inf: rigid)
     c["_tyre_roll_stiffness"] = np.array([
         math.inf if any(math.isinf(k) for k in ax.tire_vertical_rate_N_per_m)
@@ -79,7 +82,7 @@ def _rigid(k_ch, file) -> bool:
 def spring_preloads(axle, q_s, st_axle, st0) -> tuple:
     """One axle's spring preloads [N] (left, right) that carry its static sprung loads ``q_s``
     [N], and their generalised forces [N] through the (possibly frozen) static Jacobian."""
-    preload = springs.spring_preloads(axle, q_s, st_axle)
+    preload = springs.spring_preloads(axle, q_s, st_axle)  # (2,) or (N, 1, 2)
     q0 = np.asarray(preload, float) @ np.asarray(st0.spring_jacobian, float).reshape(2, 2)
     return preload, q0
 
@@ -95,3 +98,8 @@ def axle_constants(axle, preload, q0, st_axle) -> tuple:
     heave = (springs.series(k_susp, k_tyre) if k_susp > 0 else 1.0) if np.ndim(k_susp) == 0 \
         else np.where(k_susp > 0, springs.series(k_susp, k_tyre), 1.0)
     return elastic, rates, heave
+
+
+def _number(x):
+    """A plain float where ``x`` is one number; one per setup stays an array."""
+    return float(x) if np.ndim(x) == 0 else x

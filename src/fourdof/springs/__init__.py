@@ -200,7 +200,8 @@ def spring_preloads(axle, static_sprung_loads_N, static_state: AxleState | None 
     """
     st = _static(axle.kinematics) if static_state is None else static_state
     J = np.asarray(st.spring_jacobian, float).reshape(2, 2)
-    return np.linalg.solve(J.T, np.asarray(static_sprung_loads_N, float))
+    q = np.asarray(static_sprung_loads_N, float)  # (2,), or one pair per setup (..., 2)
+    return np.linalg.solve(J.T, q[..., None])[..., 0]
 
 
 def _stop_constants(axle):

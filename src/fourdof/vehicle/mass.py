@@ -15,12 +15,16 @@ A ``[mass.driver]`` (mass, x, y, height) is added to either: its weight is
 split to the axles by its x position and to the sides by its y position, and
 the CG is the mass-weighted mean. Unsprung masses are per axle (both wheels)
 and each corner carries half of its axle's.
+
+Every number may be one per setup of a batch (``fourdof.setups``): the arithmetic is
+elementwise and each check is made per setup (``Section.require``).
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+
+import numpy as np
 
 from ..config import Section
 from ..conventions import CORNERS, G0
@@ -73,8 +77,7 @@ def read_mass(sec: Section, *, wheelbase_m: float, track_m: tuple[float, float],
         w = [cw.number(c, unit="kg", min=0.0) for c in CORNERS]
         cw.finish()
         car_kg = sum(w)
-        if not car_kg > 0:
-            raise sec.error("corner_weights_kg", "the corner weights add up to zero")
+        sec.require(car_kg > 0, "corner_weights_kg", lambda: "the corner weights add up to zero")
         loads = [wi * G0 for wi in w]
         from_cw = True
     else:
@@ -83,10 +86,9 @@ def read_mass(sec: Section, *, wheelbase_m: float, track_m: tuple[float, float],
                             "or corner_weights_kg = {FL = ..., FR = ..., RL = ..., RR = ...}")
         car_kg = sec.number("total_kg", positive=True)
         f = sec.number("front_weight_fraction")
-        if not 0.0 < f < 1.0:
-            raise sec.error("front_weight_fraction",
-                            f"found {sec.data['front_weight_fraction']!r}, expected a fraction "
-                            "strictly between 0 and 1 (0.45 or \"45 %\")")
+        sec.require((0.0 < f) & (f < 1.0), "front_weight_fraction",
+                    lambda: f"found {sec.data['front_weight_fraction']!r}, expected a fraction "
+                    "strictly between 0 and 1 (0.45 or \"45 %\")")
         y = sec.number("cg_lateral_m", 0.0)
         loads = _axle_split(car_kg * G0 * f, car_kg * G0 * (1.0 - f), y, t_f, t_r)
         from_cw = False
@@ -106,10 +108,10 @@ def read_mass(sec: Section, *, wheelbase_m: float, track_m: tuple[float, float],
     if dsec is not None:
         driver_kg = dsec.number("mass_kg", positive=True)
         xd = dsec.number("x_m")
-        if not -L <= xd <= 0.0:
-            raise dsec.error("x_m", f"found {dsec.data['x_m']!r}, expected a position between "
-                             f"the axles, from 0 (front axle) to {-L:g} m (rear axle): x is "
-                             "forward from the front axle, so behind it is negative")
+        dsec.require((-L <= xd) & (xd <= 0.0), "x_m",
+                     lambda: f"found {dsec.data['x_m']!r}, expected a position between the "
+                     f"axles, from 0 (front axle) to {-L:g} m (rear axle): x is forward from "
+                     "the front axle, so behind it is negative")
         yd = dsec.number("y_m", 0.0)
         zd = dsec.number("height_m", min=0.0, max=2.0)
         dsec.finish()
@@ -121,16 +123,17 @@ def read_mass(sec: Section, *, wheelbase_m: float, track_m: tuple[float, float],
         my += driver_kg * yd
         mz += driver_kg * zd
 
-    if uf + ur >= car_kg:
-        raise sec.error("unsprung_front_kg", f"unsprung mass {uf + ur:g} kg (front + rear) is "
-                        f"not less than the car's mass {car_kg:g} kg")
+    sec.require(uf + ur < car_kg, "unsprung_front_kg",
+                lambda: f"unsprung mass {uf + ur:g} kg (front + rear) is not less than the "
+                f"car's mass {car_kg:g} kg")
     unsprung_corner = [uf / 2, uf / 2, ur / 2, ur / 2]
+    what = "corner_weights_kg" if from_cw else (
+        "cg_lateral_m" if sec.has("cg_lateral_m") else "unsprung_front_kg")
     for c, load, mu in zip(CORNERS, loads, unsprung_corner):
-        if not load - mu * G0 > 0.0:
-            what = "corner_weights_kg" if from_cw else (
-                "cg_lateral_m" if sec.has("cg_lateral_m") else "unsprung_front_kg")
-            raise sec.error(what, f"corner {c} carries {load / G0:.1f} kg static, not more than "
-                            f"its unsprung mass {mu:g} kg; check the weights and the lateral CG")
+        sec.require(load - mu * G0 > 0.0, what,
+                    lambda c=c, load=load, mu=mu: f"corner {c} carries {load / G0:.1f} kg "
+                    f"static, not more than its unsprung mass {mu:g} kg; check the weights and "
+                    "the lateral CG")
 
     hu = []
     for axle, key, r in (("front", "unsprung_front_cg_height_m", loaded_radius_m[0]),
@@ -149,8 +152,7 @@ def read_mass(sec: Section, *, wheelbase_m: float, track_m: tuple[float, float],
         corner_loads_N=(loads[0], loads[1], loads[2], loads[3]),
     )
     z_sprung = (m_tot * cg_z - uf * hu[0] - ur * hu[1]) / (m_tot - uf - ur)
-    if not z_sprung > 0.0 or not math.isfinite(z_sprung):
-        raise sec.error("cg_height_m", f"the sprung-mass CG height works out at "
-                        f"{z_sprung * 1000:.0f} mm; the CG height is too low for the unsprung "
-                        "masses and their heights")
+    sec.require((z_sprung > 0.0) & np.isfinite(z_sprung), "cg_height_m",
+                lambda: f"the sprung-mass CG height works out at {z_sprung * 1000:.0f} mm; the "
+                "CG height is too low for the unsprung masses and their heights")
     return mass, MassExtras(driver_kg=driver_kg, car_kg=car_kg, from_corner_weights=from_cw)

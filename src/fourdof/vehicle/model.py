@@ -15,6 +15,7 @@ import numpy as np
 
 from ..conventions import G0
 from ..kinematics.base import AxleKinematics
+from ..stacking import side_by_side
 from ..tire.base import TireModel
 
 
@@ -201,12 +202,13 @@ class Vehicle:
 
     @property
     def static_loads_N(self) -> np.ndarray:
-        return np.asarray(self.mass.corner_loads_N, float)
+        """FL FR RL RR [N]: (4,), or (N, 1, 4) where they are one per setup."""
+        return side_by_side(*self.mass.corner_loads_N)
 
     @property
     def unsprung_corner_kg(self) -> np.ndarray:
         uf, ur = self.mass.unsprung_kg
-        return np.array([uf / 2, uf / 2, ur / 2, ur / 2])
+        return side_by_side(uf / 2, uf / 2, ur / 2, ur / 2)
 
     @property
     def static_sprung_loads_N(self) -> np.ndarray:
