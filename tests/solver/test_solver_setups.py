@@ -250,14 +250,18 @@ def test_a_stack_built_with_arrays_starts_where_each_single_solve_starts(car, lo
             assert np.array_equal(X[i, j], asm.initial_state(op)), (i, j)
 
 
-def test_a_value_refused_in_the_batched_build_gives_that_setups_own_error():
+@pytest.mark.parametrize("key, values, shown", [
+    ("front.tire_pressure_kPa", [150.0, 160.0, 5e4, 150.0], "50000"),  # a number's range
+    ("mass.unsprung_front_kg", [30.0, 35.0, 900.0, 30.0], "900"),  # the mass table's check
+    ("mass.front_weight_fraction", [0.4, 0.45, 1.2, 0.5], "1.2"),
+])
+def test_a_value_refused_in_the_batched_build_gives_that_setups_own_error(key, values, shown):
     v = fourdof.load_vehicle(REPO / "examples/formula_ford_a/vehicle.toml")
-    bad = {"front.tire_pressure_kPa": [150.0, 160.0, 5e4, 150.0]}
     with pytest.raises(InputError) as batched:
-        fourdof.solve_setups(v, bad, ay=5.0, radius=40.0)
+        fourdof.solve_setups(v, {key: values}, ay=5.0, radius=40.0)
     with pytest.raises(InputError) as alone:
-        with_overrides(v, {"front.tire_pressure_kPa": 5e4})
-    assert str(batched.value) == f"setup 2 (front.tire_pressure_kPa=50000): {alone.value}"
+        with_overrides(v, {key: values[2]})
+    assert str(batched.value) == f"setup 2 ({key}={shown}): {alone.value}"
 
 
 def test_section_number_of_one_value_per_setup_is_number_of_each():
