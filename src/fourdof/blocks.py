@@ -1,8 +1,9 @@
 """The chain of ownership: which block takes what and gives which outputs.
 
 Each output name is a key of ``SolveResult.to_dict()`` (``corners.*`` per corner,
-``axles.*`` per axle, ``body.*``). The convergence ladder uses this table to
-check that each pass changes only what its new block owns, and
+``axles.*`` per axle, ``body.*``). The convergence ladder's check that pass 2 moves
+nothing the blocks it leaves out give is written against this table
+(``fourdof.analyses.ladder.PASS_2_UNCHANGED``, its owners checked by a test), and
 ``fourdof blocks`` prints it. docs/design.md section 1 is the source.
 
 ``functions`` names each block's equations as the assembly

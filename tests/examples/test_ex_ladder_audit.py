@@ -186,3 +186,22 @@ def test_audit_cli_exit_code_follows_the_checks(monkeypatch, capsys):
     assert main(["audit", path, "--json"]) == 5
     d = json.loads(capsys.readouterr().out)
     assert d["passed"] is False and d["checks"][0]["status"] == "FAIL"
+
+
+def test_what_pass_2_may_not_move_is_given_by_the_blocks_it_leaves_out():
+    # the ladder's pass-2 rule follows the ownership table: every output of a family pass 2
+    # may not move is given by a block pass 2 leaves out, or is the roll block's body
+    # attitude (which needs the springs' roll stiffness); every output of a block it leaves
+    # out that the ladder tabulates is in such a family (except wheel steer, which carries the
+    # balance block's steer input)
+    from fourdof.analyses.ladder import PASS_2_LEAVES_OUT, PASS_2_UNCHANGED, block_output, family
+    from fourdof.blocks import owner_of
+
+    keys = ladder("minimal").runs[0].outputs
+    for k in keys:
+        owner = owner_of(block_output(k) or "")
+        if family(k) in PASS_2_UNCHANGED:
+            assert owner in PASS_2_LEAVES_OUT or k.startswith("body.roll_"), k
+        elif owner in PASS_2_LEAVES_OUT:
+            assert family(k) == "steer_deg", k
+    assert {family(k) for k in keys} >= set(PASS_2_UNCHANGED)

@@ -96,6 +96,27 @@ OWNERSHIP_RULES = {
 }
 
 
+#: the output families pass 2 (the load-transfer split, body held upright) may not move: what
+#: the blocks it leaves out give (``fourdof.blocks``: the kinematics block's camber, roll
+#: centres and installation ratios, the springs & bars block's wheel rates) and the roll
+#: block's body attitude, which needs the springs' roll stiffness
+#: (``tests/examples/test_ex_ladder_audit.py`` checks the owners)
+PASS_2_UNCHANGED = ("camber_deg", "roll_deg", "roll_centre_height_m", "roll_centre_lateral_m",
+                    "installation_ratio", "bar_installation_ratio", "wheel_rate_N_per_m")
+#: the blocks pass 2 leaves out, by their ``fourdof.blocks`` names
+PASS_2_LEAVES_OUT = ("kinematics", "springs & bars")
+
+
+def block_output(key: str) -> str | None:
+    """The ``fourdof.blocks`` output name of a flat ladder output key (``"FL.camber_deg"`` ->
+    ``"corners.camber_deg"``, ``"front.roll_centre_height_m"`` -> ``"axles.roll_centre_height_m"``),
+    or None for the ladder's derived ones (load-transfer parts, the front share)."""
+    head, _, name = key.partition(".")
+    where = ("corners" if head in CORNERS else "axles" if head in AXLES
+             else "body" if head == "body" else None)
+    return None if where is None or "." in name else f"{where}.{name}"
+
+
 def outputs(res: SolveResult) -> dict[str, float]:
     """The ladder's outputs of one solved point, flat: ``"FL.normal_load_N"``, ``"body.roll_front_deg"``..."""
     out: dict[str, float] = {}
@@ -455,10 +476,8 @@ def ownership_checks(res: LadderResult) -> list[Check]:
         f"(pass {worst.pass_no}, {worst.lateral_acceleration_g:.3f} g)",
         {"max_error_N": worst.tyre_recompute_error_N}))
     # pass 1 -> 2
-    forbidden = ("camber_deg", "roll_deg", "roll_centre_height_m", "roll_centre_lateral_m",
-                 "installation_ratio", "bar_installation_ratio", "wheel_rate_N_per_m")
     moved = {}
-    for f in forbidden:
+    for f in PASS_2_UNCHANGED:
         m, k = _max_abs(res, 1, 2, f)
         if m > FAMILIES[f][1]:
             moved[k] = m
