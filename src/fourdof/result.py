@@ -247,8 +247,6 @@ def _tables(asm, op, X, R, d: dict) -> dict:
         "yaw_rate_deg_s": op.yaw_rate_rad_s * RAD2DEG,
         "chassis_torque_N_m": float(chassis.torsion_moments(phi_f, phi_r, asm.k_ch)[0]),
     }
-    if v.steering.steering_ratio:
-        body["steering_wheel_deg"] = body["steer_deg"] * v.steering.steering_ratio
     body.update(_rack_and_steering_wheel(asm, x["steer"]))
     beta = x["body_slip"]
     a = op.lateral_acceleration_m_s2
@@ -289,11 +287,14 @@ def _tables(asm, op, X, R, d: dict) -> dict:
 
 def _rack_and_steering_wheel(asm, delta_rad: float) -> dict:
     """``rack_travel_m`` [m] and ``steering_wheel_angle_deg`` where the front wheels steer
-    through the linkage (empty otherwise): the rack travel that gives the road-wheel angle,
-    and the steering-wheel angle from the rack's travel per revolution (or the steering
-    ratio)."""
+    through the linkage: the rack travel that gives the road-wheel angle, and the
+    steering-wheel angle from the rack's travel per revolution (or the steering ratio);
+    otherwise the steering-wheel angle as the road-wheel angle times the steering ratio,
+    where the car gives one (else nothing)."""
     if not asm.linkage_steer[0]:
-        return {}
+        ratio = asm.vehicle.steering.steering_ratio
+        return {} if not ratio else {"steering_wheel_angle_deg": delta_rad * ratio * 180.0
+                                     / math.pi}
     st = asm.kin[0].steer_summary(delta_rad, asm.vehicle.steering.steering_ratio)
     out = {"rack_travel_m": st["rack_travel_m"]}
     if st["steering_wheel_angle_rad"] is not None:

@@ -54,3 +54,21 @@ def test_a_table_can_be_replaced():
     res.notes = ["checked"]
     assert res.to_dict()["notes"] == ["checked"]
     assert res.corners["FL"]["normal_load_N"] > 0.0
+
+
+def test_the_steering_wheel_angle_has_one_name():
+    # a front that steers through its linkage: from the rack; any other with a steering
+    # ratio: the road-wheel angle times the ratio
+    seen = set()
+    for car in sorted((Path(__file__).resolve().parents[2] / "examples").glob("*/vehicle.toml")):
+        v = fourdof.load_vehicle(car)
+        res = fourdof.solve(v, ay=6.0, radius=60.0)
+        assert "steering_wheel_deg" not in res.body
+        linkage = get_assembly(v, SolveOptions()).linkage_steer[0]
+        if not linkage and v.steering.steering_ratio:
+            assert res.body["steering_wheel_angle_deg"] == pytest.approx(
+                res.body["steer_deg"] * v.steering.steering_ratio, rel=1e-12)
+            assert math.copysign(1, res.body["steering_wheel_angle_deg"]) == math.copysign(
+                1, res.body["steer_deg"])
+        seen.add(linkage)
+    assert seen == {True, False}
