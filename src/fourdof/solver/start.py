@@ -16,6 +16,7 @@ solve starts.
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -119,16 +120,17 @@ def _refined_steer_slip(c: StartConstants, a, R, loads, phi, delta, beta, vec: b
     peak, no settling in 8 steps, or a slip angle beyond 0.3 rad): per element of a stack.
     """
     if vec:
-        where, big, finite, anyof, neg = np.where, np.maximum, np.isfinite, np.any, np.logical_not
+        where, big, finite, anyof, clip = np.where, np.maximum, np.isfinite, np.any, np.clip
         tyre = _same
     else:
-        where, big, finite, anyof, neg = _pick, max, math.isfinite, bool, _not
+        where, big, finite, anyof, clip = _pick, max, math.isfinite, bool, _clip
         tyre = float
     h = _H_SLIP
     phis = (phi, phi) if c.loads == "full" else (0.0, 0.0)
     alpha_ax = [beta - delta, beta - c.wheelbase_m / R]
     ok = True
-    with np.errstate(all="ignore"):  # elements already settled or failed: not taken
+    # elements of a stack already settled or failed are not taken: no warnings from them
+    with np.errstate(all="ignore") if vec else contextlib.nullcontext():
         for ax in range(2):
             share = c.front_share if ax == 0 else 1.0 - c.front_share
             demand = c.mass_kg * a * share
@@ -146,28 +148,32 @@ def _refined_steer_slip(c: StartConstants, a, R, loads, phi, delta, beta, vec: b
                 f0 = 0.0
                 for fl, sign, off, g, fz, p in wheels:
                     f0 = f0 + sign * tyre(fl(sign * (al - off), g, fz, pressure=p))
+                # the slope by a forward difference at the first point (and wherever the
+                # last two points are one), else the secant through the last two
                 fd = first | (al == al_prev)
+                k = math.nan
                 if anyof(fd & active):
                     f1 = 0.0
                     for fl, sign, off, g, fz, p in wheels:
                         f1 = f1 + sign * tyre(fl(sign * (al - off) + sign * h, g, fz,
                                                      pressure=p))
-                    k_fd = (f1 - f0) / h
-                else:
-                    k_fd = math.nan
-                k = where(fd, k_fd, math.nan if first else _secant(f0, f_prev, al, al_prev))
+                    k = (f1 - f0) / h
+                if not first:
+                    if vec:
+                        k = np.where(fd, k, (f0 - f_prev) / (al - al_prev))
+                    elif not fd:
+                        k = (f0 - f_prev) / (al - al_prev)
                 first = False
                 al_prev, f_prev = al, f0
-                peak = active & neg((k < 0.0) & finite(k))  # past a peak: the linear one
-                ok = ok & neg(peak)
-                active = active & neg(peak)
-                step = (demand - f0) / k
-                step = where(step < -0.02, -0.02, where(step > 0.02, 0.02, step))
+                stay = (k < 0.0) & finite(k)  # past a peak otherwise: the linear estimate
+                ok = ok & (stay | (active ^ True))
+                active = active & stay
+                step = clip((demand - f0) / k, -0.02, 0.02)
                 al = where(active, al + step, al)
-                active = active & neg(abs(step) < 1e-5)  # a start, not the answer
+                active = active & ((abs(step) < 1e-5) ^ True)  # a start, not the answer
                 if not anyof(active):
                     break
-            ok = ok & neg(active) & neg(abs(al) > 0.3)
+            ok = ok & (active ^ True) & ((abs(al) > 0.3) ^ True)
             alpha_ax[ax] = al
             if not anyof(ok):
                 return delta, beta
@@ -179,18 +185,10 @@ def _same(x):
     return x
 
 
-def _not(x) -> bool:
-    return not x
+def _clip(x: float, lo: float, hi: float) -> float:
+    return min(max(x, lo), hi)
 
 
 def _pick(cond, a, b):
     """``a`` if ``cond`` else ``b`` (one number's ``np.where``)."""
     return a if cond else b
-
-
-def _secant(f0, f_prev, al, al_prev):
-    """The secant slope (f0 - f_prev) / (al - al_prev) [N/rad]; NaN where the two points are
-    one (a forward difference is taken there instead)."""
-    if isinstance(al, np.ndarray) or isinstance(f0, np.ndarray):
-        return (f0 - f_prev) / (al - al_prev)
-    return (f0 - f_prev) / (al - al_prev) if al != al_prev else math.nan
