@@ -233,6 +233,8 @@ def _array_stack(vehicle, arrays: dict[str, np.ndarray], n: int, options: SolveO
     that setup's own build gives."""
     from ..vehicle.loader import reusing_builds, with_overrides
 
+    if n == 1:  # one setup is its own build (a one-element array would pass for a number)
+        return None, None
     try:
         with reusing_builds(vehicle):
             va = with_overrides(vehicle, {k: v.copy() for k, v in arrays.items()})
