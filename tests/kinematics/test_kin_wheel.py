@@ -13,11 +13,18 @@ from fourdof.kinematics import wheel
 def test_wheel_travel_from_heave_roll_and_tyre_deflection():
     # left wheel at y = +0.7: body rolls 0.02 rad (left side rises) -> the wheel droops;
     # its tyre gains 400 N at 200 N/mm -> 2 mm less travel
-    s = roll.wheel_travel(np.array([-0.005, -0.005]), np.array([0.02, 0.02]),
-                           np.array([2400.0, 1600.0]), np.array([2000.0, 2000.0]),
-                           np.array([0.7, -0.7]), np.array([1 / 200000.0, 1 / 200000.0]))
+    s = np.empty((1, 4))
+    roll.wheel_travel_rows(np.array([[-0.005, 0.001]]), np.array([[0.02, 0.01]]),
+                           np.array([[2400.0, 1600.0, 2000.0, 2000.0]]),
+                           np.array([[2000.0, 2000.0, 2000.0, 2000.0]]),
+                           np.array([[0.7, -0.7, 0.7, -0.7]]),
+                           np.array([[1 / 200000.0, 1 / 200000.0, 0.0, 0.0]]), s)
+    s = s[0]
     assert s[0] == pytest.approx(-0.002 - (-0.005 + 0.7 * math.sin(0.02)))
     assert s[1] == pytest.approx(0.002 - (-0.005 - 0.7 * math.sin(0.02)))
+    # the rear axle on its own heave and roll, rigid tyres
+    assert s[2] == pytest.approx(-(0.001 + 0.7 * math.sin(0.01)))
+    assert s[3] == pytest.approx(-(0.001 - 0.7 * math.sin(0.01)))
 
 
 def test_camber_to_road_and_inclination_signs():

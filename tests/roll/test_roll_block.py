@@ -6,63 +6,92 @@ import numpy as np
 import pytest
 
 from fourdof import roll
-from fourdof.kinematics.base import AxleChannels
 
 
-def _channels(tan_left, tan_right, G=None):
-    v = np.zeros((2, 8))
-    v[:, 3] = (tan_left, tan_right)
-    return AxleChannels(values=v, spring_jacobian=None, bar_jacobian=None, jacking_matrix=G,
-                        roll_centre_height_m=np.asarray(0.0), roll_centre_lateral_m=np.asarray(0.0))
+def _suspension(fy, accel, m_u, tan, G=None, coef=(0.0, 0.0, 0.0, 0.0)):
+    """The kernel ``suspension_loads`` on one row: (link forces, jacking, unsprung) (4,)."""
+    mats = np.zeros((1, 2, 2, 2))
+    coupled = np.array([False, False])
+    if G is not None:
+        mats[0, 0] = G
+        coupled[0] = True
+    out = [np.empty((1, 4)) for _ in range(3)]
+    roll.suspension_loads(np.array([fy], float), np.array([accel], float),
+                          np.array([m_u], float), np.array([tan], float), mats, coupled,
+                          np.array([coef], float), *out)
+    return [o[0] for o in out]
 
 
 def test_jacking_on_independent_force_lines():
     # each corner: J = tan * F_link, e.g. 0.1 * 2000 N = 200 N up; -0.1 * 1500 = -150 N
-    j = roll.jacking_loads(_channels(0.1, -0.1), np.array([2000.0, 1500.0]))
-    assert j == pytest.approx([200.0, -150.0])
+    _f, j, _u = _suspension((2000.0, 1500.0, 0.0, 0.0), 0.0, (0.0,) * 4, (0.1, -0.1, 0.0, 0.0))
+    assert j[:2] == pytest.approx([200.0, -150.0])
 
 
 def test_jacking_through_a_coupling_matrix():
     G = np.array([[0.2, 0.05], [-0.05, -0.2]])
-    j = roll.jacking_loads(_channels(0.0, 0.0, G), np.array([1000.0, 3000.0]))
-    # by hand: 0.2*1000 + 0.05*3000 = 350; -0.05*1000 - 0.2*3000 = -650
-    assert j == pytest.approx([350.0, -650.0])
+    _f, j, _u = _suspension((1000.0, 3000.0, 500.0, 500.0), 0.0, (0.0,) * 4,
+                            (0.0, 0.0, 0.1, 0.1), G)
+    # by hand: 0.2*1000 + 0.05*3000 = 350; -0.05*1000 - 0.2*3000 = -650; the rear on its own
+    # force lines: 0.1 * 500
+    assert j == pytest.approx([350.0, -650.0, 50.0, 50.0])
 
 
 def test_link_force_takes_off_the_unsprung_inertia():
-    f = roll.link_forces(np.array([1000.0, 2000.0, 1500.0, 2500.0]),
-                         np.array([15.0, 15.0, 20.0, 20.0]), np.asarray(10.0))
+    f, _j, u = _suspension((1000.0, 2000.0, 1500.0, 2500.0), 10.0, (15.0, 15.0, 20.0, 20.0),
+                           (0.0,) * 4, coef=(-3.0, 3.0, -4.0, 4.0))
     assert f == pytest.approx([850.0, 1850.0, 1300.0, 2300.0])
+    assert u == pytest.approx([-30.0, 30.0, -40.0, 40.0])  # U = coef a
 
 
-def test_heave_and_pitch_balance_the_downforce():
-    susp = np.array([100.0, 200.0, 300.0, 400.0])
+def _body(dq, jack, unspr, x, L, df, dr, y0, phi, Q, y_cp, m_half, accel, h_s, rc, mg, wm,
+          torsion, fzs):
+    """The kernel ``body_residuals`` on one row: (vertical, pitch, (2,) roll, (4,) loads)."""
+    def row(v):
+        return np.array([v], float)
+
+    vert, pitch = np.empty(1), np.empty(1)
+    rr, fz = np.empty((1, 2)), np.empty((1, 4))
+    roll.body_residuals(row(dq), row(jack), row(unspr), row(x), row(L), row(df), row(dr),
+                        row(y0), row(phi), row(Q), row(y_cp), row(m_half), row(accel),
+                        row(h_s), row(rc), row(mg), row(wm), row(torsion), row(fzs), vert,
+                        pitch, rr, fz)
+    return vert[0], pitch[0], rr[0], fz[0]
+
+
+def test_body_balances_and_tyre_loads_by_hand():
+    # suspension force changes dQ + J = (100, 200, 300, 400) N carry 250 + 750 N of downforce
+    dq = np.array([-300.0, 300.0, 200.0, 300.0])
+    jack = np.array([400.0, -100.0, 100.0, 100.0])
+    unspr = np.array([-20.0, 20.0, -10.0, 10.0])
     x = np.array([0.0, 0.0, -2.5, -2.5])
-    vert, pitch = roll.heave_pitch_residuals(susp, x, 2.5, 250.0, 750.0)
+    y0 = np.array([0.7, -0.7, 0.7, -0.7])
+    phi = (0.02, 0.01)
+    Q = np.array([2000.0, 2000.0, 1800.0, 1800.0])
+    y_cp = np.array([0.69, -0.71, 0.7, -0.7])
+    m_half, g, h_s, rc = np.array([400.0, 360.0]), 9.81, 0.35, (0.05, 0.08)
+    mg = m_half * g
+    wm = np.array([25.0, -10.0])  # -m g y_cg of each half
+    torsion = (120.0, -120.0)
+    fzs = np.array([2300.0, 2300.0, 2100.0, 2100.0])
+    vert, pitch, rr, fz = _body(dq, jack, unspr, x, 2.5, 250.0, 750.0, y0, phi, Q, y_cp,
+                                m_half, 10.0, h_s, rc, mg, wm, torsion, fzs)
     assert vert == pytest.approx(0.0)  # 1000 N of suspension force change carries 1000 N
     # moments about the front axle: -2.5 * (300 + 400) + 2.5 * 750 = 125 N m
     assert pitch == pytest.approx(125.0)
+    for h, (i, j) in enumerate(((0, 1), (2, 3))):
+        m = (y0[i] * math.cos(phi[h]) * (Q[i] + dq[i]) + y0[j] * math.cos(phi[h]) * (Q[j] + dq[j])
+             + y_cp[i] * jack[i] + y_cp[j] * jack[j])
+        want = (m_half[h] * 10.0 * h_s + m_half[h] * g * (h_s - rc[h]) * math.sin(phi[h]) + m
+                + wm[h] + torsion[h])
+        assert rr[h] == pytest.approx(want)
+    assert fz == pytest.approx(fzs + dq + jack + unspr)
 
 
-def test_half_body_suspension_moment_and_roll_residual():
-    y0 = np.array([0.7, -0.7])
-    phi = 0.02
-    Q = np.array([2000.0, 2000.0])
-    dq = np.array([-300.0, 300.0])
-    y_cp = np.array([0.69, -0.71])
-    jack = np.array([-40.0, 60.0])
-    m = roll.suspension_roll_moment(y0, np.asarray(phi), Q, dq, y_cp, jack)
-    want = (0.7 * math.cos(phi) * 1700.0 - 0.7 * math.cos(phi) * 2300.0
-            + 0.69 * -40.0 - 0.71 * 60.0)
-    assert m == pytest.approx(want)
-    r = roll.half_body_roll_residual(400.0, 10.0, 0.35, 0.05, phi, m, 0.0, 25.0, 9.81)
-    assert r == pytest.approx(400 * 10 * 0.35 + 400 * 9.81 * 0.30 * math.sin(phi) + want + 25.0)
-
-
-def test_wheel_loads_are_static_plus_the_three_parts():
-    fz = roll.wheel_loads(np.array([2000.0, 2000.0]), np.array([-300.0, 300.0]),
-                          np.array([-50.0, 70.0]), np.array([-20.0, 20.0]))
-    assert fz == pytest.approx([1630.0, 2390.0])
+def test_half_body_weight_terms():
+    mg, wm = roll.half_body_weight_terms(np.array([400.0, 300.0]), np.array([0.01, -0.02]), 9.81)
+    assert mg == pytest.approx([3924.0, 2943.0])
+    assert wm == pytest.approx([-39.24, 58.86])
 
 
 def test_unsprung_transfer_by_hand():

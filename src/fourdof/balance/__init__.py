@@ -15,10 +15,54 @@ from __future__ import annotations
 
 import numpy as np
 
+from .kernels import vehicle_forces, wheel_slip
 
-def _sum(a):
-    """Sum over the last axis: ``a.sum(-1)``, the same reduction without the method's wrapper."""
-    return np.add.reduce(a, -1)
+__all__ = ["axle_lateral_forces", "balance_residuals", "slip_angles", "to_vehicle_frame",
+           "vehicle_forces", "vehicle_frame", "wheel_slip", "wheel_slip_angles", "wheel_steer",
+           "wheel_steer_front"]
+
+
+def _filled(shape, a) -> np.ndarray:
+    """``a`` broadcast to ``shape`` as a new C-contiguous float64 array."""
+    out = np.empty(shape)
+    out[...] = a
+    return out
+
+
+def _corners(shape, *arrays):
+    """Per-corner (..., 4) broadcast of ``arrays`` against ``shape`` as rows (R, 4)."""
+    return [_filled(shape, a).reshape(-1, 4) for a in arrays]
+
+
+def _per_row(shape, *arrays):
+    """Per-row values (...) broadcast against ``shape`` (..., 4) as (R,) arrays."""
+    return [_filled(shape[:-1], a).reshape(-1) for a in arrays]
+
+
+def wheel_slip_angles(delta, beta, speed, yaw_rate, x, y, kinematic_steer, track_m,
+                      wheelbase_m, ackermann, front_steered: bool, rear_steered: bool):
+    """(steer, cos steer, sin steer, slip angle) of the four wheels (..., 4) [rad, -, -, rad].
+
+    Each wheel's steer is its kinematic steer (toe, bump steer) plus, at a steered axle,
+    the steer input ``delta`` [rad] with the Ackermann correction
+    (``wheel_steer_front``); its contact patch at (x, y) [m] moves at
+    V (cos b, sin b) + r x p (speed [m/s], body slip ``beta`` [rad], yaw rate [rad/s]),
+    and the slip angle is that velocity's angle in the wheel's heading frame (ISO-W).
+    Every argument broadcasts (per-wheel ones over the last axis of 4): the kernel
+    ``kernels.wheel_slip`` on its rows.
+    """
+    shape = np.broadcast_shapes(np.shape(x), np.shape(y), np.shape(kinematic_steer),
+                                np.shape(delta) + (1,), np.shape(beta) + (1,),
+                                np.shape(speed) + (1,), np.shape(yaw_rate) + (1,), (4,))
+    xr, yr, kr = _corners(shape, x, y, kinematic_steer)
+    d, b, v, w, t, L, a = _per_row(shape, delta, beta, speed, yaw_rate, track_m, wheelbase_m,
+                                   ackermann)
+    out = [np.empty(xr.shape) for _ in range(4)]
+    wheel_slip(d, b, v, w, xr, yr, kr, t, L, a, bool(front_steered), bool(rear_steered), *out)
+    if np.broadcast_shapes(np.shape(x), np.shape(y), np.shape(kinematic_steer),
+                           np.shape(delta), np.shape(beta)) == ():
+        return tuple(o[0, 0] for o in out)  # plain numbers in, numbers out
+    return tuple(o.reshape(shape) for o in out)
 
 
 def wheel_steer_front(delta, track_m: float, wheelbase_m: float, ackermann: float):
@@ -30,72 +74,62 @@ def wheel_steer_front(delta, track_m: float, wheelbase_m: float, ackermann: floa
     one in a left turn (delta > 0) and the outside one in a right turn, so the
     correction ``A delta^2 t / 2L`` is added to the left wheel's angle in both.
     """
-    d = np.asarray(delta, float)
-    extra = ackermann * d * d * track_m / (2.0 * wheelbase_m)
-    return d + extra, d - extra
-
-
-def steer_rotation(steer):
-    """(cos, sin) of each wheel's steer [rad]: the rotation between the wheel's heading frame
-    and the vehicle frame, computed once for ``slip_angles`` and ``to_vehicle_frame``."""
-    return np.cos(steer), np.sin(steer)
-
-
-def slip_angles(speed, beta, yaw_rate, x, y, steer, rotation=None):
-    """ISO-W slip angle [rad] of contact patches at (x, y) [m] of wheels steered by ``steer`` [rad].
-
-    The contact-patch velocity is V (cos β, sin β) + r × p, expressed in the
-    wheel's heading frame; α = atan2(v_sy, v_x). ``rotation`` is ``steer_rotation(steer)``
-    where the caller already has it.
-    """
-    vx = speed * np.cos(beta) - yaw_rate * y
-    vy = speed * np.sin(beta) + yaw_rate * x
-    c, s = steer_rotation(steer) if rotation is None else rotation
-    vxw = vx * c + vy * s
-    vyw = vy * c - vx * s
-    return np.arctan2(vyw, vxw)
-
-
-def to_vehicle_frame(fx, fy, steer, rotation=None):
-    """Wheel-frame (Fx, Fy) [N] rotated by the wheel's steer into the vehicle frame.
-
-    ``fx`` may be the number 0 (free-rolling wheels): the rotation of Fy alone.
-    ``rotation`` is ``steer_rotation(steer)`` where the caller already has it.
-    """
-    c, s = steer_rotation(steer) if rotation is None else rotation
-    if isinstance(fx, int | float) and fx == 0:
-        return -(fy * s), fy * c
-    return fx * c - fy * s, fx * s + fy * c
-
-
-def balance_residuals(fx_v, fy_v, mz, x, y, mass_kg: float, accel, beta, x_cg: float = 0.0,
-                      y_cg: float = 0.0):
-    """(ΣFy - m a cos β [N], ΣMz about the CG [N m]) over the last axis (the four corners).
-
-    Moments are taken about the CG (x_cg, y_cg), where the inertial force acts,
-    so the steady-state yaw balance is simply ΣMz = 0.
-    """
-    r_y = _sum(fy_v) - mass_kg * accel * np.cos(beta)
-    r_mz = _sum((x - x_cg) * fy_v - (y - y_cg) * fx_v + mz)
-    return r_y, r_mz
+    steer = wheel_steer(delta, np.zeros(4), track_m, wheelbase_m, ackermann, True, False)
+    return steer[..., 0], steer[..., 1]
 
 
 def wheel_steer(delta, kinematic_steer, track_m, wheelbase_m, ackermann: float,
                 front_steered: bool, rear_steered: bool):
     """Steer of the four wheels [rad] (..., 4): the steer input at the steered axles
     (with the Ackermann correction of ``wheel_steer_front``) added to each wheel's own
-    kinematic steer (toe, bump steer) from the kinematics block."""
-    steer = np.array(kinematic_steer, dtype=float)
-    if not (front_steered or rear_steered):
-        return steer  # the kinematic steer is each wheel's whole steer (e.g. a rack linkage)
-    dl, dr = wheel_steer_front(delta, track_m, wheelbase_m, ackermann)
-    if front_steered:
-        steer[..., 0] += dl
-        steer[..., 1] += dr
-    if rear_steered:
-        steer[..., 2] += dl
-        steer[..., 3] += dr
-    return steer
+    kinematic steer (toe, bump steer) from the kinematics block (``wheel_slip_angles``)."""
+    return wheel_slip_angles(delta, 0.0, 1.0, 0.0, 0.0, 0.0, kinematic_steer, track_m,
+                             wheelbase_m, ackermann, front_steered, rear_steered)[0]
+
+
+def slip_angles(speed, beta, yaw_rate, x, y, steer):
+    """ISO-W slip angle [rad] of contact patches at (x, y) [m] of wheels steered by ``steer``
+    [rad] (``wheel_slip_angles`` with ``steer`` as each wheel's whole steer)."""
+    return wheel_slip_angles(0.0, beta, speed, yaw_rate, x, y, steer, 1.0, 1.0, 0.0,
+                             False, False)[3]
+
+
+def vehicle_frame(fx, fy, mz, steer, x, y, mass_kg, accel, beta, x_cg=0.0, y_cg=0.0):
+    """The wheels' forces in the vehicle frame and the balance residuals, any shapes.
+
+    (Fx, Fy) [N] of each wheel (its frame; ``fx`` may be the number 0, free rolling) rotated
+    by its steer [rad] into the vehicle frame; ``r_y = ΣFy - m a cos b`` [N] and
+    ``r_mz = Σ((x - x_cg) Fy - (y - y_cg) Fx + Mz)`` [N m] over the four corners (moments
+    about the CG, where the inertial force acts, so that the yaw balance is ΣMz = 0).
+    Returns (fx_v, fy_v, r_y, r_mz): the kernel ``kernels.vehicle_forces`` on its rows.
+    """
+    has_fx = not (isinstance(fx, int | float) and fx == 0)
+    shape = np.broadcast_shapes(np.shape(fx), np.shape(fy), np.shape(mz), np.shape(steer),
+                                np.shape(x), np.shape(y), np.shape(beta) + (1,),
+                                np.shape(accel) + (1,), (4,))
+    fxr, fyr, mzr, sr, xr, yr = _corners(shape, fx, fy, mz, steer, x, y)
+    m, a, b, xc, yc = _per_row(shape, mass_kg, accel, beta, x_cg, y_cg)
+    out = [np.empty(xr.shape) for _ in range(2)] + [np.empty(xr.shape[0]) for _ in range(3)]
+    vehicle_forces(fxr, has_fx, fyr, mzr, np.cos(sr), np.sin(sr), xr, yr, m, a, b, xc, yc, *out)
+    lead = shape[:-1]
+    return (out[0].reshape(shape), out[1].reshape(shape), out[2].reshape(lead),
+            out[3].reshape(lead))
+
+
+def to_vehicle_frame(fx, fy, steer):
+    """Wheel-frame (Fx, Fy) [N] rotated by the wheel's steer into the vehicle frame
+    (``vehicle_frame``); ``fx`` may be the number 0 (free-rolling wheels)."""
+    fxv, fyv = vehicle_frame(fx, fy, 0.0, steer, 0.0, 0.0, 0.0, 0.0, 0.0)[:2]
+    if np.broadcast_shapes(np.shape(fx), np.shape(fy), np.shape(steer)) == ():
+        return fxv[0], fyv[0]
+    return fxv, fyv
+
+
+def balance_residuals(fx_v, fy_v, mz, x, y, mass_kg: float, accel, beta, x_cg: float = 0.0,
+                      y_cg: float = 0.0):
+    """(ΣFy - m a cos β [N], ΣMz about the CG [N m]) over the last axis (the four corners),
+    of forces already in the vehicle frame (``vehicle_frame`` at zero steer)."""
+    return vehicle_frame(fx_v, fy_v, mz, 0.0, x, y, mass_kg, accel, beta, x_cg, y_cg)[2:]
 
 
 def axle_lateral_forces(fy_vehicle_N):

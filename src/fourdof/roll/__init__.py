@@ -34,10 +34,12 @@ import math
 
 import numpy as np
 
+from .kernels import body_residuals, suspension_loads, wheel_travel_rows
 
-def _sum(a):
-    """Sum over the last axis: ``a.sum(-1)``, the same reduction without the method's wrapper."""
-    return np.add.reduce(a, -1)
+__all__ = ["aero_corner_loads", "body_residuals", "half_body_weight_terms",
+           "held_attitude_residuals", "load_transfer", "load_transfer_split",
+           "rigid_chassis_estimate", "rigid_split_loads", "static_loads", "suspension_loads",
+           "unsprung_transfer", "wheel_travel_rows"]
 
 
 def unsprung_transfer(m_u_axle_kg: float, h_u_m: float, track_m: float, accel):
@@ -51,96 +53,14 @@ def load_transfer(left, right):
     return 0.5 * (np.asarray(right) - np.asarray(left))
 
 
-def half_body_roll_residual(mass_kg: float, accel, cg_height_m: float, rc_height, phi,
-                            suspension_moment, cg_y_static_m: float, torsion, g: float):
-    """Roll-moment residual [N m] of one half of the sprung mass (sum of moments about x).
-
-    ``suspension_moment`` [N m] is the moment of the half's suspension forces
-    about the x axis: the elastic wheel forces (static + change) at their
-    travel lever arms ``y cos(phi)`` (virtual work) plus the jacking loads of
-    the force lines at the contact patches.
-    """
-    return half_body_roll_residual_from(half_body_weight_terms(mass_kg, cg_y_static_m, g), mass_kg,
-                                        accel, cg_height_m, rc_height, phi, suspension_moment,
-                                        torsion)
-
-
 def half_body_weight_terms(mass_kg, cg_y_static_m, g: float):
-    """The constant parts of ``half_body_roll_residual``: (weight ``m g`` [N], the static
-    weight's moment ``-m g y_cg`` [N m]), for ``half_body_roll_residual_from``."""
+    """The constant parts of a half-body's roll residual (``body_residuals``): (weight
+    ``m g`` [N], the static weight's moment ``-m g y_cg`` [N m])."""
     return mass_kg * g, -mass_kg * g * cg_y_static_m
 
 
-def half_body_roll_residual_from(weight_terms, mass_kg, accel, cg_height_m, rc_height, phi,
-                                 suspension_moment, torsion):
-    """``half_body_roll_residual`` [N m] with its constant parts (``half_body_weight_terms``)
-    computed once: inertia, overturning, suspension, static weight and torsion moments."""
-    mg, weight = weight_terms
-    inertia = mass_kg * accel * cg_height_m
-    overturn = mg * (cg_height_m - rc_height) * np.sin(phi)
-    return inertia + overturn + suspension_moment + weight + torsion
-
-
 # -- the block's equations, as the assembly wires them (arrays broadcast over a batch) --------
-def wheel_travel(heave_m, roll_rad, load_N, static_load_N, y_static_m, tyre_compliance_m_per_N):
-    """Wheel travel of each corner [m] (..., 4) (bump +) from heave and roll at its axle.
-
-    A loaded tyre compresses, so its wheel drops toward the ground relative to the body:
-    ``s_i = -(Fz_i - Fz_static,i) / k_tyre,i - (z_axle + y_i sin(phi_axle))`` with ``y_i``
-    the static contact-patch lateral position (left +) and heave z up +.
-    """
-    w = tyre_compliance_m_per_N * (static_load_N - load_N)
-    return w - (heave_m + y_static_m * np.sin(roll_rad))
-
-
-def jacking_loads(ch, link_force_N):
-    """Jacking load on each tyre of one axle [N] (..., 2): ``J = G @ F_link``.
-
-    ``ch`` is the axle's packed kinematic state (``AxleChannels``); where its jacking
-    matrix is diagonal (independent corners) each corner is on its own force line,
-    ``J_i = tan_i * F_link,i``. ``link_force_N`` (..., 2) is the lateral force that
-    reaches the body through each corner's links [N].
-    """
-    G = ch.jacking_matrix
-    if G is None:
-        return ch.values[..., 3] * link_force_N
-    # J_i = G_i0 F_0 + G_i1 F_1: the four products in one array, then the two sums
-    p = G * link_force_N[..., None, :]
-    return p[..., 0] + p[..., 1]
-
-
-def link_forces(fy_vehicle_N, unsprung_corner_kg, accel):
-    """Lateral force through each corner's links [N] (..., 4): tyre Fy less the unsprung inertia."""
-    return fy_vehicle_N - unsprung_corner_kg * accel[..., None]
-
-
-def heave_pitch_residuals(suspension_N, x_m, wheelbase_m, downforce_front_N, downforce_rear_N):
-    """(vertical force [N], pitch moment [N m]) residuals of the body (..., 4 corners summed).
-
-    The change of suspension force (elastic + jacking) at each corner carries the
-    downforce: ``Σ(dQ + J) = D_f + D_r`` and ``Σ x (dQ + J) = -L D_r`` (rear axle at x = -L).
-    """
-    vertical = _sum(suspension_N) - (downforce_front_N + downforce_rear_N)
-    pitch = _sum(x_m * suspension_N) + wheelbase_m * downforce_rear_N
-    return vertical, pitch
-
-
-def suspension_roll_moment(y_static_m, phi, static_sprung_load_N, elastic_N, y_cp_m, jacking_N):
-    """Moment about x [N m] of one half-body's suspension forces (..., 2 corners summed).
-
-    The elastic wheel forces (static + change) act at their travel lever arms
-    ``y cos(phi)`` (virtual work), the jacking loads at the contact patches.
-    """
-    lever = y_static_m * np.cos(phi)[..., None]
-    return (_sum(lever * (static_sprung_load_N + elastic_N))
-            + _sum(np.asarray(y_cp_m) * jacking_N))
-
-
-def wheel_loads(static_load_N, elastic_N, jacking_N, unsprung_N):
-    """Tyre loads of the roll block [N]: ``Fz = Fz_static + dQ + J + U``."""
-    return static_load_N + elastic_N + jacking_N + unsprung_N
-
-
+# (the full model's: the kernels ``wheel_travel_rows``, ``suspension_loads``, ``body_residuals``)
 def rigid_split_loads(fy_vehicle_N, cg_height_m, track_m, static_load_N, aero_corner_N):
     """The ladder's ``rigid_split`` load model: (tyre loads, their change) [N] (..., 4).
 

@@ -4,19 +4,20 @@
 the block that owns it and hands its named outputs to the next block::
 
     state (STATE layout)
-      -> roll.wheel_travel                       heave, roll, tyre deflection -> travel
+      -> roll.wheel_travel_rows                  heave, roll, tyre deflection -> travel
       -> kinematics (AxleKinematics)             travel -> camber, steer, y_cp, IR, force lines
-      -> balance.wheel_steer / slip_angles       steer input, body slip, yaw rate -> slip angles
+      -> balance.wheel_slip                      steer input, body slip, yaw rate -> slip angles
       -> kinematics.wheel.road_camber/inclination body camber, roll -> tyre inclination
       -> tyre (TireModel)                        slip, inclination, load -> Fy, Mz
-      -> balance.to_vehicle_frame / residuals    ΣFy - m a cos β, ΣMz
-      -> roll.link_forces / jacking_loads        force lines -> jacking (geometric transfer)
-      -> springs.elastic_total_from              travel, IR -> elastic wheel forces
-      -> roll.heave_pitch_residuals              vertical and pitch equilibrium
-      -> roll.suspension_roll_moment /
-         half_body_roll_residual_from, chassis.*  each half-body's roll balance, torsion
-      -> roll.wheel_loads                        Fz = static + dQ + J + U
+      -> balance.vehicle_forces                  vehicle frame; ΣFy - m a cos β, ΣMz
+      -> roll.suspension_loads                   link forces, jacking (geometric), unsprung
+      -> springs.elastic_rows                    travel, IR -> elastic wheel forces
+      -> chassis.torsion_moments, roll.body_residuals, chassis.roll_residuals
+                                                 heave, pitch and each half-body's roll
+                                                 balance; Fz = static + dQ + J + U
 
+The blocks' hot equations are compiled kernels on rows (``fourdof.<block>.kernels``);
+their per-setup constants are laid out once (``_kernel_constants``).
 Every residual sits at its family's index of ``fourdof.state.STATE``. Parameters
 are plain attributes; a batch of setups (``fourdof.setups``) gives the same
 attributes a leading setup axis and runs this same chain.
@@ -24,6 +25,7 @@ attributes a leading setup axis and runs this same chain.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -43,21 +45,28 @@ from .tyres import TireGroup, group_tire_forces, tire_groups
 __all__ = ["Assembly", "TireGroup", "get_assembly", "group_tire_forces", "linkage_steer", "tire_groups"]
 
 _AXLE_OF_CORNER = np.array([0, 0, 1, 1])
-_HEAVE_ROLL_OF_CORNER = np.concatenate([np.arange(STATE.heave.start, STATE.heave.stop),
-                                        np.arange(STATE.roll.start, STATE.roll.stop)]
-                                       )[np.concatenate([_AXLE_OF_CORNER, 2 + _AXLE_OF_CORNER])]
+_NO_ROWS = np.zeros((1, 4))
+"""The kernels' stand-in for an input they do not read (free-rolling wheels' Fx)."""
 
 
-class _UncoupledChannels:
-    """Both axles' packed channels (..., 2 axles, 2 sides, 8) as the springs and roll blocks
-    read an ``AxleChannels`` without installation Jacobians or jacking matrix (built once
-    per evaluation, so kept lighter than the frozen dataclass)."""
+@functools.cache
+def _flags(*coupled: bool) -> np.ndarray:
+    """The kernels' coupling flags as an array: (front, rear) -> (2,); (front spring, front
+    bar, rear spring, rear bar) -> (2 axles, 2) (one shared array per combination)."""
+    return np.array(coupled, bool).reshape((2,) if len(coupled) == 2 else (2, 2))
 
-    __slots__ = ("values",)
-    spring_jacobian = bar_jacobian = jacking_matrix = None
 
-    def __init__(self, values) -> None:
-        self.values = values
+_NO_MATRICES = np.zeros((1, 2, 2, 2))
+"""The kernels' stand-in for the 2x2 matrices of axles whose sides are not coupled."""
+
+
+def _pair_matrices(mats, nr: int) -> np.ndarray:
+    """Both axles' 2x2 matrices (or None where not coupled) as rows (R, 2 axles, 2, 2)."""
+    out = np.zeros((nr, 2, 2, 2))
+    for i, m in enumerate(mats):
+        if m is not None:
+            out[:, i] = np.reshape(m, (-1, 2, 2))
+    return out
 
 
 class Assembly:
@@ -187,25 +196,71 @@ class Assembly:
         return getattr(self, name)[..., 2 * i:2 * i + 2]
 
     def _pair_constants(self):
-        """Per-corner constants as (..., 2 axles, 2 sides) pairs, the sprung CG height and the
-        chassis stiffness with an axle axis, and both axles' springs & bars constants in one
-        (``springs.axle_pair``), for the blocks' whole-array calls (built on first use from
-        this assembly's own attributes, so a stack of setups gets its own)."""
+        """The chassis stiffness with an axle axis, both axles' springs & bars constants in one
+        (``springs.axle_pair``) and the rigid chassis' moment scale [N m/rad], for the
+        blocks' whole-array calls (built on first use from this assembly's own attributes,
+        so a stack of setups gets its own)."""
         c = self.__dict__.get("_pairs")
         if c is None:
-            def pair(a):
-                a = np.asarray(a, float)
-                return a.reshape(a.shape[:-1] + (2, 2))
-
             k = self.k_ch  # a number, or (N, 1) over a stack: then with an axle axis
-            c = self.__dict__["_pairs"] = (pair(self.y0), pair(self.Q_static),
-                                           np.asarray(self.h_s, float)[..., None],
-                                           k if np.ndim(k) == 0 else np.asarray(k)[..., None],
-                                           springs.axle_pair(*self.elastic),
-                                           roll.half_body_weight_terms(self.m_half,
-                                                                       self.y_cg_half, G0),
-                                           self.W * self.L)
+            c = self.__dict__["_pairs"] = (k if np.ndim(k) == 0 else np.asarray(k)[..., None],
+                                           springs.axle_pair(*self.elastic), self.W * self.L)
         return c
+
+    def _kernel_constants(self):
+        """The blocks' per-setup parameters in the kernels' rows layout ((P, 4) per corner,
+        (P, 2) per axle or half-body, (P,) per setup; P = 1, or the N setups of a stack):
+        x, front track, wheelbase, Ackermann, mass, CG x and y, unsprung corner masses and
+        load-transfer coefficients, static contact-patch y, static sprung loads, half-body
+        masses, sprung CG height, half-body weights and weight moments, static loads, tyre
+        compliances (built on first use from this assembly's attributes)."""
+        c = self.__dict__.get("_kernel_c")
+        if c is None:
+            def per(a, k=None):
+                a = np.array(a, float)
+                return np.ascontiguousarray(a.reshape(-1) if k is None else a.reshape(-1, k))
+
+            weight = roll.half_body_weight_terms(self.m_half, self.y_cg_half, G0)
+            c = self.__dict__["_kernel_c"] = (
+                per(self.x, 4), per(np.asarray(self.track)[..., 0]), per(self.L),
+                per(self.ackermann), per(self.m), per(self.x_cg), per(self.y_cg),
+                per(self.m_u, 4), per(self._unsprung_coef, 4), per(self.y0, 4),
+                per(self.Q_static, 4), per(self.m_half, 2), per(self.h_s),
+                per(weight[0], 2), per(weight[1], 2), per(self.Fz_static, 4),
+                per(self.compliance, 4))
+        return c
+
+    def _point_rows(self, V, r, a):
+        """The operating point's speed, yaw rate and lateral acceleration as the kernels'
+        per-row arrays: (1,) for one point (kept per point), (R,) for arrays of points."""
+        if (type(V) is float and type(r) is float and type(a) is float) or \
+                (np.ndim(V) == 0 and np.ndim(r) == 0 and np.ndim(a) == 0):
+            key = (float(V), float(r), float(a))
+            cache = self.__dict__.setdefault("_point_c", {})
+            hit = cache.get(key)
+            if hit is None:
+                if len(cache) > 64:
+                    cache.clear()
+                hit = cache[key] = tuple(np.array([q]) for q in key)
+            return hit
+        shape = np.broadcast_shapes(np.shape(V), np.shape(r), np.shape(a))
+        return tuple(np.array(np.broadcast_to(np.asarray(q, float), shape)).reshape(-1)
+                     for q in (V, r, a))
+
+    def _downforce_rows(self, df, dr):
+        """(front, rear) downforce [N] as the kernels' per-row arrays ((1,) for one point)."""
+        if np.ndim(df) == 0 and np.ndim(dr) == 0:
+            key = (float(df), float(dr))
+            cache = self.__dict__.setdefault("_downforce_c", {})
+            hit = cache.get(key)
+            if hit is None:
+                if len(cache) > 64:
+                    cache.clear()
+                hit = cache[key] = (np.array([key[0]]), np.array([key[1]]))
+            return hit
+        shape = np.broadcast_shapes(np.shape(df), np.shape(dr))
+        return tuple(np.array(np.broadcast_to(np.asarray(q, float), shape)).reshape(-1)
+                     for q in (df, dr))
 
     # -- the chain --------------------------------------------------------------------
     def evaluate(self, X, op: OperatingPoint, *, full: bool = False):
@@ -221,85 +276,97 @@ class Assembly:
         a = op.lateral_acceleration_m_s2
         V = op.speed_m_s
         r = op.yaw_rate_rad_s
-        if not (type(V) is float and type(r) is float) and (np.ndim(V) or np.ndim(r)):
-            V = np.asarray(V, float)[..., None]
-            r = np.asarray(r, float)[..., None]
-        ay_v = a * np.cos(beta)
-        ay_c = ay_v[..., None]
         body_on = o.loads == "full"
         kin_on = o.kinematics == "full"
+        lead = delta.shape
+        shape4 = lead + (4,)
+        X2 = X.reshape(-1, STATE.size)
+        nr = X2.shape[0]
+        kc = self._kernel_constants()
+        v_rows, r_rows, a_rows = self._point_rows(V, r, a)
         # roll block's travel (heave, roll, tyre deflection), then the kinematics block
-        zp = X.take(_HEAVE_ROLL_OF_CORNER, -1)  # each corner's axle heave, then its axle roll
-        zc, phic = zp[..., :4], zp[..., 4:]
-        travel = roll.wheel_travel(zc, phic, Fz, self.Fz_static, self.y0, self.compliance)
+        travel = np.empty((nr, 4))
+        roll.wheel_travel_rows(X2[:, STATE.heave], X2[:, STATE.roll], X2[:, STATE.loads],
+                               kc[15], kc[9], kc[16], travel)
+        travel = travel.reshape(shape4)
+        phic = phi.take(_AXLE_OF_CORNER, -1)  # each corner's axle roll
         travel_k = travel if kin_on else np.zeros_like(travel)
         chs = self.axle_channels(travel_k, delta, static=not kin_on)
         kv = np.concatenate([chs[0].values, chs[1].values], -2)  # (..., 4 corners, 8 channels)
+        k3 = kv.reshape(nr, 4, kv.shape[-1])
         y_cp = kv[..., 2]
-        # balance block: each wheel's steer and slip angle
-        steer = balance.wheel_steer(delta, kv[..., 1], self.track[..., 0], self.L,
-                                    self.ackermann, *self.parametric_steer)
+        y_rows = k3[:, :, 2]
+        # balance block: each wheel's steer, its rotation and slip angle
+        steer, cos_s, sin_s, alpha = (np.empty((nr, 4)) for _ in range(4))
+        balance.wheel_slip(X2[:, STATE.steer], X2[:, STATE.body_slip], v_rows, r_rows, kc[0],
+                           y_rows, k3[:, :, 1], kc[1], kc[2], kc[3], *self.parametric_steer,
+                           steer, cos_s, sin_s, alpha)
+        steer, alpha = steer.reshape(shape4), alpha.reshape(shape4)
         camber = wheel.road_camber(kv[..., 0], phic if body_on else np.zeros_like(phic),
                                    SIDE_SIGN)
         gamma = wheel.inclination(camber, SIDE_SIGN)
-        rot = balance.steer_rotation(steer)
-        alpha = balance.slip_angles(V, beta[..., None], r, self.x, y_cp, steer, rot)
-        V = op.speed_m_s
         # tyre block
         fz_t = np.maximum(Fz, 0.0)
         fy, mz = self.tire_forces(alpha, gamma, fz_t)
         if self._drive_corners is not None:
             fx, fy, kappa = self._combined_drive(alpha, gamma, fz_t, steer, fy, beta, a, V)
+            fx_rows = np.ascontiguousarray(fx).reshape(nr, 4)
         else:
-            fx, kappa = 0.0, None
-        fx_v, fy_v = balance.to_vehicle_frame(fx, fy, steer, rot)
-        r_y, r_mz = balance.balance_residuals(fx_v, fy_v, mz, self.x, y_cp, self.m, a, beta,
-                                              self.x_cg, self.y_cg)
-        R = np.empty(delta.shape + (STATE.size,))
-        R[..., STATE.lateral_force] = r_y
-        R[..., STATE.yaw_moment] = r_mz
+            fx, kappa, fx_rows = 0.0, None, _NO_ROWS
+        # balance block: the forces in the vehicle frame, the two balance residuals
+        R = np.empty(lead + (STATE.size,))
+        R2 = R.reshape(nr, STATE.size)
+        fx_v, fy_v, ay_rows = np.empty((nr, 4)), np.empty((nr, 4)), np.empty(nr)
+        balance.vehicle_forces(fx_rows, kappa is not None, fy.reshape(nr, 4),
+                               mz.reshape(nr, 4), cos_s, sin_s, kc[0], y_rows, kc[4], a_rows,
+                               X2[:, STATE.body_slip], kc[5], kc[6], fx_v, fy_v,
+                               R2[:, STATE.lateral_force], R2[:, STATE.yaw_moment], ay_rows)
         df, dr_ = self._downforce(V)
-        # roll / load-transfer block (with springs & bars and chassis)
-        f_link = roll.link_forces(fy_v, self.m_u, ay_v)
-        unspr = self._unsprung_coef * ay_c
+        # roll / load-transfer block (with springs & bars and chassis): the lateral force
+        # through each corner's links, its jacking load and the unsprung load transfer
+        c0, c1 = chs
+        jm = (c0.jacking_matrix, c1.jacking_matrix)
+        coupled_j = _flags(jm[0] is not None, jm[1] is not None)
+        f_link, jack, unspr = np.empty((nr, 4)), np.empty((nr, 4)), np.empty((nr, 4))
+        roll.suspension_loads(fy_v, ay_rows, kc[7], k3[:, :, 3],
+                              _pair_matrices(jm, nr) if coupled_j.any() else _NO_MATRICES,
+                              coupled_j, kc[8], f_link, jack, unspr)
+        fx_v, fy_v, f_link = fx_v.reshape(shape4), fy_v.reshape(shape4), f_link.reshape(shape4)
         if body_on:
-            y0_p, q_p, h_s, k_ch, elastic_p, weight_p, moment_scale = self._pair_constants()
-            pair = Fz.shape[:-1] + (2, 2)
-            c0, c1 = chs
-            if (c0.spring_jacobian is None and c0.bar_jacobian is None
-                    and c0.jacking_matrix is None and c1.spring_jacobian is None
-                    and c1.bar_jacobian is None and c1.jacking_matrix is None):
-                # uncoupled corners: both axles' springs & bars and jacking in one call each,
-                # on (..., 2 axles, 2 sides) pairs
-                ch_p = _UncoupledChannels(kv.reshape(pair + kv.shape[-1:]))
-                dq_p = springs.elastic_total_from(elastic_p, ch_p, travel.reshape(pair))
-                jack_p = roll.jacking_loads(ch_p, f_link.reshape(pair))
-                y_cp_p = ch_p.values[..., 2]
-                dq, jack = dq_p.reshape(Fz.shape), jack_p.reshape(Fz.shape)
-            else:
-                dq = np.empty_like(Fz)
-                jack = np.empty_like(Fz)
-                for i in range(2):
-                    sl = slice(2 * i, 2 * i + 2)
-                    dq[..., sl] = self.elastic_forces(i, chs[i], travel[..., sl])
-                    jack[..., sl] = roll.jacking_loads(chs[i], f_link[..., sl])
-                dq_p, jack_p, y_cp_p = dq.reshape(pair), jack.reshape(pair), y_cp.reshape(pair)
-            vert, pitch = roll.heave_pitch_residuals(dq + jack, self.x, self.L, df, dr_)
-            R[..., STATE.vertical_force] = vert
-            R[..., STATE.pitch_moment] = pitch
-            # both half-bodies' roll balance in one call each: the chassis moment on each half
-            # is K (phi_other - phi_own), the block's front moment on (own, other) pairs
+            k_ch, elastic_p, moment_scale = self._pair_constants()
+            # both axles' springs & bars in one call, on (rows, 2 axles, 2 sides)
+            sj = (c0.spring_jacobian, c1.spring_jacobian)
+            bj = (c0.bar_jacobian, c1.bar_jacobian)
+            coupled = _flags(sj[0] is not None, bj[0] is not None, sj[1] is not None,
+                             bj[1] is not None)
+            out = np.empty((4, nr, 2, 2))
+            springs.elastic_rows(k3.reshape(nr, 2, 2, k3.shape[-1]), travel.reshape(nr, 2, 2),
+                                 *springs.elastic_rows_constants(elastic_p),
+                                 springs.BUMP_STOP_SMOOTHING_M,
+                                 _pair_matrices(sj, nr) if coupled[:, 0].any() else _NO_MATRICES,
+                                 _pair_matrices(bj, nr) if coupled[:, 1].any() else _NO_MATRICES,
+                                 coupled, out)
+            dq = out[3].reshape(nr, 4)
+            # both half-bodies' roll balance: the chassis moment on each half is
+            # K (phi_other - phi_own), the block's front moment on (own, other) pairs
             torsion = chassis.torsion_moments(phi, phi[..., ::-1], k_ch)[0]
-            m_susp = roll.suspension_roll_moment(y0_p, phi, q_p, dq_p, y_cp_p, jack_p)
-            rc = np.empty(phi.shape)
-            rc[..., 0] = chs[0].roll_centre_height_m
-            rc[..., 1] = chs[1].roll_centre_height_m
-            rr = roll.half_body_roll_residual_from(weight_p, self.m_half, ay_c, h_s,
-                                                   rc, phi, m_susp, torsion)
+            rc = np.empty((nr, 2))
+            rc[:, 0] = np.reshape(c0.roll_centre_height_m, -1)
+            rc[:, 1] = np.reshape(c1.roll_centre_height_m, -1)
+            rr = np.empty((nr, 2))
+            fz_model = np.empty((nr, 4))
+            roll.body_residuals(dq, jack, unspr, kc[0], kc[2], *self._downforce_rows(df, dr_),
+                                kc[9], X2[:, STATE.roll], kc[10], y_rows, kc[11], ay_rows,
+                                kc[12], rc, kc[13], kc[14],
+                                np.ascontiguousarray(torsion).reshape(nr, 2), kc[15],
+                                R2[:, STATE.vertical_force], R2[:, STATE.pitch_moment], rr,
+                                fz_model)
+            rr = rr.reshape(lead + (2,))
             R[..., STATE.roll_moment_front], R[..., STATE.roll_moment_rear] = \
                 chassis.roll_residuals(rr[..., 0], rr[..., 1], phi[..., 0], phi[..., 1],
                                        self.rigid, moment_scale)
-            fz_model = roll.wheel_loads(self.Fz_static, dq, jack, unspr)
+            dq, jack, unspr = dq.reshape(shape4), jack.reshape(shape4), unspr.reshape(shape4)
+            fz_model = fz_model.reshape(shape4)
         else:
             (R[..., STATE.vertical_force], R[..., STATE.pitch_moment],
              R[..., STATE.roll_moment_front], R[..., STATE.roll_moment_rear]) = \
@@ -319,7 +386,7 @@ class Assembly:
                        fx_v=fx_v, mz=mz, travel=travel, dq=dq, jack=jack, unsprung=unspr,
                        y_cp=y_cp, Fz=Fz, f_link=f_link, downforce=(df, dr_), channels=chs,
                        fx=np.zeros_like(fy) if kappa is None else fx, kappa=kappa,
-                       ay_vehicle=ay_v)
+                       ay_vehicle=ay_rows.reshape(lead))
 
     def _combined_drive(self, alpha, gamma, fz, steer, fy, beta, a, V):
         """Driven wheels' (Fx, combined Fy) and longitudinal slip for the drive that holds speed.

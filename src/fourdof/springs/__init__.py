@@ -34,6 +34,8 @@ import numpy as np
 
 from ..kinematics.base import AxleState
 from ..kinematics.base import static_state as _static
+from .kernels import elastic_rows
+from .kernels import softplus_rows as _softplus_rows
 
 BUMP_STOP_SMOOTHING_M = 5e-4
 
@@ -69,6 +71,7 @@ class ElasticConstants:
     static_generalised_N : generalised spring wheel forces at static [N] (left, right)
     bar_axles : for both axles' constants in one (``axle_pair``), which axles have a bar
         ((2, 1) booleans), or None (every axle the constants cover has one where ``has_bar``)
+    axle_count : 1 (one axle's constants), or 2 (both axles', ``axle_pair``)
     """
 
     spring_rate_N_per_m: np.ndarray
@@ -80,6 +83,7 @@ class ElasticConstants:
     static_generalised_N: np.ndarray
     has_bar: bool = True
     bar_axles: np.ndarray | None = None
+    axle_count: int = 1
 
 
 def elastic_constants(axle, preload_N, static_generalised_N) -> ElasticConstants:
@@ -96,33 +100,64 @@ def elastic_constants(axle, preload_N, static_generalised_N) -> ElasticConstants
                             has_bar=has_bar)
 
 
+def elastic_rows_constants(c: ElasticConstants) -> tuple:
+    """The constants of ``c`` as the kernel ``elastic_rows`` reads them (rows layout, P
+    setups): spring rates, preloads, static generalised forces (P, A, 2), bar rates (P, A),
+    stop rates, gaps and static forces (P', A, 2) (zeros where there are none); built once
+    per constants object."""
+    hit = c.__dict__.get("_rows")
+    if hit is not None:
+        return hit
+    A = c.axle_count
+    side = [np.asarray(x, float) for x in (c.spring_rate_N_per_m, c.preload_N,
+                                           c.static_generalised_N)]
+    kb = np.asarray(c.bar_rate_N_per_m, float)
+    lead = np.broadcast_shapes(*(x.shape[:-1] for x in side), kb.shape)
+    # one setup count P for the four: broadcast over their leading shapes
+    k, pre, q0 = (np.array(np.broadcast_to(x, lead + (2,))).reshape(-1, A, 2) for x in side)
+    kb = np.array(np.broadcast_to(kb, lead)).reshape(-1, A)
+    if c.stop_rate_N_per_m is None:
+        stops = (_NO_STOPS[A],) * 3
+    else:
+        st = [np.asarray(x, float) for x in (c.stop_rate_N_per_m, c.stop_gap_m,
+                                             c.stop_force_static_N)]
+        sl = np.broadcast_shapes(*(x.shape for x in st))
+        stops = tuple(np.array(np.broadcast_to(x, sl)).reshape(-1, A, 2) for x in st)
+    out = c.__dict__["_rows"] = (k, pre, q0, kb, *stops)  # a cache, not a field
+    return out
+
+
+_NO_STOPS = {1: np.zeros((1, 1, 2)), 2: np.zeros((1, 2, 2))}
+_NO_MATRICES = np.zeros((1, 1, 2, 2))
+
+
 def elastic_terms(c: ElasticConstants, ch, travel):
     """(spring, bar or None, bump stop or None) wheel force changes [N] (..., 2).
 
     ``ch`` is the axle's packed kinematic state (``AxleChannels``): spring and bar
-    travels and installation ratios, with 2x2 Jacobians where the sides are coupled.
+    travels and installation ratios, with 2x2 Jacobians where the sides are coupled
+    (for ``axle_pair`` constants, both axles' channels (..., 2 axles, 2 sides, 8), not
+    coupled). The kernel ``elastic_rows`` on its rows.
     """
-    v = ch.values
-    fs = c.preload_N + c.spring_rate_N_per_m * v[..., 4]
-    J = ch.spring_jacobian
-    if J is None:
-        q = fs * v[..., 5]
-    else:  # Q_j = F_0 J_0j + F_1 J_1j: the four products in one array, then the two sums
-        p = fs[..., None] * J
-        q = p[..., 0, :] + p[..., 1, :]
-    spring = q - c.static_generalised_N
-    bar = None
-    if c.has_bar:
-        fb = c.bar_rate_N_per_m * (v[..., 0, 6] - v[..., 1, 6])
-        Jb = ch.bar_jacobian
-        bar = (fb[..., None] * v[..., 7] * _LR if Jb is None
-               else fb[..., None] * (Jb[..., 0, :] - Jb[..., 1, :]))
-        if c.bar_axles is not None:  # an axle without a bar gives no bar force
-            bar = np.where(c.bar_axles, bar, 0.0)
-    bump = None
-    if c.stop_rate_N_per_m is not None:
-        bump = (c.stop_rate_N_per_m * _softplus(np.asarray(travel, float) - c.stop_gap_m,
-                                                BUMP_STOP_SMOOTHING_M) - c.stop_force_static_N)
+    A = c.axle_count
+    v = np.asarray(ch.values, float)
+    lead = v.shape[:v.ndim - 1 - A]
+    v4 = v.reshape((-1, A, 2, v.shape[-1]))
+    n = v4.shape[0]
+    t = np.empty(lead + (A, 2) if A == 2 else lead + (2,))
+    t[...] = travel
+    mats = []
+    for m in (ch.spring_jacobian, ch.bar_jacobian):
+        mats.append(_NO_MATRICES if m is None else
+                    np.array(np.broadcast_to(m, lead + (2, 2)), float).reshape(n, 1, 2, 2))
+    coupled = np.array([[ch.spring_jacobian is not None, ch.bar_jacobian is not None]] * A)
+    out = np.empty((4, n, A, 2))
+    elastic_rows(v4, t.reshape(n, A, 2), *elastic_rows_constants(c), BUMP_STOP_SMOOTHING_M,
+                 *mats, coupled, out)
+    shape = t.shape
+    spring = out[0].reshape(shape)
+    bar = out[1].reshape(shape) if c.has_bar else None
+    bump = out[2].reshape(shape) if c.stop_rate_N_per_m is not None else None
     return spring, bar, bump
 
 
@@ -149,11 +184,12 @@ def axle_pair(front: ElasticConstants, rear: ElasticConstants) -> ElasticConstan
             *(np.asarray(c.bar_rate_N_per_m, float) for c in cs)), -1),
         preload_N=sides([c.preload_N for c in cs]),
         static_generalised_N=sides([c.static_generalised_N for c in cs]),
-        has_bar=any(bars), bar_axles=None if all(bars) else np.array(bars)[:, None], **stops)
+        has_bar=any(bars), bar_axles=None if all(bars) else np.array(bars)[:, None],
+        axle_count=2, **stops)
 
 
 def elastic_total_from(c: ElasticConstants, ch, travel) -> np.ndarray:
-    """Total elastic wheel force change [N] (..., 2): the solver's hot loop (no zero parts)."""
+    """Total elastic wheel force change [N] (..., 2): spring + bar + bump stop."""
     q, bar, bump = elastic_terms(c, ch, travel)
     if bar is not None:
         q = q + bar
@@ -212,7 +248,11 @@ def _stop_constants(axle):
 
 
 def _softplus(x, eps):
-    return eps * np.logaddexp(0.0, x / eps)
+    """The bump stops' smoothed hinge [m] (the kernel's ``softplus``), any shape."""
+    x = np.asarray(x, float)
+    out = np.empty(x.shape)
+    _softplus_rows(np.ascontiguousarray(x).reshape(-1), float(eps), out.reshape(-1))
+    return out if out.ndim else float(out)
 
 
 def elastic_forces(axle, state: AxleState, travel, preload_N, static_generalised_N=None

@@ -1,0 +1,111 @@
+"""Compiled equations of the springs & bars block (numba, cached).
+
+The one copy of the block's wheel-force equations (``fourdof.springs``'s docstring states
+them): the spring forces through the installation ratio or Jacobian, the anti-roll bar's
+roll-only force, the smoothed bump stops. ``fourdof.springs``'s functions call the kernel.
+
+Layout ("rows"): per-row arrays (R, A, 2, ...) for A axles (1, or both) of (left, right)
+sides; per-setup constants (P, A, 2) or (P, A) with P dividing R, row r reading setup
+r // (R // P). The arithmetic is the equations' as written, operation by operation (no
+fast-math); the soft plus is numpy's ``logaddexp(0, x)`` step by step.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit, types
+
+_A3 = types.Array(types.float64, 3, "A")
+_A4 = types.Array(types.float64, 4, "A")
+_C2 = types.float64[:, ::1]
+_C3 = types.float64[:, :, ::1]
+_C4 = types.float64[:, :, :, ::1]
+_B1 = types.Array(types.boolean, 2, "C")
+_F8 = types.float64
+
+_LOG2 = math.log(2.0)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def softplus(x, eps):  # pragma: no cover - compiled
+    """``eps * log(1 + exp(x / eps))`` [m]: a hinge at 0 smoothed over ``eps`` (numpy's
+    ``logaddexp(0, x / eps)``, its branches as numpy takes them)."""
+    y = x / eps
+    if y == 0.0:
+        lae = y + _LOG2
+    else:
+        tmp = 0.0 - y
+        if tmp > 0.0:
+            lae = 0.0 + math.log1p(math.exp(-tmp))
+        elif tmp <= 0.0:
+            lae = y + math.log1p(math.exp(tmp))
+        else:
+            lae = tmp  # nan
+    return eps * lae
+
+
+@njit(types.void(_A4, _A3, _C3, _C3, _C3, _C2, _C3, _C3, _C3, _F8, _A4, _A4, _B1, _C4),
+      cache=True, nogil=True, error_model="numpy")
+def elastic_rows(v, travel, k, preload, static_q, kb, stop_k, stop_gap, stop_f0, eps,
+                 spring_j, bar_j, coupled, out):  # pragma: no cover - compiled
+    """Generalised wheel forces [N], change from static, of A axles: out[0] spring, out[1]
+    bar, out[2] bump stop, out[3] their sum, each (R, A, 2).
+
+    ``v`` (R, A, 2, 8) is the packed kinematic state (channel 4 spring travel, 5 its
+    installation ratio, 6 bar arm travel, 7 its ratio); ``travel`` (R, A, 2) the wheel
+    travel [m]. Per setup: spring rates ``k`` [N/m], preloads [N] and their static
+    generalised forces ``static_q`` [N] (P, A, 2), bar bench rates ``kb`` [N/m] (P, A; 0:
+    no bar), bump-stop rates, gaps [m] and static forces [N] (P, A, 2; rate 0: no stop),
+    ``eps`` the stops' smoothing [m]. Where ``coupled[a, 0]`` (``[a, 1]``) axle a's sides
+    are coupled, its spring (bar) forces go through the 2x2 Jacobian ``spring_j``
+    (``bar_j``) (R, A, 2, 2): ``Q_j = Σ_i F_i J_ij``; else through each side's ratio.
+    """
+    n = v.shape[0]
+    na = v.shape[1]
+    g = n // k.shape[0]
+    gs = n // stop_k.shape[0]
+    for r in range(n):
+        p = r // g
+        ps = r // gs
+        for a in range(na):
+            f0 = preload[p, a, 0] + k[p, a, 0] * v[r, a, 0, 4]
+            f1 = preload[p, a, 1] + k[p, a, 1] * v[r, a, 1, 4]
+            if coupled[a, 0]:
+                q0 = f0 * spring_j[r, a, 0, 0] + f1 * spring_j[r, a, 1, 0]
+                q1 = f0 * spring_j[r, a, 0, 1] + f1 * spring_j[r, a, 1, 1]
+            else:
+                q0 = f0 * v[r, a, 0, 5]
+                q1 = f1 * v[r, a, 1, 5]
+            s0 = q0 - static_q[p, a, 0]
+            s1 = q1 - static_q[p, a, 1]
+            fb = kb[p, a] * (v[r, a, 0, 6] - v[r, a, 1, 6])
+            if coupled[a, 1]:
+                b0 = fb * (bar_j[r, a, 0, 0] - bar_j[r, a, 1, 0])
+                b1 = fb * (bar_j[r, a, 0, 1] - bar_j[r, a, 1, 1])
+            else:
+                b0 = fb * v[r, a, 0, 7] * 1.0
+                b1 = fb * v[r, a, 1, 7] * -1.0
+            u0 = u1 = 0.0  # no stop (rate 0): no force
+            if stop_k[ps, a, 0] != 0.0:
+                u0 = (stop_k[ps, a, 0] * softplus(travel[r, a, 0] - stop_gap[ps, a, 0], eps)
+                      - stop_f0[ps, a, 0])
+            if stop_k[ps, a, 1] != 0.0:
+                u1 = (stop_k[ps, a, 1] * softplus(travel[r, a, 1] - stop_gap[ps, a, 1], eps)
+                      - stop_f0[ps, a, 1])
+            out[0, r, a, 0] = s0
+            out[0, r, a, 1] = s1
+            out[1, r, a, 0] = b0
+            out[1, r, a, 1] = b1
+            out[2, r, a, 0] = u0
+            out[2, r, a, 1] = u1
+            out[3, r, a, 0] = s0 + b0 + u0
+            out[3, r, a, 1] = s1 + b1 + u1
+
+
+@njit(types.void(types.float64[::1], _F8, types.float64[::1]), cache=True, nogil=True,
+      error_model="numpy")
+def softplus_rows(x, eps, out):  # pragma: no cover - compiled
+    """out[i] = ``softplus(x[i], eps)``."""
+    for i in range(x.shape[0]):
+        out[i] = softplus(x[i], eps)
