@@ -46,6 +46,16 @@ def test_scalar_array_and_corner_calls_agree_exactly(path):
     tire.lateral_force_corners([p] * 4)(idx, sign, A, G, Z, out)
     ref = sign * tire.lateral_force(sign * A, sign * G, Z, pressure=p)
     assert np.array_equal(out, ref)
+    # per setup (a stack): 2 setups of 5 rows, each its own pressures at the four corners
+    if not tire.is_mf52:
+        ps = tire.inflation_pressure_Pa * np.array([[0.9, 1.0, 1.1, 0.95], [1.05, 0.85, 1.0, 1.2]])
+        out = np.full(A.shape, np.nan)
+        tire.lateral_force_corners(ps)(idx, sign, A, G, Z, out)
+        for b in range(A.shape[0]):
+            want = [sign[j] * tire.lateral_force(float(sign[j] * A[b, j]), float(sign[j] * G[b, j]),
+                                                 float(Z[b, j]), pressure=float(ps[b // 5, j]))
+                    for j in range(4)]
+            assert np.array_equal(out[b], want)
 
 
 def test_read_only_inputs_are_taken():

@@ -56,10 +56,16 @@ class TireGroup:
     @cached_property
     def compiled(self):
         """The tyre's compiled call on this group's corners, ``f(alpha, gamma, fz, out)`` on
-        (B, 4) C-contiguous float64 arrays (``TireModel.lateral_force_corners``), or None."""
-        if self.pressure is not None and np.ndim(self.pressure) != 1:
-            return None  # a stack's pressures per member: the general path
-        ps = [None] * self.idx.size if self.pressure is None else self.pressure.tolist()
+        (B, 4) C-contiguous float64 arrays (``TireModel.lateral_force_corners``), or None.
+        A stack's pressures per member (N, 1, k) go in per setup: its rows (N * B', 4)."""
+        if self.pressure is None:
+            ps = [None] * self.idx.size
+        elif np.ndim(self.pressure) == 1:
+            ps = self.pressure.tolist()
+        elif np.ndim(self.pressure) == 3 and np.shape(self.pressure)[1] == 1:
+            ps = np.asarray(self.pressure, float).reshape(-1, self.idx.size)
+        else:
+            return None  # the general path
         f = self.tire.lateral_force_corners(ps)
         if f is None:
             return None
@@ -100,8 +106,8 @@ def tire_groups(axles, source_file=None) -> list[TireGroup]:
 
 def group_tire_forces(groups, alpha, gamma, fz, aligning_moment: bool):
     """Fy and Mz (..., 4) of the four corners from their tyre groups (ISO-W of each tyre)."""
-    if (not aligning_moment and alpha.ndim in (1, 2)
-            and alpha.shape == gamma.shape == fz.shape and alpha.shape[-1] == 4):
+    if (not aligning_moment and alpha.shape == gamma.shape == fz.shape
+            and alpha.shape[-1] == 4 and (alpha.ndim in (1, 2) or _stacked(groups, alpha))):
         calls = [g.compiled for g in groups]
         if all(f is not None for f in calls):
             # one compiled call per group on every point: the scalar path's numbers
@@ -112,7 +118,7 @@ def group_tire_forces(groups, alpha, gamma, fz, aligning_moment: bool):
             for f in calls:
                 f(a2, g2, z2, fy)
             fy = fy.reshape(alpha.shape)
-            return fy, np.zeros_like(fy)
+            return fy, np.zeros(fy.shape)
     if (not aligning_moment and alpha.ndim <= 2 and alpha.shape == gamma.shape == fz.shape
             and all(g.scalar for g in groups)):
         fy = _scalar_tire_forces(groups, alpha, gamma, fz)
@@ -142,6 +148,14 @@ def group_tire_forces(groups, alpha, gamma, fz, aligning_moment: bool):
         else:
             fy[..., idx] = tire.lateral_force(a, gm, fz[..., idx], pressure=p) * sign
     return fy, mz
+
+
+def _stacked(groups, alpha) -> bool:
+    """True for a stack's inputs (N, B, 4) whose groups' pressures are per member (N, 1, k)
+    or none: the compiled call takes them as (N * B, 4) rows."""
+    return alpha.ndim == 3 and all(
+        g.pressure is None or (np.ndim(g.pressure) == 3 and g.pressure.shape[0] == alpha.shape[0])
+        for g in groups)
 
 
 def _scalar_tire_forces(groups, alpha, gamma, fz):

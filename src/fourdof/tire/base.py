@@ -150,7 +150,7 @@ class TireModel(ABC):
             peak = np.where(den < 0.0, f1 - 0.125 * (f2 - f0) ** 2 / den, f1)
         return np.maximum(peak, np.max(fy, axis=-1))
 
-    def lateral_force_corners(self, pressure: list[float | None]):
+    def lateral_force_corners(self, pressure):
         """A compiled call ``f(idx, sign, alpha, gamma, fz, out)`` for the corners that share
         this tyre (see ``MagicFormula.lateral_force_corners``), or None: the model has none."""
         return None

@@ -484,16 +484,23 @@ class MagicFormula(TireModel):
             fy=np.asarray(self.lateral_force(slip_angle, inclination, normal_load, **kw)),
             mz=np.asarray(self.aligning_moment(slip_angle, inclination, normal_load, **kw)))
 
-    def lateral_force_corners(self, pressure: list[float | None]):
+    def lateral_force_corners(self, pressure):
         """The compiled call of ``fourdof.solver.tyres`` for corners sharing this tyre:
         ``f(idx, sign, alpha, gamma, fz, out)`` writes ``out[:, idx] = sign * Fy(sign *
         alpha, sign * gamma, fz)`` at kappa = 0 for (B, 4) C-contiguous float64 inputs,
-        ``pressure[j]`` [Pa] (None: INFLPRES) at corner ``idx[j]``; the scalar path's
-        numbers. None where the inputs are clipped (limits='clip') or starred."""
+        ``pressure[j]`` [Pa] (None: INFLPRES) at corner ``idx[j]``, or ``pressure`` (P, J)
+        [Pa] per setup (a stack of P setups, B // P rows each); the scalar path's numbers.
+        None where the inputs are clipped (limits='clip') or starred."""
         if self.limits == "clip" or self.alpha_star:
             return None
-        dpi = np.array([self._dpi(None if p is None else float(p)) for p in pressure], float)
-        return partial(fy0_corners, self._kc, dpi)
+        if isinstance(pressure, np.ndarray) and pressure.ndim == 2:
+            # per setup: the scalar path's dpi of each pressure, element by element
+            dpi = (np.zeros(pressure.shape) if self.is_mf52
+                   else (pressure - self.c.NOMPRES) / self.c.NOMPRES)
+        else:
+            dpi = np.array([[self._dpi(None if p is None else float(p)) for p in pressure]],
+                           float)
+        return partial(fy0_corners, self._kc, np.ascontiguousarray(dpi, float))
 
     def cornering_stiffness(self, normal_load: ArrayLike, inclination: ArrayLike = 0.0, *,
                             pressure: ArrayLike | None = None) -> FloatArray:

@@ -122,16 +122,27 @@ def fy0_terms(c, a, g, fz, dpi, out):  # pragma: no cover - compiled
             out[r, i] = t[r]
 
 
-@njit(types.void(_R1, _R1, _I1, _R1, _R2, _R2, _R2, _F2), cache=True, nogil=True,
+@njit(types.void(_R1, _R2, _I1, _R1, _R2, _R2, _R2, _F2), cache=True, nogil=True,
       error_model="numpy")
 def fy0_corners(c, dpi, idx, sign, alpha, gamma, fz, out):  # pragma: no cover - compiled
     """The corners ``idx`` of (B, 4) inputs that share one tyre: out[b, i] = s Fy0(s alpha,
-    s gamma, max(Fz, 0), dpi) with i = idx[j], s = sign[j] (-1: mounted mirrored), dpi[j],
-    for every row b; the inputs as the scalar path prepares them (no clipping, no alpha*)."""
+    s gamma, max(Fz, 0), dpi) with i = idx[j], s = sign[j] (-1: mounted mirrored), for every
+    row b; ``dpi`` (P, J) per setup and corner j, row b reading setup b // (B // P) (one
+    setup: P = 1); the inputs as the scalar path prepares them (no clipping, no alpha*).
+
+    A corner whose inputs in row b are those of the first row of its setup (a Jacobian's
+    perturbation that does not reach it) takes that row's force: the same numbers."""
+    g = alpha.shape[0] // dpi.shape[0]
     for b in range(alpha.shape[0]):
+        p = b // g
+        b0 = p * g
         for j in range(idx.shape[0]):
             i = idx[j]
+            if (b != b0 and alpha[b, i] == alpha[b0, i] and gamma[b, i] == gamma[b0, i]
+                    and fz[b, i] == fz[b0, i]):
+                out[b, i] = out[b0, i]
+                continue
             s = sign[j]
             f = fz[b, i]
             out[b, i] = s * _fy0(c, s * alpha[b, i], s * gamma[b, i], f if f > 0.0 else 0.0,
-                                 dpi[j])[0]
+                                 dpi[p, j])[0]
