@@ -90,3 +90,26 @@ def test_roll_centre_from_lines_intersection_and_parallel_lines():
 def test_each_kernel_is_one_compiled_signature(kernel):
     """Scalars and batches of any leading shape go through the same machine code."""
     assert len(getattr(pieces, kernel).signatures) == 1
+
+
+def test_a_group_copies_only_points_equal_to_its_first():
+    """``axle_pieces`` with a group: a corner whose travel (and the rack) equal those of the
+    first point of its group takes that point's channels, every other is evaluated; the
+    numbers are those without the group, bit for bit."""
+    vals = RNG.normal(size=(S.size, R.size, 8))
+    g = GridSpline(S, R, vals)
+    c = np.ascontiguousarray(np.concatenate([g.c, g.c[..., ::-1]]))
+    base = RNG.uniform(S[0], S[-1], (2, 2))  # two groups' first points
+    s = np.repeat(base, 4, axis=0)
+    s[[1, 5], 0] += 1e-7  # the left corner perturbed
+    s[[2, 6], 1] -= 1e-7  # the right corner perturbed
+    r = np.repeat(RNG.uniform(R[0], R[-1], 2), 4)
+    r[3] += 1e-7  # the rack perturbed: both corners
+    shift = RNG.normal(size=(2, 2))
+    outs = []
+    for group in (0, 4):
+        v, h, y = np.empty((8, 2, 8)), np.empty(8), np.empty(8)
+        assert pieces.axle_pieces(c, g.s, g.r, s, r, 1e-9, shift, v, h, y, group) == -1
+        outs.append((v, h, y))
+    for a, b in zip(outs[0], outs[1], strict=True):
+        np.testing.assert_array_equal(a, b)

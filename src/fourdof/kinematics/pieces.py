@@ -53,14 +53,10 @@ def _piece(c, k, i, j, t, u, m):  # pragma: no cover - compiled
     return v
 
 
-@njit(f"int64({_C6}, {_F1}, {_F1}, {_F2}, {_F1}, float64, {_F3})", cache=True, nogil=True)
-def evaluate_pieces(c, s_nodes, r_nodes, s, r, tol, out):  # pragma: no cover - compiled
-    """out[a, k, :] = every channel of set k at (s[a, k], r[a]) (r of length 1: shared).
-
-    Returns -1, or the first point a with a travel or rack beyond the nodes by more than
-    ``tol`` (out is then incomplete); tol = inf evaluates anywhere (end pieces extrapolate).
-    The arithmetic is ``_piece``'s, channel by channel (here with the channels innermost).
-    """
+@njit(cache=True, nogil=True, inline="always")
+def _pieces(c, s_nodes, r_nodes, s, r, tol, out, group):  # pragma: no cover - compiled
+    """``evaluate_pieces``; with ``group`` > 0 a set whose (travel, rack) at point a are those
+    of the first point of its group (a // group * group) copies that point's channels."""
     n, K = s.shape[0], s.shape[1]
     P, Q, M = c.shape[3], c.shape[4], c.shape[5]
     s_lo, s_hi = s_nodes[0] - tol, s_nodes[s_nodes.shape[0] - 1] + tol
@@ -70,16 +66,22 @@ def evaluate_pieces(c, s_nodes, r_nodes, s, r, tol, out):  # pragma: no cover - 
         ra = r[0] if one_r else r[a]
         if ra < r_lo or ra > r_hi:
             return a
+        b0 = a // group * group if group > 0 else a
+        same_r = b0 != a and (one_r or r[b0] == ra)
         j = _cell(r_nodes, ra)
         u = ra - r_nodes[j]
         for k in range(K):
             sa = s[a, k]
             if sa < s_lo or sa > s_hi:
                 return a
+            v = out[a, k]
+            if same_r and s[b0, k] == sa:  # a perturbation that does not reach this set
+                for m in range(M):
+                    v[m] = out[b0, k, m]
+                continue
             i = _cell(s_nodes, sa)
             t = sa - s_nodes[i]
             cc = c[k, i, j]
-            v = out[a, k]
             for p in range(P):
                 if Q == 4:  # the steer grid's cubic in rack, unrolled
                     for m in range(M):
@@ -92,6 +94,17 @@ def evaluate_pieces(c, s_nodes, r_nodes, s, r, tol, out):  # pragma: no cover - 
                             w = w * u + cc[p, q, m]
                         v[m] = w if p == 0 else v[m] * t + w
     return -1
+
+
+@njit(f"int64({_C6}, {_F1}, {_F1}, {_F2}, {_F1}, float64, {_F3})", cache=True, nogil=True)
+def evaluate_pieces(c, s_nodes, r_nodes, s, r, tol, out):  # pragma: no cover - compiled
+    """out[a, k, :] = every channel of set k at (s[a, k], r[a]) (r of length 1: shared).
+
+    Returns -1, or the first point a with a travel or rack beyond the nodes by more than
+    ``tol`` (out is then incomplete); tol = inf evaluates anywhere (end pieces extrapolate).
+    The arithmetic is ``_piece``'s, channel by channel (here with the channels innermost).
+    """
+    return _pieces(c, s_nodes, r_nodes, s, r, tol, out, 0)
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -128,28 +141,33 @@ def finish_axle(shift, v, h, y):  # pragma: no cover - compiled
                                         PARALLEL_TOL)
 
 
-@njit(f"int64({_C6}, {_F1}, {_F1}, {_F2}, {_F1}, float64, {_F2}, {_F3}, {_F1}, {_F1})",
+@njit(f"int64({_C6}, {_F1}, {_F1}, {_F2}, {_F1}, float64, {_F2}, {_F3}, {_F1}, {_F1}, int64)",
       cache=True, nogil=True)
-def axle_pieces(c, s_nodes, r_nodes, s, r, tol, shift, out, h, y):  # pragma: no cover
+def axle_pieces(c, s_nodes, r_nodes, s, r, tol, shift, out, h, y, group):  # pragma: no cover
     """``evaluate_pieces`` for both corners of an axle (K = 2, M = 8), then ``finish_axle``,
-    in one call. Returns as ``evaluate_pieces``."""
-    bad = evaluate_pieces(c, s_nodes, r_nodes, s, r, tol, out)
+    in one call. Returns as ``evaluate_pieces``. With ``group`` > 0 a corner whose travel and
+    rack at point a are those of the first point of its group (a // group * group: the
+    point a Jacobian's perturbations are taken about) copies that point's channels (the
+    same numbers)."""
+    bad = _pieces(c, s_nodes, r_nodes, s, r, tol, out, group)
     if bad >= 0:
         return bad
     finish_axle(shift, out, h, y)
     return -1
 
 
-@njit(f"int64({_C6}, {_F1}, {_C6}, {_F1}, {_F1}, float64, float64, int64, {_F1})",
-      cache=True, nogil=True)
-def invert_pieces(c_inv, x_inv, c_fwd, x_fwd, d, lo, hi, n_iter, out):  # pragma: no cover
-    """out[a] = the x at which the 1-D piecewise cubic ``c_fwd`` (channel 0: value,
-    channel 1: its slope) equals d[a]: start at the inverse spline ``c_inv``, then
-    ``n_iter`` Newton steps. Returns -1, or the first a with d[a] outside [lo, hi]."""
+@njit(cache=True, nogil=True, inline="always")
+def _invert(c_inv, x_inv, c_fwd, x_fwd, d, lo, hi, n_iter, out, group):  # pragma: no cover
+    """``invert_pieces``; with ``group`` > 0 an angle equal to the first of its group's
+    (a // group * group) takes that one's rack travel."""
     for a in range(d.shape[0]):
         da = d[a]
         if da < lo or da > hi:
             return a
+        b0 = a // group * group if group > 0 else a
+        if b0 != a and d[b0] == da:
+            out[a] = out[b0]
+            continue
         i = _cell(x_inv, da)
         x = _piece(c_inv, 0, i, 0, da - x_inv[i], 0.0, 0)
         for _ in range(n_iter):
@@ -160,18 +178,28 @@ def invert_pieces(c_inv, x_inv, c_fwd, x_fwd, d, lo, hi, n_iter, out):  # pragma
     return -1
 
 
+@njit(f"int64({_C6}, {_F1}, {_C6}, {_F1}, {_F1}, float64, float64, int64, {_F1})",
+      cache=True, nogil=True)
+def invert_pieces(c_inv, x_inv, c_fwd, x_fwd, d, lo, hi, n_iter, out):  # pragma: no cover
+    """out[a] = the x at which the 1-D piecewise cubic ``c_fwd`` (channel 0: value,
+    channel 1: its slope) equals d[a]: start at the inverse spline ``c_inv``, then
+    ``n_iter`` Newton steps. Returns -1, or the first a with d[a] outside [lo, hi]."""
+    return _invert(c_inv, x_inv, c_fwd, x_fwd, d, lo, hi, n_iter, out, 0)
+
+
 @njit(f"int64({_C6}, {_F1}, {_C6}, {_F1}, {_F1}, float64, float64, int64, {_C6}, {_F1}, "
-      f"{_F1}, {_F2}, float64, {_F2}, {_F1}, {_F3}, {_F1}, {_F1})", cache=True, nogil=True)
+      f"{_F1}, {_F2}, float64, {_F2}, {_F1}, {_F3}, {_F1}, {_F1}, int64)", cache=True,
+      nogil=True)
 def steered_axle_pieces(c_inv, x_inv, c_fwd, x_fwd, d, lo, hi, n_iter, c, s_nodes, r_nodes,
-                        s, tol, shift, r, out, h, y):  # pragma: no cover - compiled
+                        s, tol, shift, r, out, h, y, group):  # pragma: no cover - compiled
     """A steered axle at road-wheel angles d[a]: the rack travel r[a] of ``invert_pieces``
-    (its first eight arguments), then ``axle_pieces`` at (s[a], r[a]) (the rest), in one
-    call. Returns -1; -2 - a for the first angle d[a] outside [lo, hi]; or, as
-    ``axle_pieces``, the first a with a travel or rack beyond the grid."""
-    bad = invert_pieces(c_inv, x_inv, c_fwd, x_fwd, d, lo, hi, n_iter, r)
+    (its first eight arguments), then ``axle_pieces`` at (s[a], r[a]) (the rest, ``group``
+    as there, for both), in one call. Returns -1; -2 - a for the first angle d[a] outside
+    [lo, hi]; or, as ``axle_pieces``, the first a with a travel or rack beyond the grid."""
+    bad = _invert(c_inv, x_inv, c_fwd, x_fwd, d, lo, hi, n_iter, r, group)
     if bad >= 0:
         return -2 - bad
-    return axle_pieces(c, s_nodes, r_nodes, s, r, tol, shift, out, h, y)
+    return axle_pieces(c, s_nodes, r_nodes, s, r, tol, shift, out, h, y, group)
 
 
 #: ``solid_axle``'s parameter vector: the names of its entries, in order
@@ -234,6 +262,13 @@ def solid_axle(p, sl, sr, tol, v, mats, hz):  # pragma: no cover - compiled
         m[1, 0] = m[1, 1] = h / t + 0.5 * tan
         hz[a, 0], hz[a, 1] = h + 0.0, tan
     return -1
+
+
+def group_of(shape: tuple[int, ...]) -> int:
+    """The axle kernels' ``group`` for points of ``shape``: the last axis (the rows of one
+    operating point's Jacobian batch, or of one setup in a stack), whose first point the
+    others are compared with; 0 (none) for a single point."""
+    return shape[-1] if shape else 0
 
 
 def flat(a, shape: tuple[int, ...]) -> np.ndarray:

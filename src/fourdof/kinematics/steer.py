@@ -30,7 +30,15 @@ from scipy.interpolate import CubicSpline
 
 from ..errors import KinematicsError
 from .base import RAW_CHANNELS, AxleChannels, CornerState, IndependentAxle, roll_centre_from_lines
-from .pieces import axle_pieces, evaluate_pieces, flat, invert_pieces, steered_axle_pieces, travel_layout
+from .pieces import (
+    axle_pieces,
+    evaluate_pieces,
+    flat,
+    group_of,
+    invert_pieces,
+    steered_axle_pieces,
+    travel_layout,
+)
 
 #: channels of the grid: the solver's RAW_CHANNELS, then the instant centre
 GRID_CHANNELS = RAW_CHANNELS + ("ic_y_m", "ic_z_m")
@@ -265,13 +273,13 @@ class SteeredAxle(IndependentAxle):
                 bad = steered_axle_pieces(*m["inverse"], *m["forward"], xf, lo - 1e-12,
                                           hi + 1e-12, 3, pair, g.s, g.r, s.reshape(n, 2), 1e-9,
                                           self._shims, r, v.reshape(n, 2, 8), h.reshape(n),
-                                          y.reshape(n))
+                                          y.reshape(n), group_of(shape))
                 if bad <= -2:
                     self.rack_for_road_wheel_angle(xa)  # raises the angle's error
             else:
                 r = xf
                 bad = axle_pieces(pair, g.s, g.r, s.reshape(n, 2), r, 1e-9, self._shims,
-                                  v.reshape(n, 2, 8), h.reshape(n), y.reshape(n))
+                                  v.reshape(n, 2, 8), h.reshape(n), y.reshape(n), group_of(shape))
             if bad >= 0:
                 g.check(s, r)
             for k, corner in enumerate((self.left, self.right)):

@@ -33,7 +33,7 @@ from scipy.interpolate import CubicSpline, PPoly
 from ..errors import InputError, KinematicsError
 from ..units import to_si
 from .base import CornerKinematics, CornerState, FloatArray
-from .pieces import NO_RACK, axle_pieces, evaluate_pieces, flat, travel_layout
+from .pieces import NO_RACK, axle_pieces, evaluate_pieces, flat, group_of, travel_layout
 
 #: channel order inside the combined piecewise polynomial
 CHANNELS = ("camber", "steer", "cp_y", "force_line_tan", "spring_travel", "spring_ir",
@@ -486,7 +486,7 @@ def pair_channels(left: TableCorner, right: TableCorner, travel_left, travel_rig
     n = s.size // 2
     v, h, y = np.empty(shape + (2, 8)), np.empty(shape), np.empty(shape)
     bad = axle_pieces(c, left._pp.x, NO_RACK, s.reshape(n, 2), _ZERO, 1e-9, shift,
-                      v.reshape(n, 2, 8), h.reshape(n), y.reshape(n))
+                      v.reshape(n, 2, 8), h.reshape(n), y.reshape(n), group_of(shape))
     if bad >= 0:
         return None
     return fix_frozen(v, (left, right), s), h, y
