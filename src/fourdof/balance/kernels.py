@@ -49,20 +49,31 @@ def wheel_slip(delta, beta, speed, yaw_rate, x, y, kinematic_steer, track_m, whe
     """Each wheel's steer [rad] (its kinematic steer, plus the steer input ``delta`` with the
     Ackermann correction at a steered axle), its (cos, sin) and the slip angle [rad] of its
     contact patch at (x, y) [m], at body slip ``beta`` [rad], speed [m/s] and yaw rate
-    [rad/s]; written to ``steer``, ``cos_s``, ``sin_s``, ``alpha`` (R, 4)."""
+    [rad/s]; written to ``steer``, ``cos_s``, ``sin_s``, ``alpha`` (R, 4). A wheel whose
+    inputs in a row are those of its setup's first row (a Jacobian perturbation that does
+    not reach it) takes that row's numbers."""
     n = delta.shape[0]
     g = n // x.shape[0]
     one_v = speed.shape[0] == 1
     for r in range(n):
         p = r // g
+        b0 = p * g  # the setup's first row: a corner whose inputs are its copies it
         v = speed[0] if one_v else speed[r]
         w = yaw_rate[0] if one_v else yaw_rate[r]
         d = delta[r]
+        same = (r != b0 and d == delta[b0] and beta[r] == beta[b0]
+                and (one_v or (v == speed[b0] and w == yaw_rate[b0])))
         extra = _ackermann(ackermann[p], d, track_m[p], wheelbase_m[p])
         cb = math.cos(beta[r])
         sb = math.sin(beta[r])
         for k in range(4):
             st = kinematic_steer[r, k]
+            if same and st == kinematic_steer[b0, k] and y[r, k] == y[b0, k]:
+                steer[r, k] = steer[b0, k]
+                cos_s[r, k] = cos_s[b0, k]
+                sin_s[r, k] = sin_s[b0, k]
+                alpha[r, k] = alpha[b0, k]
+                continue
             if (front_steered and k < 2) or (rear_steered and k >= 2):
                 st = st + (d + extra if k % 2 == 0 else d - extra)
             c = math.cos(st)

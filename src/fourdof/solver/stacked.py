@@ -55,6 +55,7 @@ def newton_stacked(stack, members, A, V, X0, options, *, max_iterations: int | N
     hs = np.broadcast_to(np.full(ns, 1e-7), (n, ns)).copy()
     hs[:, STATE.loads] = 1e-7 * stack.W.reshape(n, 1)
     eye = np.eye(ns)
+    dh = (eye[None] * hs[:, None, :])[:, None]  # each problem's perturbations (n, 1, ns, ns)
     msgs = [["" for _ in range(m)] for _ in range(n)]
     travel: list[list[str | None]] = [[None for _ in range(m)] for _ in range(n)]
     fev = np.zeros((n, m), int)  # residual calls that evaluated each problem
@@ -67,9 +68,8 @@ def newton_stacked(stack, members, A, V, X0, options, *, max_iterations: int | N
         any setup needs are evaluated (the others are NaN); a problem outside its tables
         gets inf (and its error text)."""
         cols = np.nonzero(rows.any(0))[0]
-        out = np.full((n, m, k, ns), np.nan)
         if cols.size == 0:
-            return out, None
+            return np.full((n, m, k, ns), np.nan), None
         fev[:, cols] += 1
         if k == ns + 1:
             jev[:, cols] += 1
@@ -77,10 +77,14 @@ def newton_stacked(stack, members, A, V, X0, options, *, max_iterations: int | N
                         np.repeat(V[cols], k)[None, :].repeat(n, 0))
         try:
             R = stack.evaluate(Xs[:, cols].reshape(n, cols.size * k, ns), op)
+            if cols.size == m:  # every point: the scaled residuals are the answer
+                return np.divide(R, scale, out=R).reshape(n, m, k, ns), None
+            out = np.full((n, m, k, ns), np.nan)
             out[:, cols] = (R / scale).reshape(n, cols.size, k, ns)
             return out, None
         except KinematicsError:
             pass
+        out = np.full((n, m, k, ns), np.nan)
         out[:, cols] = np.inf
         err = {}
         for i, j in zip(*np.nonzero(rows), strict=True):
@@ -95,7 +99,7 @@ def newton_stacked(stack, members, A, V, X0, options, *, max_iterations: int | N
     def with_jacobian(Xs, rows):
         Xb = np.empty((n, m, ns + 1, ns))
         Xb[:, :, 0] = Xs
-        Xb[:, :, 1:] = Xs[:, :, None, :] + (eye[None] * hs[:, None, :])[:, None]
+        np.add(Xs[:, :, None, :], dh, out=Xb[:, :, 1:])
         Rb, err = resid(Xb, ns + 1, rows)
         R0 = Rb[:, :, 0]
         with np.errstate(invalid="ignore"):  # inf rows (outside the tables) stay non-finite
@@ -201,9 +205,11 @@ def newton_stacked(stack, members, A, V, X0, options, *, max_iterations: int | N
                 terr[key] = text
             ok = np.isfinite(nt) & (nt < (1 - 1e-4 * t) * norm)
             take = pending & (ok | (t < 1.0 / 64))
-            Xn[take], Rn[take], nn[take] = Xt[take], Rt[take], nt[take]
-            Jn[take] = Jt[take]
-            has_j[take] = jt[take]
+            np.copyto(Xn, Xt, where=take[..., None])
+            np.copyto(Rn, Rt, where=take[..., None])
+            np.copyto(nn, nt, where=take)
+            np.copyto(Jn, Jt, where=take[..., None, None])
+            np.copyto(has_j, jt, where=take)
             pending &= ~take
             t = np.where(pending, 0.5 * t, t)
         iters[active] += 1
@@ -235,7 +241,10 @@ def newton_stacked(stack, members, A, V, X0, options, *, max_iterations: int | N
             Rn = np.where(late[..., None], Rl, Rn)
             Jn = np.where(late[..., None, None], Jl, Jn)
             nn = np.where(late, np.max(np.abs(Rl), -1), nn)
-        X[move], R[move], J[move], norm[move] = Xn[move], Rn[move], Jn[move], nn[move]
+        np.copyto(X, Xn, where=move[..., None])
+        np.copyto(R, Rn, where=move[..., None])
+        np.copyto(J, Jn, where=move[..., None, None])
+        np.copyto(norm, nn, where=move)
         log.append(np.where((move & np.isfinite(norm)) | slow, norm, np.nan))
         norm = np.where(bad, np.inf, norm)
         active = move & (norm >= tol)
