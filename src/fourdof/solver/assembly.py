@@ -249,7 +249,7 @@ class Assembly:
 
     def _downforce_rows(self, df, dr):
         """(front, rear) downforce [N] as the kernels' per-row arrays ((1,) for one point)."""
-        if np.ndim(df) == 0 and np.ndim(dr) == 0:
+        if (type(df) is float and type(dr) is float) or (np.ndim(df) == 0 and np.ndim(dr) == 0):
             key = (float(df), float(dr))
             cache = self.__dict__.setdefault("_downforce_c", {})
             hit = cache.get(key)
@@ -290,7 +290,7 @@ class Assembly:
                                kc[15], kc[9], kc[16], travel)
         travel = travel.reshape(shape4)
         phic = phi.take(_AXLE_OF_CORNER, -1)  # each corner's axle roll
-        travel_k = travel if kin_on else np.zeros_like(travel)
+        travel_k = travel if kin_on else np.zeros(travel.shape)
         chs = self.axle_channels(travel_k, delta, static=not kin_on)
         kv = np.concatenate([chs[0].values, chs[1].values], -2)  # (..., 4 corners, 8 channels)
         k3 = kv.reshape(nr, 4, kv.shape[-1])
@@ -302,7 +302,7 @@ class Assembly:
                            y_rows, k3[:, :, 1], kc[1], kc[2], kc[3], *self.parametric_steer,
                            steer, cos_s, sin_s, alpha)
         steer, alpha = steer.reshape(shape4), alpha.reshape(shape4)
-        camber = wheel.road_camber(kv[..., 0], phic if body_on else np.zeros_like(phic),
+        camber = wheel.road_camber(kv[..., 0], phic if body_on else np.zeros(phic.shape),
                                    SIDE_SIGN)
         gamma = wheel.inclination(camber, SIDE_SIGN)
         # tyre block
@@ -351,8 +351,8 @@ class Assembly:
             # K (phi_other - phi_own), the block's front moment on (own, other) pairs
             torsion = chassis.torsion_moments(phi, phi[..., ::-1], k_ch)[0]
             rc = np.empty((nr, 2))
-            rc[:, 0] = np.reshape(c0.roll_centre_height_m, -1)
-            rc[:, 1] = np.reshape(c1.roll_centre_height_m, -1)
+            rc[:, 0] = c0.roll_centre_height_m.reshape(-1)
+            rc[:, 1] = c1.roll_centre_height_m.reshape(-1)
             rr = np.empty((nr, 2))
             fz_model = np.empty((nr, 4))
             roll.body_residuals(dq, jack, unspr, kc[0], kc[2], *self._downforce_rows(df, dr_),
@@ -385,7 +385,7 @@ class Assembly:
         return R, dict(alpha=alpha, gamma=gamma, camber=camber, steer=steer, fy=fy, fy_v=fy_v,
                        fx_v=fx_v, mz=mz, travel=travel, dq=dq, jack=jack, unsprung=unspr,
                        y_cp=y_cp, Fz=Fz, f_link=f_link, downforce=(df, dr_), channels=chs,
-                       fx=np.zeros_like(fy) if kappa is None else fx, kappa=kappa,
+                       fx=np.zeros(fy.shape) if kappa is None else fx, kappa=kappa,
                        ay_vehicle=ay_rows.reshape(lead))
 
     def _combined_drive(self, alpha, gamma, fz, steer, fy, beta, a, V):
