@@ -17,7 +17,7 @@ the block that owns it and hands its named outputs to the next block::
                                                  balance; Fz = static + dQ + J + U
 
 The blocks' hot equations are compiled kernels on rows (``fourdof.<block>.kernels``);
-their per-setup constants are laid out once (``_kernel_constants``).
+their per-setup constants are laid out once (``kernel_rows``).
 Every residual sits at its family's index of ``fourdof.state.STATE``. Parameters
 are plain attributes; a batch of setups (``fourdof.setups``) gives the same
 attributes a leading setup axis and runs this same chain.
@@ -25,7 +25,6 @@ attributes a leading setup axis and runs this same chain.
 
 from __future__ import annotations
 
-import functools
 import math
 
 import numpy as np
@@ -39,36 +38,21 @@ from ..registry import reused
 from ..state import STATE
 from ..tire.base import TireForces
 from . import constants
+from .kernel_rows import (
+    NO_MATRICES,
+    NO_ROWS,
+    KernelConstants,
+    flags,
+    kernel_constants,
+    pair_matrices,
+    row_values,
+)
 from .options import OperatingPoint, SolveOptions
 from .tyres import TireGroup, group_tire_forces, tire_groups
 
 __all__ = ["Assembly", "TireGroup", "get_assembly", "group_tire_forces", "linkage_steer", "tire_groups"]
 
 _AXLE_OF_CORNER = np.array([0, 0, 1, 1])
-_NO_ROWS = np.zeros((1, 4))
-"""The kernels' stand-in for an input they do not read (free-rolling wheels' Fx)."""
-
-
-@functools.cache
-def _flags(*coupled: bool) -> np.ndarray:
-    """The kernels' coupling flags as an array: (front, rear) -> (2,); (front spring, front
-    bar, rear spring, rear bar) -> (2 axles, 2) (one shared array per combination)."""
-    return np.array(coupled, bool).reshape((2,) if len(coupled) == 2 else (2, 2))
-
-
-_NO_MATRICES = np.zeros((1, 2, 2, 2))
-"""The kernels' stand-in for the 2x2 matrices of axles whose sides are not coupled."""
-
-
-def _pair_matrices(mats, nr: int) -> np.ndarray:
-    """Both axles' 2x2 matrices (or None where not coupled) as rows (R, 2 axles, 2, 2)."""
-    out = np.zeros((nr, 2, 2, 2))
-    for i, m in enumerate(mats):
-        if m is not None:
-            out[:, i] = np.reshape(m, (-1, 2, 2))
-    return out
-
-
 class Assembly:
     """The vehicle's blocks wired together; parameters precomputed once per vehicle and options."""
 
@@ -207,60 +191,18 @@ class Assembly:
                                            springs.axle_pair(*self.elastic), self.W * self.L)
         return c
 
-    def _kernel_constants(self):
-        """The blocks' per-setup parameters in the kernels' rows layout ((P, 4) per corner,
-        (P, 2) per axle or half-body, (P,) per setup; P = 1, or the N setups of a stack):
-        x, front track, wheelbase, Ackermann, mass, CG x and y, unsprung corner masses and
-        load-transfer coefficients, static contact-patch y, static sprung loads, half-body
-        masses, sprung CG height, half-body weights and weight moments, static loads, tyre
-        compliances (built on first use from this assembly's attributes)."""
+    def _kernel_constants(self) -> KernelConstants:
+        """The blocks' per-setup parameters in the kernels' rows layout (``kernel_rows``),
+        built on first use from this assembly's attributes (a stack's from its own)."""
         c = self.__dict__.get("_kernel_c")
         if c is None:
-            def per(a, k=None):
-                a = np.array(a, float)
-                return np.ascontiguousarray(a.reshape(-1) if k is None else a.reshape(-1, k))
-
-            weight = roll.half_body_weight_terms(self.m_half, self.y_cg_half, G0)
-            c = self.__dict__["_kernel_c"] = (
-                per(self.x, 4), per(np.asarray(self.track)[..., 0]), per(self.L),
-                per(self.ackermann), per(self.m), per(self.x_cg), per(self.y_cg),
-                per(self.m_u, 4), per(self._unsprung_coef, 4), per(self.y0, 4),
-                per(self.Q_static, 4), per(self.m_half, 2), per(self.h_s),
-                per(weight[0], 2), per(weight[1], 2), per(self.Fz_static, 4),
-                per(self.compliance, 4))
+            c = self.__dict__["_kernel_c"] = kernel_constants(
+                self, roll.half_body_weight_terms(self.m_half, self.y_cg_half, G0))
         return c
 
-    def _point_rows(self, V, r, a):
-        """The operating point's speed, yaw rate and lateral acceleration as the kernels'
-        per-row arrays: (1,) for one point (kept per point), (R,) for arrays of points."""
-        if (type(V) is float and type(r) is float and type(a) is float) or \
-                (np.ndim(V) == 0 and np.ndim(r) == 0 and np.ndim(a) == 0):
-            key = (float(V), float(r), float(a))
-            cache = self.__dict__.setdefault("_point_c", {})
-            hit = cache.get(key)
-            if hit is None:
-                if len(cache) > 64:
-                    cache.clear()
-                hit = cache[key] = tuple(np.array([q]) for q in key)
-            return hit
-        shape = np.broadcast_shapes(np.shape(V), np.shape(r), np.shape(a))
-        return tuple(np.array(np.broadcast_to(np.asarray(q, float), shape)).reshape(-1)
-                     for q in (V, r, a))
-
-    def _downforce_rows(self, df, dr):
-        """(front, rear) downforce [N] as the kernels' per-row arrays ((1,) for one point)."""
-        if (type(df) is float and type(dr) is float) or (np.ndim(df) == 0 and np.ndim(dr) == 0):
-            key = (float(df), float(dr))
-            cache = self.__dict__.setdefault("_downforce_c", {})
-            hit = cache.get(key)
-            if hit is None:
-                if len(cache) > 64:
-                    cache.clear()
-                hit = cache[key] = (np.array([key[0]]), np.array([key[1]]))
-            return hit
-        shape = np.broadcast_shapes(np.shape(df), np.shape(dr))
-        return tuple(np.array(np.broadcast_to(np.asarray(q, float), shape)).reshape(-1)
-                     for q in (df, dr))
+    def _row_values(self, *values):
+        """``kernel_rows.row_values`` with this assembly's cache of single points."""
+        return row_values(self.__dict__.setdefault("_rows_c", {}), values)
 
     # -- the chain --------------------------------------------------------------------
     def evaluate(self, X, op: OperatingPoint, *, full: bool = False):
@@ -283,11 +225,11 @@ class Assembly:
         X2 = X.reshape(-1, STATE.size)
         nr = X2.shape[0]
         kc = self._kernel_constants()
-        v_rows, r_rows, a_rows = self._point_rows(V, r, a)
+        v_rows, r_rows, a_rows = self._row_values(V, r, a)
         # roll block's travel (heave, roll, tyre deflection), then the kinematics block
         travel = np.empty((nr, 4))
         roll.wheel_travel_rows(X2[:, STATE.heave], X2[:, STATE.roll], X2[:, STATE.loads],
-                               kc[15], kc[9], kc[16], travel)
+                               kc.fz_static, kc.y0, kc.compliance, travel)
         travel = travel.reshape(shape4)
         phic = phi.take(_AXLE_OF_CORNER, -1)  # each corner's axle roll
         travel_k = travel if kin_on else np.zeros(travel.shape)
@@ -298,9 +240,9 @@ class Assembly:
         y_rows = k3[:, :, 2]
         # balance block: each wheel's steer, its rotation and slip angle
         steer, cos_s, sin_s, alpha = (np.empty((nr, 4)) for _ in range(4))
-        balance.wheel_slip(X2[:, STATE.steer], X2[:, STATE.body_slip], v_rows, r_rows, kc[0],
-                           y_rows, k3[:, :, 1], kc[1], kc[2], kc[3], *self.parametric_steer,
-                           steer, cos_s, sin_s, alpha)
+        balance.wheel_slip(X2[:, STATE.steer], X2[:, STATE.body_slip], v_rows, r_rows, kc.x,
+                           y_rows, k3[:, :, 1], kc.track_front, kc.wheelbase, kc.ackermann,
+                           *self.parametric_steer, steer, cos_s, sin_s, alpha)
         steer, alpha = steer.reshape(shape4), alpha.reshape(shape4)
         camber = wheel.road_camber(kv[..., 0], phic if body_on else np.zeros(phic.shape),
                                    SIDE_SIGN)
@@ -312,39 +254,39 @@ class Assembly:
             fx, fy, kappa = self._combined_drive(alpha, gamma, fz_t, steer, fy, beta, a, V)
             fx_rows = np.ascontiguousarray(fx).reshape(nr, 4)
         else:
-            fx, kappa, fx_rows = 0.0, None, _NO_ROWS
+            fx, kappa, fx_rows = 0.0, None, NO_ROWS
         # balance block: the forces in the vehicle frame, the two balance residuals
         R = np.empty(lead + (STATE.size,))
         R2 = R.reshape(nr, STATE.size)
         fx_v, fy_v, ay_rows = np.empty((nr, 4)), np.empty((nr, 4)), np.empty(nr)
         balance.vehicle_forces(fx_rows, kappa is not None, fy.reshape(nr, 4),
-                               mz.reshape(nr, 4), cos_s, sin_s, kc[0], y_rows, kc[4], a_rows,
-                               X2[:, STATE.body_slip], kc[5], kc[6], fx_v, fy_v,
+                               mz.reshape(nr, 4), cos_s, sin_s, kc.x, y_rows, kc.mass, a_rows,
+                               X2[:, STATE.body_slip], kc.x_cg, kc.y_cg, fx_v, fy_v,
                                R2[:, STATE.lateral_force], R2[:, STATE.yaw_moment], ay_rows)
         df, dr_ = self._downforce(V)
         # roll / load-transfer block (with springs & bars and chassis): the lateral force
         # through each corner's links, its jacking load and the unsprung load transfer
         c0, c1 = chs
         jm = (c0.jacking_matrix, c1.jacking_matrix)
-        coupled_j = _flags(jm[0] is not None, jm[1] is not None)
+        coupled_j = flags(jm[0] is not None, jm[1] is not None)
         f_link, jack, unspr = np.empty((nr, 4)), np.empty((nr, 4)), np.empty((nr, 4))
-        roll.suspension_loads(fy_v, ay_rows, kc[7], k3[:, :, 3],
-                              _pair_matrices(jm, nr) if coupled_j.any() else _NO_MATRICES,
-                              coupled_j, kc[8], f_link, jack, unspr)
+        roll.suspension_loads(fy_v, ay_rows, kc.m_u, k3[:, :, 3],
+                              pair_matrices(jm, nr) if coupled_j.any() else NO_MATRICES,
+                              coupled_j, kc.unsprung_coef, f_link, jack, unspr)
         fx_v, fy_v, f_link = fx_v.reshape(shape4), fy_v.reshape(shape4), f_link.reshape(shape4)
         if body_on:
             k_ch, elastic_p, moment_scale = self._pair_constants()
             # both axles' springs & bars in one call, on (rows, 2 axles, 2 sides)
             sj = (c0.spring_jacobian, c1.spring_jacobian)
             bj = (c0.bar_jacobian, c1.bar_jacobian)
-            coupled = _flags(sj[0] is not None, bj[0] is not None, sj[1] is not None,
+            coupled = flags(sj[0] is not None, bj[0] is not None, sj[1] is not None,
                              bj[1] is not None)
             out = np.empty((4, nr, 2, 2))
             springs.elastic_rows(k3.reshape(nr, 2, 2, k3.shape[-1]), travel.reshape(nr, 2, 2),
                                  *springs.elastic_rows_constants(elastic_p),
                                  springs.BUMP_STOP_SMOOTHING_M,
-                                 _pair_matrices(sj, nr) if coupled[:, 0].any() else _NO_MATRICES,
-                                 _pair_matrices(bj, nr) if coupled[:, 1].any() else _NO_MATRICES,
+                                 pair_matrices(sj, nr) if coupled[:, 0].any() else NO_MATRICES,
+                                 pair_matrices(bj, nr) if coupled[:, 1].any() else NO_MATRICES,
                                  coupled, out)
             dq = out[3].reshape(nr, 4)
             # both half-bodies' roll balance: the chassis moment on each half is
@@ -355,10 +297,10 @@ class Assembly:
             rc[:, 1] = c1.roll_centre_height_m.reshape(-1)
             rr = np.empty((nr, 2))
             fz_model = np.empty((nr, 4))
-            roll.body_residuals(dq, jack, unspr, kc[0], kc[2], *self._downforce_rows(df, dr_),
-                                kc[9], X2[:, STATE.roll], kc[10], y_rows, kc[11], ay_rows,
-                                kc[12], rc, kc[13], kc[14],
-                                np.ascontiguousarray(torsion).reshape(nr, 2), kc[15],
+            roll.body_residuals(dq, jack, unspr, kc.x, kc.wheelbase, *self._row_values(df, dr_),
+                                kc.y0, X2[:, STATE.roll], kc.q_static, y_rows, kc.m_half,
+                                ay_rows, kc.h_s, rc, kc.half_weight, kc.half_weight_moment,
+                                np.ascontiguousarray(torsion).reshape(nr, 2), kc.fz_static,
                                 R2[:, STATE.vertical_force], R2[:, STATE.pitch_moment], rr,
                                 fz_model)
             rr = rr.reshape(lead + (2,))
