@@ -69,3 +69,24 @@ def test_roll_stiffness_by_hand():
 def test_series_rates():
     assert springs.series(100.0, 300.0) == pytest.approx(75.0)
     assert springs.series(float("inf"), 300.0) == 300.0
+
+
+def test_coupled_sides_go_through_the_jacobians_by_hand():
+    """A solid axle's springs and bar through their 2x2 installation Jacobians:
+    Q_j = sum_i F_i J_ij and the bar's roll-only force fb (Jb_0j - Jb_1j)."""
+    v = np.zeros((2, 8))
+    v[:, 4] = (0.006, -0.002)
+    v[:, 6] = (0.004, -0.004)
+    J = np.array([[0.8, 0.1], [0.1, 0.8]])
+    Jb = np.array([[0.5, -0.05], [-0.05, 0.5]])
+    ch = AxleChannels(values=v, spring_jacobian=J, bar_jacobian=Jb, jacking_matrix=None,
+                      roll_centre_height_m=np.asarray(0.0), roll_centre_lateral_m=np.asarray(0.0))
+    c = _constants(stops=((150000.0, 150000.0), (0.03, 0.03)))
+    spring, bar, bump = springs.elastic_terms(c, ch, np.array([0.04, 0.0]))
+    fs = np.array([3000.0 + 60000.0 * 0.006, 3000.0 - 60000.0 * 0.002])
+    assert spring == pytest.approx(fs @ J - np.array([3000.0, 3000.0]) * 0.8)
+    fb = 20000.0 * 0.008
+    assert bar == pytest.approx([fb * (0.5 + 0.05), fb * (-0.05 - 0.5)])
+    assert bump[0] == pytest.approx(150000.0 * 0.01, rel=1e-3) and abs(bump[1]) < 1e-6
+    total = springs.elastic_total_from(c, ch, np.array([0.04, 0.0]))
+    assert total == pytest.approx(spring + bar + bump)

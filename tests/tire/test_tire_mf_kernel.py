@@ -71,3 +71,18 @@ def test_no_corner_call_where_inputs_are_clipped_or_starred():
     path = EXAMPLE_TIRES / "gt_slick.tir"
     assert MagicFormula.from_tir(path, limits="clip").lateral_force_corners([None]) is None
     assert MagicFormula.from_tir(path, alpha_star=True).lateral_force_corners([None]) is None
+
+
+def test_corner_call_reuses_only_rows_that_repeat_their_first():
+    """A corner whose inputs in a row equal the first row's takes its force: the numbers are
+    the scalar path's, row by row, with some corners repeated and some not."""
+    tire = MagicFormula.from_tir(EXAMPLE_TIRES / "gt_slick.tir")
+    a, g, fz = (x.reshape(-1, 4)[:3].copy() for x in _points(tire, 12, seed=3))
+    for x in (a, g, fz):
+        x[1, :2] = x[0, :2]  # row 1 repeats row 0 at corners 0, 1
+    fz[2] = fz[0]  # row 2: same loads, other angles
+    out = np.empty(a.shape)
+    tire.lateral_force_corners([None] * 4)(np.arange(4), np.ones(4), a, g, fz, out)
+    want = [[tire.lateral_force(float(a[b, k]), float(g[b, k]), float(fz[b, k]))
+             for k in range(4)] for b in range(3)]
+    np.testing.assert_array_equal(out, want)
