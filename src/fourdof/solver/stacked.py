@@ -141,8 +141,9 @@ def newton_stacked(stack, members, A, V, X0, options, *, max_iterations: int | N
             break
         if not active.any():
             break
-        Jr = np.where(active[..., None, None], J, eye)
-        Rr = np.where(active[..., None], R, 0.0)
+        every = active.all()  # (the masks below: all true takes the array itself)
+        Jr = J if every else np.where(active[..., None, None], J, eye)
+        Rr = R if every else np.where(active[..., None], R, 0.0)
         try:
             dx = np.linalg.solve(Jr, -Rr[..., None])[..., 0]
         except np.linalg.LinAlgError:
@@ -175,7 +176,7 @@ def newton_stacked(stack, members, A, V, X0, options, *, max_iterations: int | N
                 given_up(e1)
                 pending &= ~gone
             nt = np.max(np.abs(Rt), -1)
-            Jt = J.copy()
+            Jt = J  # replaced, never written in place
             jt = np.zeros((n, m), bool)
             # which trials carry their Jacobian, as the single solve decides
             by_update = pending & final_guess & (nt >= tol) & (nt < 0.1 * norm)
@@ -187,13 +188,16 @@ def newton_stacked(stack, members, A, V, X0, options, *, max_iterations: int | N
                 den = np.einsum("...i,...i->...", step, step)
                 upd = J + num[..., :, None] * step[..., None, :] / np.where(den > 0, den, 1.0
                                                                             )[..., None, None]
-                Jt = np.where(by_update[..., None, None], upd, Jt)
+                Jt = upd if by_update.all() else np.where(by_update[..., None, None], upd, Jt)
                 jt |= by_update
             if need.any():
                 Rj, Jj, e2 = with_jacobian(Xt, need)
-                Rt = np.where(need[..., None], Rj, Rt)
-                nt = np.where(need, np.max(np.abs(Rj), -1), nt)
-                Jt = np.where(need[..., None, None], Jj, Jt)
+                if need.all():
+                    Rt, nt, Jt = Rj, np.max(np.abs(Rj), -1), Jj
+                else:
+                    Rt = np.where(need[..., None], Rj, Rt)
+                    nt = np.where(need, np.max(np.abs(Rj), -1), nt)
+                    Jt = np.where(need[..., None, None], Jj, Jt)
                 jt |= need
                 if e2 and give_up:
                     given_up(e2)
