@@ -55,6 +55,7 @@ def wheel_slip(delta, beta, speed, yaw_rate, x, y, kinematic_steer, track_m, whe
     n = delta.shape[0]
     g = n // x.shape[0]
     one_v = speed.shape[0] == 1
+    cb0 = sb0 = 0.0
     for r in range(n):
         p = r // g
         b0 = p * g  # the setup's first row: a corner whose inputs are its copies it
@@ -64,8 +65,13 @@ def wheel_slip(delta, beta, speed, yaw_rate, x, y, kinematic_steer, track_m, whe
         same = (r != b0 and d == delta[b0] and beta[r] == beta[b0]
                 and (one_v or (v == speed[b0] and w == yaw_rate[b0])))
         extra = _ackermann(ackermann[p], d, track_m[p], wheelbase_m[p])
-        cb = math.cos(beta[r])
-        sb = math.sin(beta[r])
+        if r == b0 or beta[r] != beta[b0]:
+            cb = math.cos(beta[r])
+            sb = math.sin(beta[r])
+            if r == b0:
+                cb0, sb0 = cb, sb
+        else:  # the setup's first row's body slip: its cos and sin
+            cb, sb = cb0, sb0
         for k in range(4):
             st = kinematic_steer[r, k]
             if same and st == kinematic_steer[b0, k] and y[r, k] == y[b0, k]:

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit, types
 
 _A1 = types.Array(types.float64, 1, "A")
@@ -40,10 +41,12 @@ def wheel_travel_rows(heave_m, roll_rad, load_N, static_load_N, y_static_m,
     g = n // static_load_N.shape[0]
     for r in range(n):
         p = r // g
+        s0 = math.sin(roll_rad[r, 0])
+        s1 = math.sin(roll_rad[r, 1])
         for k in range(4):
             a = k // 2
             w = tyre_compliance_m_per_N[p, k] * (static_load_N[p, k] - load_N[r, k])
-            out[r, k] = w - (heave_m[r, a] + y_static_m[p, k] * math.sin(roll_rad[r, a]))
+            out[r, k] = w - (heave_m[r, a] + y_static_m[p, k] * (s0 if a == 0 else s1))
 
 
 @njit(types.void(_C2, _C1, _C2, _A2, _A4, _B1, _C2, _C2, _C2, _C2), cache=True, nogil=True,
@@ -103,8 +106,11 @@ def body_residuals(elastic_N, jacking_N, unsprung_N, x_m, wheelbase_m, downforce
     n = elastic_N.shape[0]
     g = n // x_m.shape[0]
     one_d = downforce_front_N.shape[0] == 1
+    c0 = np.empty(2)  # cos and sin of the rolls at the setup's first row
+    s0 = np.empty(2)
     for r in range(n):
         p = r // g
+        b0 = p * g
         df = downforce_front_N[0] if one_d else downforce_front_N[r]
         dr = downforce_rear_N[0] if one_d else downforce_rear_N[r]
         sv = 0.0
@@ -127,12 +133,18 @@ def body_residuals(elastic_N, jacking_N, unsprung_N, x_m, wheelbase_m, downforce
         for hb in range(2):
             i = 2 * hb
             ph = phi[r, hb]
-            c = math.cos(ph)
+            if r == b0:
+                c = c0[hb] = math.cos(ph)
+                sn = s0[hb] = math.sin(ph)
+            elif ph == phi[b0, hb]:  # the setup's first row's roll: its cos and sin
+                c, sn = c0[hb], s0[hb]
+            else:
+                c, sn = math.cos(ph), math.sin(ph)
             e = ((y_static_m[p, i] * c) * (static_sprung_load_N[p, i] + elastic_N[r, i])
                  + (y_static_m[p, i + 1] * c) * (static_sprung_load_N[p, i + 1]
                                                  + elastic_N[r, i + 1]))
             j = y_cp_m[r, i] * jacking_N[r, i] + y_cp_m[r, i + 1] * jacking_N[r, i + 1]
             inertia = mass_kg[p, hb] * a * h
-            overturn = weight_N[p, hb] * (h - rc_height[r, hb]) * math.sin(ph)
+            overturn = weight_N[p, hb] * (h - rc_height[r, hb]) * sn
             roll_residual[r, hb] = (inertia + overturn + (e + j) + weight_moment_N_m[p, hb]
                                     + torsion_N_m[r, hb])
