@@ -3,7 +3,7 @@
 Camber to the road is the body camber the kinematics gives at the corner's
 travel less the body roll at the corner's side; the tyre's inclination
 (ISO-W) is the camber with the sign of its side (``fourdof.conventions.SIDE_SIGN``).
-The travel itself is the roll block's (``fourdof.roll.wheel_travel``).
+The travel itself is the roll block's (``fourdof.roll.wheel_travel_rows``).
 """
 
 from __future__ import annotations
