@@ -11,7 +11,9 @@ Each figure is printed as the ratio with the absolute time beside it.
 * the constant-radius sweep to the limit, formula_ford_a at R 50 m (target <= 100 units);
   best of 3 (after a warm-up sweep);
 * batched setups: 1,000 setups of formula_ford_a (front spring, front bar, front pressure
-  varied) at one point, setup-points per unit (target >= 20); one run.
+  varied) at one point, setup-points per unit (target >= 20), and beside it the stacked
+  Newton's own time (``newton_stacked``, timed around the call ``solve_setups`` makes); one
+  run.
 
 Run: ``python benchmarks/bench_engine.py`` (``make bench`` runs it too).
 """
@@ -32,6 +34,7 @@ from calibration import best_time, calibrate
 import fourdof
 from fourdof.analyses.sweep import sweep
 from fourdof.conventions import G0
+from fourdof.setups import batch
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 POINTS = (("formula_ford_a", 1.0), ("cart_indy", 2.5), ("imsa_gts", 1.0), ("winston_cup", 1.0))
@@ -73,12 +76,29 @@ def main() -> dict:
     ov = {"front.spring.rate_N_per_m": rng.uniform(25e3, 50e3, n),
           "front.bar.bench_rate_N_per_m": rng.uniform(5e3, 25e3, n),
           "front.tire_pressure_kPa": rng.uniform(130, 170, n)}
-    t0 = time.perf_counter()
-    res = fourdof.solve_setups(v, ov, ay=1.0 * G0, radius=50.0)
-    t = time.perf_counter() - t0
+    # the stacked Newton's own share, timed around the call solve_setups makes
+    newton_s = []
+    inner = batch.newton_stacked
+
+    def timed(*args, **kw):
+        t1 = time.perf_counter()
+        try:
+            return inner(*args, **kw)
+        finally:
+            newton_s.append(time.perf_counter() - t1)
+
+    batch.newton_stacked = timed
+    try:
+        t0 = time.perf_counter()
+        res = fourdof.solve_setups(v, ov, ay=1.0 * G0, radius=50.0)
+        t = time.perf_counter() - t0
+    finally:
+        batch.newton_stacked = inner
     out["setups_per_unit"] = n / cal.ratio(t)
+    out["setups_newton"] = cal.ratio(sum(newton_s))
     print(f"batched setups, {n} x 1 point of formula_ford_a: {n / cal.ratio(t):.2f} setup-points "
-          f"per overhead unit ({cal.figure(t)} in all, {int(res.converged.sum())} converged)")
+          f"per overhead unit ({cal.figure(t)} in all, {int(res.converged.sum())} converged; "
+          f"of it the stacked Newton {cal.figure(sum(newton_s))})")
     return out
 
 
