@@ -39,7 +39,7 @@ BLOCKS: tuple[Block, ...] = (
                  "body.steering_wheel_angle_deg"),
           functions=("AxleKinematics.evaluate_channels",
                      "steer.SteeredAxle.evaluate_channels_at_road_wheel_angle",
-                     "wheel.road_camber", "wheel.inclination")),
+                     "wheel.wheel_angles")),
     Block("springs & bars", "fourdof.springs",
           takes=("corners.installation_ratio", "corners.bar_installation_ratio",
                  "corners.wheel_travel_m"),

@@ -28,7 +28,14 @@ def test_wheel_travel_from_heave_roll_and_tyre_deflection():
 
 
 def test_camber_to_road_and_inclination_signs():
-    body = np.array([-0.02, -0.02, -0.01, -0.01])  # top toward the centreline
-    cam = wheel.road_camber(body, np.full(4, 0.01), SIDE_SIGN)
-    assert cam == pytest.approx([-0.03, -0.01, -0.02, 0.0])
-    assert wheel.inclination(cam, SIDE_SIGN) == pytest.approx([0.03, -0.01, 0.02, 0.0])
+    body = np.array([[-0.02, -0.02, -0.01, -0.01]])  # top toward the centreline
+    cam, inc = np.empty((1, 4)), np.empty((1, 4))
+    wheel.wheel_angles(body, np.array([[0.01, 0.01]]), True, cam, inc)
+    assert cam[0] == pytest.approx([-0.03, -0.01, -0.02, 0.0])
+    assert inc[0] == pytest.approx([0.03, -0.01, 0.02, 0.0])
+    assert np.array_equal(inc[0], -SIDE_SIGN * cam[0])
+    # each axle its own roll; without the roll the body camber itself
+    wheel.wheel_angles(body, np.array([[0.01, -0.02]]), True, cam, inc)
+    assert cam[0] == pytest.approx([-0.03, -0.01, 0.01, -0.03])
+    wheel.wheel_angles(body, np.array([[0.01, -0.02]]), False, cam, inc)
+    assert np.array_equal(cam, body)

@@ -7,7 +7,7 @@ the block that owns it and hands its named outputs to the next block::
       -> roll.wheel_travel_rows                  heave, roll, tyre deflection -> travel
       -> kinematics (AxleKinematics)             travel -> camber, steer, y_cp, IR, force lines
       -> balance.wheel_slip                      steer input, body slip, yaw rate -> slip angles
-      -> kinematics.wheel.road_camber/inclination body camber, roll -> tyre inclination
+      -> kinematics.wheel.wheel_angles           body camber, roll -> tyre inclination
       -> tyre (TireModel)                        slip, inclination, load -> Fy, Mz
       -> balance.vehicle_forces                  vehicle frame; ΣFy - m a cos β, ΣMz
       -> roll.suspension_loads                   link forces, jacking (geometric), unsprung
@@ -52,7 +52,7 @@ from .tyres import TireGroup, group_tire_forces, tire_groups
 
 __all__ = ["Assembly", "TireGroup", "get_assembly", "group_tire_forces", "linkage_steer", "tire_groups"]
 
-_AXLE_OF_CORNER = np.array([0, 0, 1, 1])
+
 class Assembly:
     """The vehicle's blocks wired together; parameters precomputed once per vehicle and options."""
 
@@ -231,7 +231,6 @@ class Assembly:
         roll.wheel_travel_rows(X2[:, STATE.heave], X2[:, STATE.roll], X2[:, STATE.loads],
                                kc.fz_static, kc.y0, kc.compliance, travel)
         travel = travel.reshape(shape4)
-        phic = phi.take(_AXLE_OF_CORNER, -1)  # each corner's axle roll
         travel_k = travel if kin_on else np.zeros(travel.shape)
         chs = self.axle_channels(travel_k, delta, static=not kin_on)
         kv = np.concatenate([chs[0].values, chs[1].values], -2)  # (..., 4 corners, 8 channels)
@@ -244,9 +243,9 @@ class Assembly:
                            y_rows, k3[:, :, 1], kc.track_front, kc.wheelbase, kc.ackermann,
                            *self.parametric_steer, steer, cos_s, sin_s, alpha)
         steer, alpha = steer.reshape(shape4), alpha.reshape(shape4)
-        camber = wheel.road_camber(kv[..., 0], phic if body_on else np.zeros(phic.shape),
-                                   SIDE_SIGN)
-        gamma = wheel.inclination(camber, SIDE_SIGN)
+        camber, gamma = np.empty((nr, 4)), np.empty((nr, 4))
+        wheel.wheel_angles(k3[:, :, 0], X2[:, STATE.roll], body_on, camber, gamma)
+        camber, gamma = camber.reshape(shape4), gamma.reshape(shape4)
         # tyre block
         fz_t = np.maximum(Fz, 0.0)
         fy, mz = self.tire_forces(alpha, gamma, fz_t)
