@@ -22,7 +22,7 @@ def torsion_moments(phi_front, phi_rear, stiffness_N_m_per_rad: float):
     ``phi_rear``, the first result is each half's moment ``K_ch (φ_other - φ_own)``.
     """
     k = stiffness_N_m_per_rad
-    if isinstance(k, float | int) or np.ndim(k) == 0:
+    if type(k) is float or isinstance(k, int) or np.ndim(k) == 0:
         if math.isinf(k):
             z = np.zeros(np.broadcast(phi_front, phi_rear).shape)
             return z, z

@@ -238,12 +238,12 @@ class Assembly:
         y_cp = kv[..., 2]
         y_rows = k3[:, :, 2]
         # balance block: each wheel's steer, its rotation and slip angle
-        steer, cos_s, sin_s, alpha = (np.empty((nr, 4)) for _ in range(4))
+        steer, cos_s, sin_s, alpha = np.empty((4, nr, 4))
         balance.wheel_slip(X2[:, STATE.steer], X2[:, STATE.body_slip], v_rows, r_rows, kc.x,
                            y_rows, k3[:, :, 1], kc.track_front, kc.wheelbase, kc.ackermann,
                            *self.parametric_steer, steer, cos_s, sin_s, alpha)
         steer, alpha = steer.reshape(shape4), alpha.reshape(shape4)
-        camber, gamma = np.empty((nr, 4)), np.empty((nr, 4))
+        camber, gamma = np.empty((2, nr, 4))
         wheel.wheel_angles(k3[:, :, 0], X2[:, STATE.roll], body_on, camber, gamma)
         camber, gamma = camber.reshape(shape4), gamma.reshape(shape4)
         # tyre block
@@ -257,7 +257,7 @@ class Assembly:
         # balance block: the forces in the vehicle frame, the two balance residuals
         R = np.empty(lead + (STATE.size,))
         R2 = R.reshape(nr, STATE.size)
-        fx_v, fy_v, ay_rows = np.empty((nr, 4)), np.empty((nr, 4)), np.empty(nr)
+        (fx_v, fy_v), ay_rows = np.empty((2, nr, 4)), np.empty(nr)
         balance.vehicle_forces(fx_rows, kappa is not None, fy.reshape(nr, 4),
                                mz.reshape(nr, 4), cos_s, sin_s, kc.x, y_rows, kc.mass, a_rows,
                                X2[:, STATE.body_slip], kc.x_cg, kc.y_cg, fx_v, fy_v,
@@ -268,9 +268,9 @@ class Assembly:
         c0, c1 = chs
         jm = (c0.jacking_matrix, c1.jacking_matrix)
         coupled_j = flags(jm[0] is not None, jm[1] is not None)
-        f_link, jack, unspr = np.empty((nr, 4)), np.empty((nr, 4)), np.empty((nr, 4))
+        f_link, jack, unspr = np.empty((3, nr, 4))
         roll.suspension_loads(fy_v, ay_rows, kc.m_u, k3[:, :, 3],
-                              pair_matrices(jm, nr) if coupled_j.any() else NO_MATRICES,
+                              NO_MATRICES if jm[0] is None and jm[1] is None else pair_matrices(jm, nr),
                               coupled_j, kc.unsprung_coef, f_link, jack, unspr)
         fx_v, fy_v, f_link = fx_v.reshape(shape4), fy_v.reshape(shape4), f_link.reshape(shape4)
         if body_on:
@@ -284,8 +284,8 @@ class Assembly:
             springs.elastic_rows(k3.reshape(nr, 2, 2, k3.shape[-1]), travel.reshape(nr, 2, 2),
                                  *springs.elastic_rows_constants(elastic_p),
                                  springs.BUMP_STOP_SMOOTHING_M,
-                                 pair_matrices(sj, nr) if coupled[:, 0].any() else NO_MATRICES,
-                                 pair_matrices(bj, nr) if coupled[:, 1].any() else NO_MATRICES,
+                                 NO_MATRICES if sj[0] is None and sj[1] is None else pair_matrices(sj, nr),
+                                 NO_MATRICES if bj[0] is None and bj[1] is None else pair_matrices(bj, nr),
                                  coupled, out)
             dq = out[3].reshape(nr, 4)
             # both half-bodies' roll balance: the chassis moment on each half is

@@ -83,13 +83,17 @@ def row_values(cache: dict, values: tuple):
     """Per-row values (the point's speed, yaw rate, acceleration; the downforces) as the
     kernels' per-row arrays: (1,) each for one point (kept in ``cache`` per point), (R,)
     for arrays of points."""
-    if all(type(q) is float for q in values) or all(np.ndim(q) == 0 for q in values):
+    try:
+        hit = cache.get(values)  # numbers: one point, seen before
+    except TypeError:  # arrays (unhashable)
+        hit = None
+    if hit is not None:
+        return hit
+    if all(np.ndim(q) == 0 for q in values):
         key = tuple(float(q) for q in values)
-        hit = cache.get(key)
-        if hit is None:
-            if len(cache) > 256:
-                cache.clear()
-            hit = cache[key] = tuple(np.array([q]) for q in key)
+        if len(cache) > 256:
+            cache.clear()
+        hit = cache[key] = tuple(np.array([q]) for q in key)
         return hit
     shape = np.broadcast_shapes(*(np.shape(q) for q in values))
     return tuple(np.array(np.broadcast_to(np.asarray(q, float), shape)).reshape(-1)
