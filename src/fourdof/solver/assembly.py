@@ -4,19 +4,20 @@
 the block that owns it and hands its named outputs to the next block::
 
     state (STATE layout)
-      -> roll.wheel_travel                       heave, roll, tyre deflection -> travel
+      -> roll.wheel_travel_rows                  heave, roll, tyre deflection -> travel
       -> kinematics (AxleKinematics)             travel -> camber, steer, y_cp, IR, force lines
-      -> balance.wheel_steer / slip_angles       steer input, body slip, yaw rate -> slip angles
-      -> kinematics.wheel.road_camber/inclination body camber, roll -> tyre inclination
+      -> balance.wheel_slip                      steer input, body slip, yaw rate -> slip angles
+      -> kinematics.wheel.wheel_angles           body camber, roll -> tyre inclination
       -> tyre (TireModel)                        slip, inclination, load -> Fy, Mz
-      -> balance.to_vehicle_frame / residuals    ΣFy - m a cos β, ΣMz
-      -> roll.link_forces / jacking_loads        force lines -> jacking (geometric transfer)
-      -> springs.elastic_total_from              travel, IR -> elastic wheel forces
-      -> roll.heave_pitch_residuals              vertical and pitch equilibrium
-      -> roll.suspension_roll_moment /
-         half_body_roll_residual_from, chassis.*  each half-body's roll balance, torsion
-      -> roll.wheel_loads                        Fz = static + dQ + J + U
+      -> balance.vehicle_forces                  vehicle frame; ΣFy - m a cos β, ΣMz
+      -> roll.suspension_loads                   link forces, jacking (geometric), unsprung
+      -> springs.elastic_rows                    travel, IR -> elastic wheel forces
+      -> chassis.torsion_moments, roll.body_residuals, chassis.roll_residuals
+                                                 heave, pitch and each half-body's roll
+                                                 balance; Fz = static + dQ + J + U
 
+The blocks' hot equations are compiled kernels on rows (``fourdof.<block>.kernels``);
+their per-setup constants are laid out once (``kernel_rows``).
 Every residual sits at its family's index of ``fourdof.state.STATE``. Parameters
 are plain attributes; a batch of setups (``fourdof.setups``) gives the same
 attributes a leading setup axis and runs this same chain.
@@ -36,27 +37,19 @@ from ..stacking import side_by_side
 from ..state import STATE
 from ..tire.base import TireForces
 from . import constants, start
+from .kernel_rows import (
+    NO_MATRICES,
+    NO_ROWS,
+    KernelConstants,
+    flags,
+    kernel_constants,
+    pair_matrices,
+    row_values,
+)
 from .options import OperatingPoint, SolveOptions
 from .tyres import TireGroup, group_tire_forces, tire_groups
 
 __all__ = ["Assembly", "TireGroup", "get_assembly", "group_tire_forces", "linkage_steer", "tire_groups"]
-
-_AXLE_OF_CORNER = np.array([0, 0, 1, 1])
-_HEAVE_ROLL_OF_CORNER = np.concatenate([np.arange(STATE.heave.start, STATE.heave.stop),
-                                        np.arange(STATE.roll.start, STATE.roll.stop)]
-                                       )[np.concatenate([_AXLE_OF_CORNER, 2 + _AXLE_OF_CORNER])]
-
-
-class _UncoupledChannels:
-    """Both axles' packed channels (..., 2 axles, 2 sides, 8) as the springs and roll blocks
-    read an ``AxleChannels`` without installation Jacobians or jacking matrix (built once
-    per evaluation, so kept lighter than the frozen dataclass)."""
-
-    __slots__ = ("values",)
-    spring_jacobian = bar_jacobian = jacking_matrix = None
-
-    def __init__(self, values) -> None:
-        self.values = values
 
 
 class Assembly:
@@ -189,25 +182,29 @@ class Assembly:
         return getattr(self, name)[..., 2 * i:2 * i + 2]
 
     def _pair_constants(self):
-        """Per-corner constants as (..., 2 axles, 2 sides) pairs, the sprung CG height and the
-        chassis stiffness with an axle axis, and both axles' springs & bars constants in one
-        (``springs.axle_pair``), for the blocks' whole-array calls (built on first use from
-        this assembly's own attributes, so a stack of setups gets its own)."""
+        """The chassis stiffness with an axle axis, both axles' springs & bars constants in one
+        (``springs.axle_pair``) and the rigid chassis' moment scale [N m/rad], for the
+        blocks' whole-array calls (built on first use from this assembly's own attributes,
+        so a stack of setups gets its own)."""
         c = self.__dict__.get("_pairs")
         if c is None:
-            def pair(a):
-                a = np.asarray(a, float)
-                return a.reshape(a.shape[:-1] + (2, 2))
-
             k = self.k_ch  # a number, or (N, 1) over a stack: then with an axle axis
-            c = self.__dict__["_pairs"] = (pair(self.y0), pair(self.Q_static),
-                                           np.asarray(self.h_s, float)[..., None],
-                                           k if np.ndim(k) == 0 else np.asarray(k)[..., None],
-                                           springs.axle_pair(*self.elastic),
-                                           roll.half_body_weight_terms(self.m_half,
-                                                                       self.y_cg_half, G0),
-                                           self.W * self.L)
+            c = self.__dict__["_pairs"] = (k if np.ndim(k) == 0 else np.asarray(k)[..., None],
+                                           springs.axle_pair(*self.elastic), self.W * self.L)
         return c
+
+    def _kernel_constants(self) -> KernelConstants:
+        """The blocks' per-setup parameters in the kernels' rows layout (``kernel_rows``),
+        built on first use from this assembly's attributes (a stack's from its own)."""
+        c = self.__dict__.get("_kernel_c")
+        if c is None:
+            c = self.__dict__["_kernel_c"] = kernel_constants(
+                self, roll.half_body_weight_terms(self.m_half, self.y_cg_half, G0))
+        return c
+
+    def _row_values(self, *values):
+        """``kernel_rows.row_values`` with this assembly's cache of single points."""
+        return row_values(self.__dict__.setdefault("_rows_c", {}), values)
 
     # -- the chain --------------------------------------------------------------------
     def evaluate(self, X, op: OperatingPoint, *, full: bool = False):
@@ -223,85 +220,96 @@ class Assembly:
         a = op.lateral_acceleration_m_s2
         V = op.speed_m_s
         r = op.yaw_rate_rad_s
-        if not (type(V) is float and type(r) is float) and (np.ndim(V) or np.ndim(r)):
-            V = np.asarray(V, float)[..., None]
-            r = np.asarray(r, float)[..., None]
-        ay_v = a * np.cos(beta)
-        ay_c = ay_v[..., None]
         body_on = o.loads == "full"
         kin_on = o.kinematics == "full"
+        lead = delta.shape
+        shape4 = lead + (4,)
+        X2 = X.reshape(-1, STATE.size)
+        nr = X2.shape[0]
+        kc = self._kernel_constants()
+        v_rows, r_rows, a_rows = self._row_values(V, r, a)
         # roll block's travel (heave, roll, tyre deflection), then the kinematics block
-        zp = X.take(_HEAVE_ROLL_OF_CORNER, -1)  # each corner's axle heave, then its axle roll
-        zc, phic = zp[..., :4], zp[..., 4:]
-        travel = roll.wheel_travel(zc, phic, Fz, self.Fz_static, self.y0, self.compliance)
-        travel_k = travel if kin_on else np.zeros_like(travel)
+        travel = np.empty((nr, 4))
+        roll.wheel_travel_rows(X2[:, STATE.heave], X2[:, STATE.roll], X2[:, STATE.loads],
+                               kc.fz_static, kc.y0, kc.compliance, travel)
+        travel = travel.reshape(shape4)
+        travel_k = travel if kin_on else np.zeros(travel.shape)
         chs = self.axle_channels(travel_k, delta, static=not kin_on)
         kv = np.concatenate([chs[0].values, chs[1].values], -2)  # (..., 4 corners, 8 channels)
+        k3 = kv.reshape(nr, 4, kv.shape[-1])
         y_cp = kv[..., 2]
-        # balance block: each wheel's steer and slip angle
-        steer = balance.wheel_steer(delta, kv[..., 1], self.track[..., 0], self.L,
-                                    self.ackermann, *self.parametric_steer)
-        camber = wheel.road_camber(kv[..., 0], phic if body_on else np.zeros_like(phic),
-                                   SIDE_SIGN)
-        gamma = wheel.inclination(camber, SIDE_SIGN)
-        rot = balance.steer_rotation(steer)
-        alpha = balance.slip_angles(V, beta[..., None], r, self.x, y_cp, steer, rot)
-        V = op.speed_m_s
+        y_rows = k3[:, :, 2]
+        # balance block: each wheel's steer, its rotation and slip angle
+        steer, cos_s, sin_s, alpha = np.empty((4, nr, 4))
+        balance.wheel_slip(X2[:, STATE.steer], X2[:, STATE.body_slip], v_rows, r_rows, kc.x,
+                           y_rows, k3[:, :, 1], kc.track_front, kc.wheelbase, kc.ackermann,
+                           *self.parametric_steer, steer, cos_s, sin_s, alpha)
+        steer, alpha = steer.reshape(shape4), alpha.reshape(shape4)
+        camber, gamma = np.empty((2, nr, 4))
+        wheel.wheel_angles(k3[:, :, 0], X2[:, STATE.roll], body_on, camber, gamma)
+        camber, gamma = camber.reshape(shape4), gamma.reshape(shape4)
         # tyre block
         fz_t = np.maximum(Fz, 0.0)
         fy, mz = self.tire_forces(alpha, gamma, fz_t)
         if self._drive_corners is not None:
             fx, fy, kappa = self._combined_drive(alpha, gamma, fz_t, steer, fy, beta, a, V)
+            fx_rows = np.ascontiguousarray(fx).reshape(nr, 4)
         else:
-            fx, kappa = 0.0, None
-        fx_v, fy_v = balance.to_vehicle_frame(fx, fy, steer, rot)
-        r_y, r_mz = balance.balance_residuals(fx_v, fy_v, mz, self.x, y_cp, self.m, a, beta,
-                                              self.x_cg, self.y_cg)
-        R = np.empty(delta.shape + (STATE.size,))
-        R[..., STATE.lateral_force] = r_y
-        R[..., STATE.yaw_moment] = r_mz
+            fx, kappa, fx_rows = 0.0, None, NO_ROWS
+        # balance block: the forces in the vehicle frame, the two balance residuals
+        R = np.empty(lead + (STATE.size,))
+        R2 = R.reshape(nr, STATE.size)
+        (fx_v, fy_v), ay_rows = np.empty((2, nr, 4)), np.empty(nr)
+        balance.vehicle_forces(fx_rows, kappa is not None, fy.reshape(nr, 4),
+                               mz.reshape(nr, 4), cos_s, sin_s, kc.x, y_rows, kc.mass, a_rows,
+                               X2[:, STATE.body_slip], kc.x_cg, kc.y_cg, fx_v, fy_v,
+                               R2[:, STATE.lateral_force], R2[:, STATE.yaw_moment], ay_rows)
         df, dr_ = self._downforce(V)
-        # roll / load-transfer block (with springs & bars and chassis)
-        f_link = roll.link_forces(fy_v, self.m_u, ay_v)
-        unspr = self._unsprung_coef * ay_c
+        # roll / load-transfer block (with springs & bars and chassis): the lateral force
+        # through each corner's links, its jacking load and the unsprung load transfer
+        c0, c1 = chs
+        jm = (c0.jacking_matrix, c1.jacking_matrix)
+        coupled_j = flags(jm[0] is not None, jm[1] is not None)
+        f_link, jack, unspr = np.empty((3, nr, 4))
+        roll.suspension_loads(fy_v, ay_rows, kc.m_u, k3[:, :, 3],
+                              NO_MATRICES if jm[0] is None and jm[1] is None else pair_matrices(jm, nr),
+                              coupled_j, kc.unsprung_coef, f_link, jack, unspr)
+        fx_v, fy_v, f_link = fx_v.reshape(shape4), fy_v.reshape(shape4), f_link.reshape(shape4)
         if body_on:
-            y0_p, q_p, h_s, k_ch, elastic_p, weight_p, moment_scale = self._pair_constants()
-            pair = Fz.shape[:-1] + (2, 2)
-            c0, c1 = chs
-            if (c0.spring_jacobian is None and c0.bar_jacobian is None
-                    and c0.jacking_matrix is None and c1.spring_jacobian is None
-                    and c1.bar_jacobian is None and c1.jacking_matrix is None):
-                # uncoupled corners: both axles' springs & bars and jacking in one call each,
-                # on (..., 2 axles, 2 sides) pairs
-                ch_p = _UncoupledChannels(kv.reshape(pair + kv.shape[-1:]))
-                dq_p = springs.elastic_total_from(elastic_p, ch_p, travel.reshape(pair))
-                jack_p = roll.jacking_loads(ch_p, f_link.reshape(pair))
-                y_cp_p = ch_p.values[..., 2]
-                dq, jack = dq_p.reshape(Fz.shape), jack_p.reshape(Fz.shape)
-            else:
-                dq = np.empty_like(Fz)
-                jack = np.empty_like(Fz)
-                for i in range(2):
-                    sl = slice(2 * i, 2 * i + 2)
-                    dq[..., sl] = self.elastic_forces(i, chs[i], travel[..., sl])
-                    jack[..., sl] = roll.jacking_loads(chs[i], f_link[..., sl])
-                dq_p, jack_p, y_cp_p = dq.reshape(pair), jack.reshape(pair), y_cp.reshape(pair)
-            vert, pitch = roll.heave_pitch_residuals(dq + jack, self.x, self.L, df, dr_)
-            R[..., STATE.vertical_force] = vert
-            R[..., STATE.pitch_moment] = pitch
-            # both half-bodies' roll balance in one call each: the chassis moment on each half
-            # is K (phi_other - phi_own), the block's front moment on (own, other) pairs
+            k_ch, elastic_p, moment_scale = self._pair_constants()
+            # both axles' springs & bars in one call, on (rows, 2 axles, 2 sides)
+            sj = (c0.spring_jacobian, c1.spring_jacobian)
+            bj = (c0.bar_jacobian, c1.bar_jacobian)
+            coupled = flags(sj[0] is not None, bj[0] is not None, sj[1] is not None,
+                             bj[1] is not None)
+            out = np.empty((4, nr, 2, 2))
+            springs.elastic_rows(k3.reshape(nr, 2, 2, k3.shape[-1]), travel.reshape(nr, 2, 2),
+                                 *springs.elastic_rows_constants(elastic_p),
+                                 springs.BUMP_STOP_SMOOTHING_M,
+                                 NO_MATRICES if sj[0] is None and sj[1] is None else pair_matrices(sj, nr),
+                                 NO_MATRICES if bj[0] is None and bj[1] is None else pair_matrices(bj, nr),
+                                 coupled, out)
+            dq = out[3].reshape(nr, 4)
+            # both half-bodies' roll balance: the chassis moment on each half is
+            # K (phi_other - phi_own), the block's front moment on (own, other) pairs
             torsion = chassis.torsion_moments(phi, phi[..., ::-1], k_ch)[0]
-            m_susp = roll.suspension_roll_moment(y0_p, phi, q_p, dq_p, y_cp_p, jack_p)
-            rc = np.empty(phi.shape)
-            rc[..., 0] = chs[0].roll_centre_height_m
-            rc[..., 1] = chs[1].roll_centre_height_m
-            rr = roll.half_body_roll_residual_from(weight_p, self.m_half, ay_c, h_s,
-                                                   rc, phi, m_susp, torsion)
+            rc = np.empty((nr, 2))
+            rc[:, 0] = c0.roll_centre_height_m.reshape(-1)
+            rc[:, 1] = c1.roll_centre_height_m.reshape(-1)
+            rr = np.empty((nr, 2))
+            fz_model = np.empty((nr, 4))
+            roll.body_residuals(dq, jack, unspr, kc.x, kc.wheelbase, *self._row_values(df, dr_),
+                                kc.y0, X2[:, STATE.roll], kc.q_static, y_rows, kc.m_half,
+                                ay_rows, kc.h_s, rc, kc.half_weight, kc.half_weight_moment,
+                                np.ascontiguousarray(torsion).reshape(nr, 2), kc.fz_static,
+                                R2[:, STATE.vertical_force], R2[:, STATE.pitch_moment], rr,
+                                fz_model)
+            rr = rr.reshape(lead + (2,))
             R[..., STATE.roll_moment_front], R[..., STATE.roll_moment_rear] = \
                 chassis.roll_residuals(rr[..., 0], rr[..., 1], phi[..., 0], phi[..., 1],
                                        self.rigid, moment_scale)
-            fz_model = roll.wheel_loads(self.Fz_static, dq, jack, unspr)
+            dq, jack, unspr = dq.reshape(shape4), jack.reshape(shape4), unspr.reshape(shape4)
+            fz_model = fz_model.reshape(shape4)
         else:
             (R[..., STATE.vertical_force], R[..., STATE.pitch_moment],
              R[..., STATE.roll_moment_front], R[..., STATE.roll_moment_rear]) = \
@@ -320,8 +328,8 @@ class Assembly:
         return R, dict(alpha=alpha, gamma=gamma, camber=camber, steer=steer, fy=fy, fy_v=fy_v,
                        fx_v=fx_v, mz=mz, travel=travel, dq=dq, jack=jack, unsprung=unspr,
                        y_cp=y_cp, Fz=Fz, f_link=f_link, downforce=(df, dr_), channels=chs,
-                       fx=np.zeros_like(fy) if kappa is None else fx, kappa=kappa,
-                       ay_vehicle=ay_v)
+                       fx=np.zeros(fy.shape) if kappa is None else fx, kappa=kappa,
+                       ay_vehicle=ay_rows.reshape(lead))
 
     def _combined_drive(self, alpha, gamma, fz, steer, fy, beta, a, V):
         """Driven wheels' (Fx, combined Fy) and longitudinal slip for the drive that holds speed.
