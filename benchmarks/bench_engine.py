@@ -88,17 +88,22 @@ def main() -> dict:
             newton_s.append(time.perf_counter() - t1)
 
     batch.newton_stacked = timed
+    runs = []  # (total, Newton) seconds: the car's first batch, then two more
     try:
-        t0 = time.perf_counter()
-        res = fourdof.solve_setups(v, ov, ay=1.0 * G0, radius=50.0)
-        t = time.perf_counter() - t0
+        for _ in range(3):
+            newton_s.clear()
+            t0 = time.perf_counter()
+            res = fourdof.solve_setups(v, ov, ay=1.0 * G0, radius=50.0)
+            runs.append((time.perf_counter() - t0, sum(newton_s)))
     finally:
         batch.newton_stacked = inner
+    t, t_newton = min(runs)
     out["setups_per_unit"] = n / cal.ratio(t)
-    out["setups_newton"] = cal.ratio(sum(newton_s))
-    print(f"batched setups, {n} x 1 point of formula_ford_a: {n / cal.ratio(t):.2f} setup-points "
-          f"per overhead unit ({cal.figure(t)} in all, {int(res.converged.sum())} converged; "
-          f"of it the stacked Newton {cal.figure(sum(newton_s))})")
+    out["setups_newton"] = cal.ratio(t_newton)
+    print(f"batched setups, {n} x 1 point of formula_ford_a ({res.build} build): "
+          f"{n / cal.ratio(t):.2f} setup-points per overhead unit, best of 3 ({cal.figure(t)} in "
+          f"all, {int(res.converged.sum())} converged; of it the stacked Newton "
+          f"{cal.figure(t_newton)}); the car's first batch {n / cal.ratio(runs[0][0]):.2f}")
     return out
 
 

@@ -94,6 +94,15 @@ def test_batched_setups_equal_single_solves(car, build):
             assert single.converged == bool(res.converged[i, j]) == bool(row.converged)
             assert _cause(single) == res.errors[i, j] == row.error
             assert single.convergence.iterations == res.iterations[i, j]
+            # each member keeps its own record: the single solve's iterates (from the same
+            # start); a residual call of the batch evaluates every setup at a point any of
+            # them needs, so a member counts at least the single solve's calls
+            rec, one = member.convergence, single.convergence
+            assert len(rec.history) == len(one.history)
+            assert rec.history[0]["max_scaled_residual"] == pytest.approx(
+                one.history[0]["max_scaled_residual"], rel=1e-9)
+            assert rec.function_evaluations >= one.function_evaluations
+            assert rec.jacobian_evaluations >= one.jacobian_evaluations >= 1
             if not single.converged:
                 assert res.errors[i, j]
                 continue

@@ -26,7 +26,7 @@ import math
 import re
 import warnings
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from types import SimpleNamespace
 
 import numpy as np
@@ -123,12 +123,10 @@ class SetupBatchResult:
 
 
 def _copy_record(rec: ConvergenceRecord) -> ConvergenceRecord:
-    return ConvergenceRecord(method=rec.method, tolerance=rec.tolerance,
-                             iterations=rec.iterations, converged=rec.converged,
-                             history=list(rec.history), message=rec.message,
-                             function_evaluations=rec.function_evaluations,
-                             jacobian_evaluations=rec.jacobian_evaluations,
-                             travel_limit=rec.travel_limit)
+    """A copy of ``rec`` that a result may complete (its residuals) without touching the
+    batch's own."""
+    return replace(rec, history=[dict(h) for h in rec.history],
+                   residuals=dict(rec.residuals))
 
 
 # -- inputs ---------------------------------------------------------------------------------
@@ -380,12 +378,10 @@ def solve_setups(vehicle, overrides: Mapping[str, ArrayLike], *, ay: ArrayLike |
         for i, a in enumerate(members):
             for j, op in enumerate(ops):
                 X0[i, j] = a.initial_state(op)
-    X, norm, iters, msgs, travel = newton_stacked(stack, members, A, V, X0, options)
+    # each problem's own record (history, call counts), built when a result reads it
+    X, norm, iters, _, _, records = newton_stacked(stack, members, A, V, X0, options,
+                                                 records=True)
     conv = norm < options.tolerance
-    records = [[ConvergenceRecord(method="newton", tolerance=options.tolerance,
-                                  iterations=int(iters[i, j]), converged=bool(conv[i, j]),
-                                  message=msgs[i][j], travel_limit=travel[i][j])
-                for j in range(m)] for i in range(n)]
     res = SetupBatchResult(overrides=arrays, speed_m_s=V, lateral_acceleration_m_s2=A,
                            radius_m=Rad, converged=conv.copy(), iterations=iters,
                            max_scaled_residual=norm, errors=np.full((n, m), "", dtype=object),

@@ -11,6 +11,8 @@ per problem and exact Jacobians at every step.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from ..errors import KinematicsError
@@ -256,13 +258,37 @@ def newton_stacked(stack, members, A, V, X0, options, *, max_iterations: int | N
             msgs[i][j] = "residual became non-finite"
     if not records:
         return X, norm, iters, msgs, travel
-    hist = np.stack(log, -1)
-    recs = [[ConvergenceRecord(
-        method="newton", tolerance=tol, iterations=int(iters[i, j]),
-        converged=bool(norm[i, j] < tol), max_scaled_residual=float(norm[i, j]),
-        history=[{"iteration": k, "max_scaled_residual": float(h)}
-                 for k, h in enumerate(hist[i, j][~np.isnan(hist[i, j])])],
-        message=msgs[i][j], function_evaluations=int(fev[i, j]),
-        jacobian_evaluations=int(jev[i, j]), travel_limit=travel[i][j])
-        for j in range(m)] for i in range(n)]
+    recs = StackedRecords(np.stack(log, -1), iters, norm, msgs, fev, jev, travel, tol)
     return X, norm, iters, msgs, travel, recs
+
+
+class StackedRecords(Sequence):
+    """The ``ConvergenceRecord`` of each of the (N, M) problems of ``newton_stacked``,
+    ``records[i][j]``: its iterations, its largest scaled residual at every iterate
+    (``history``, iteration 0 the start), its own residual and Jacobian call counts, its
+    message and travel-limit text. A setup's row of records is built on first read (a
+    batch of thousands reads few)."""
+
+    def __init__(self, history, iterations, norm, messages, fev, jev, travel, tol) -> None:
+        self._a = (history, iterations, norm, messages, fev, jev, travel, tol)
+        self._rows: dict[int, list[ConvergenceRecord]] = {}
+
+    def __len__(self) -> int:
+        return self._a[1].shape[0]
+
+    def __getitem__(self, i):
+        if isinstance(i, slice):
+            return [self[k] for k in range(len(self))[i]]
+        i = range(len(self))[i]
+        row = self._rows.get(i)
+        if row is None:
+            hist, iters, norm, msgs, fev, jev, travel, tol = self._a
+            row = self._rows[i] = [ConvergenceRecord(
+                method="newton", tolerance=tol, iterations=int(iters[i, j]),
+                converged=bool(norm[i, j] < tol), max_scaled_residual=float(norm[i, j]),
+                history=[{"iteration": k, "max_scaled_residual": float(h)}
+                         for k, h in enumerate(hist[i, j][~np.isnan(hist[i, j])])],
+                message=msgs[i][j], function_evaluations=int(fev[i, j]),
+                jacobian_evaluations=int(jev[i, j]), travel_limit=travel[i][j])
+                for j in range(iters.shape[1])]
+        return row
