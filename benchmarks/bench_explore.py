@@ -10,7 +10,9 @@ exists, else the local copy below).
   setup, in this process: setup-points per overhead unit;
 * sweep-to-the-limit setups: the same car, a constant-radius sweep per setup;
 * scaling: the single-point plan on a Dask LocalCluster of 1 and of 2 worker processes
-  (started beforehand; the run's time only), and the speed-up 1 -> 2;
+  (explore's own, ``fourdof.explore.execute.local_cluster``, as ``--workers N`` starts it;
+  started beforehand and every worker warmed with one small chunk; the run's time only),
+  and the speed-up 1 -> 2;
 * Dask overhead: the 1-worker cluster against in-process, per chunk, and the time to
   start a LocalCluster.
 
@@ -19,7 +21,6 @@ Each figure is the best of two or three runs (a shared machine's load inflates t
 
 from __future__ import annotations
 
-import logging
 import sys
 import time
 from pathlib import Path
@@ -83,9 +84,10 @@ def _timed(fn, repeat: int = 1) -> tuple[float, object]:
 def main() -> None:
     import os
 
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
 
-    from fourdof.explore.execute import run_plan
+    from fourdof.explore.design import build_design
+    from fourdof.explore.execute import _task, local_cluster, run_chunk, run_plan
 
     unit_o, unit_a = _calibration()
     print(f"calibration: overhead unit {unit_o * 1e3:.3f} ms, array unit {unit_a * 1e3:.2f} ms "
@@ -111,11 +113,10 @@ def main() -> None:
     t_in, _ = _timed(lambda: run_plan(big, CAR, workers=1), repeat=2)
     times = {}
     for k in (1, 2):
-        t_start, cluster = _timed(lambda k=k: LocalCluster(
-            n_workers=k, threads_per_worker=1, processes=True, dashboard_address=":0",
-            silence_logs=logging.ERROR))
+        t_start, cluster = _timed(lambda k=k: local_cluster(k))
         with cluster, Client(cluster) as client:
-            run_plan(_plan(3, "points"), CAR, client=client)  # warm the workers
+            warm = _plan(3, "points")  # one small chunk on every worker (imports, kernels)
+            client.run(run_chunk, 0, _task(warm, CAR, {}, build_design(warm)), False)
             times[k], _ = _timed(lambda c=client: run_plan(big, CAR, None, client=c), repeat=2)
         print(f"LocalCluster of {k} worker process(es): started in {t_start:.2f} s; "
               f"{nb} setups in {times[k]:.2f} s ({nb / times[k]:.0f} setups/s)")

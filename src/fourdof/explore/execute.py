@@ -7,8 +7,10 @@
 The coordinator (this process) submits chunks as Dask futures, keeps a few per worker
 in flight (``as_completed``), and writes each finished chunk to the result store as it
 arrives, so an interrupted run keeps every chunk it had received and a re-run submits
-only the chunks that are missing. Progress (tqdm, on stderr when it is a terminal) counts
-setups.
+only the chunks that are missing. A worker evaluates its chunk and encodes the chunk's
+Parquet file itself (``run_chunk``): what comes back is the file's bytes and the chunk's
+counts, and the coordinator only writes the bytes atomically and adds up the counts.
+Progress (tqdm, on stderr when it is a terminal) counts setups.
 """
 
 from __future__ import annotations
@@ -30,7 +32,7 @@ from ..errors import InputError
 from .design import build_design, design_digest
 from .evaluate import evaluate_chunk
 from .plan import Plan, validate_levels
-from .store import ResultStore
+from .store import ResultStore, chunk_counts, encode_chunk
 
 
 @dataclass
@@ -61,13 +63,50 @@ class RunSummary:
         return {**self.__dict__, "setups_per_s": self.setups_per_s}
 
 
-@dataclass
 class ExploreRun:
-    """A finished (or resumed-to-completion) run: its rows and its summary."""
+    """A finished (or resumed-to-completion) run: its rows, its summary and its directory.
 
-    frame: pd.DataFrame
-    summary: RunSummary
-    output: Path | None
+    ``frame`` (one row per setup x point, in setup order) is read from the results
+    directory when first asked for; a run kept in memory holds it from the start.
+    """
+
+    def __init__(self, summary: RunSummary, output: Path | None, *,
+                 frame: pd.DataFrame | None = None, store: ResultStore | None = None) -> None:
+        self.summary = summary
+        self.output = output
+        self._frame = frame
+        self._store = store
+
+    @property
+    def frame(self) -> pd.DataFrame:
+        if self._frame is None:
+            self._frame = self._store.read() if self._store is not None else pd.DataFrame()
+        return self._frame
+
+
+@dataclass(frozen=True)
+class ChunkDone:
+    """What the evaluation of one chunk sends back: its counts and either its Parquet
+    file's bytes (a run with a results directory) or its rows (a run kept in memory)."""
+
+    number: int
+    rows: int
+    setups: int
+    converged: int  #: setups whose every point converged
+    parquet: bytes | None = None
+    frame: pd.DataFrame | None = None
+
+
+def run_chunk(number: int, task: dict[str, Any], encode: bool) -> ChunkDone:
+    """Evaluate chunk ``number`` (``evaluate_chunk``) and package it for the coordinator:
+    its Parquet file as bytes when ``encode`` (what ``ResultStore.write_chunk`` would
+    write), else its rows. The unit of work a Dask worker runs."""
+    frame = evaluate_chunk(task)
+    rows, setups, converged = chunk_counts(frame["setup_id"].to_numpy(),
+                                           frame["converged"].to_numpy())
+    if encode:
+        return ChunkDone(number, rows, setups, converged, parquet=encode_chunk(frame))
+    return ChunkDone(number, rows, setups, converged, frame=frame)
 
 
 def default_chunk_size(plan: Plan, n_setups: int) -> int:
@@ -142,16 +181,24 @@ def run_plan(plan: Plan, vehicle_path: str | Path, output: str | Path | None = N
     todo = [(i, c) for i, c in _chunks(design, size) if i not in done]
     resumed = len(design) - sum(len(c) for _, c in todo)
     memory: dict[int, pd.DataFrame] = {}
+    # rows, setups and converged setups: the chunks of an earlier run, then this run's
+    counts = list(store.chunk_counts(sorted(done)) if store is not None and done else (0, 0, 0))
     n = _workers(workers)
     where = ("the given Dask client" if client is not None else
              scheduler or ("this process" if n == 1 or (workers is None and len(todo) == 1)
                            else f"{n} local worker processes"))
 
-    def finished(i: int, frame: pd.DataFrame) -> None:
+    def finished(out: ChunkDone) -> None:
         if store is not None:
-            store.write_chunk(i, frame)
+            store.write_chunk_bytes(out.number, out.parquet)
         else:
-            memory[i] = frame
+            memory[out.number] = out.frame
+        counts[0] += out.rows
+        counts[1] += out.setups
+        counts[2] += out.converged
+
+    def make_task(chunk: pd.DataFrame) -> dict[str, Any]:
+        return _task(plan, vehicle_path, base, chunk)
 
     from tqdm.auto import tqdm
 
@@ -167,41 +214,56 @@ def run_plan(plan: Plan, vehicle_path: str | Path, output: str | Path | None = N
                                                                    and len(todo) == 1))
         if todo and local:
             for i, c in todo:
-                finished(i, evaluate_chunk(_task(plan, vehicle_path, base, c)))
+                finished(run_chunk(i, make_task(c), store is not None))
                 bar.update(len(c))
         elif todo:
-            _run_dask(todo, lambda c: _task(plan, vehicle_path, base, c), finished, bar,
-                      workers=n, scheduler=scheduler, client=client)
+            _run_dask(todo, make_task, finished, bar, encode=store is not None, workers=n,
+                      scheduler=scheduler, client=client)
     wall = time.perf_counter() - t0
-    if store is not None:
-        frame = store.read()
-    else:
-        frame = (pd.concat([memory[i] for i in sorted(memory)], ignore_index=True) if memory
-                 else pd.DataFrame())
-    per_setup = frame.groupby("setup_id")["converged"].all() if len(frame) else pd.Series([])
-    summary = RunSummary(setups=len(design), rows=len(frame), converged=int(per_setup.sum()),
-                         failed=int((~per_setup).sum()), resumed_setups=resumed,
+    rows, setups, converged = counts
+    summary = RunSummary(setups=len(design), rows=rows, converged=converged,
+                         failed=setups - converged, resumed_setups=resumed,
                          evaluated_setups=len(design) - resumed, wall_time_s=wall, workers=n,
                          where=where)
-    return ExploreRun(frame=frame, summary=summary,
-                      output=store.root if store is not None else None)
+    if store is not None:
+        return ExploreRun(summary, store.root, store=store)
+    frame = (pd.concat([memory[i] for i in sorted(memory)], ignore_index=True) if memory
+             else pd.DataFrame())
+    return ExploreRun(summary, None, frame=frame)
 
 
-def _run_dask(todo, make_task, finished, bar, *, workers: int, scheduler: str | None,
-              client=None) -> None:
-    """Submit the chunks as futures, a few per worker in flight; write each as it completes."""
-    if client is not None:
-        _drive(client, todo, make_task, finished, bar, workers)
-        return
+def local_cluster(workers: int):
+    """The ``LocalCluster`` a run with ``--workers N`` starts: N worker processes of one
+    thread each (numpy work under the GIL), no dashboard, quiet logs.
+
+    The workers keep glibc's own malloc trimming: Dask's default environment for worker
+    processes sets ``MALLOC_TRIM_THRESHOLD_=65536``, which also pins glibc's mmap
+    threshold, so every array above 128 kB is mapped and unmapped anew; the batched
+    solves allocate many, and ran 13-17 % slower in such a worker than in this process.
+    A value the user sets in the environment is still passed on.
+    """
     import logging
 
-    from dask.distributed import Client, LocalCluster
+    import dask
+    from dask.distributed import LocalCluster
+
+    with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                            dashboard_address=":0", silence_logs=logging.ERROR)
+
+
+def _run_dask(todo, make_task, finished, bar, *, encode: bool, workers: int,
+              scheduler: str | None, client=None) -> None:
+    """Submit the chunks as futures, a few per worker in flight; write each as it completes."""
+    if client is not None:
+        _drive(client, todo, make_task, finished, bar, encode, workers)
+        return
+    from dask.distributed import Client
 
     cluster = None
     try:
         if scheduler is None:
-            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                   dashboard_address=":0", silence_logs=logging.ERROR)
+            cluster = local_cluster(workers)
             client = Client(cluster)
         else:
             try:
@@ -211,33 +273,37 @@ def _run_dask(todo, make_task, finished, bar, *, workers: int, scheduler: str | 
                                  "the address of a running Dask scheduler, e.g. "
                                  "tcp://HOST:8786") from None
         with client:
-            _drive(client, todo, make_task, finished, bar, workers)
+            _drive(client, todo, make_task, finished, bar, encode, workers)
     finally:
         if cluster is not None:
             cluster.close()
 
 
-def _drive(client, todo, make_task, finished, bar, workers: int) -> None:
+def _drive(client, todo, make_task, finished, bar, encode: bool, workers: int) -> None:
+    """Keep three chunks per worker in flight; each batch of finished chunks (one wakeup of
+    ``as_completed``) is written, then as many new chunks submitted."""
     from dask.distributed import as_completed
 
     n_workers = max(1, len(client.scheduler_info().get("workers", {})) or workers)
     window = 3 * n_workers
-    pending = list(todo)
-    owner = {}
+    pending = list(reversed(todo))  # popped from the end: in chunk order
+    size = {}
     tag = f"{os.getpid()}-{time.time_ns()}"
 
-    def submit(item):
-        i, chunk = item
-        fut = client.submit(evaluate_chunk, make_task(chunk), pure=False,
+    def submit():
+        i, chunk = pending.pop()
+        fut = client.submit(run_chunk, i, make_task(chunk), encode, pure=False,
                             key=f"fourdof-explore-chunk-{i}-{tag}")
-        owner[fut.key] = (i, len(chunk))
+        size[fut.key] = len(chunk)
         return fut
 
-    ac = as_completed([submit(pending.pop(0)) for _ in range(min(window, len(pending)))])
-    for fut in ac:
-        i, size = owner.pop(fut.key)
-        finished(i, fut.result())
-        fut.release()
-        bar.update(size)
-        if pending:
-            ac.add(submit(pending.pop(0)))
+    ac = as_completed([submit() for _ in range(min(window, len(pending)))])
+    for batch in ac.batches():
+        done = 0
+        for fut in batch:
+            finished(fut.result())
+            done += size.pop(fut.key)
+            fut.release()
+        bar.update(done)
+        for _ in range(min(len(batch), len(pending))):
+            ac.add(submit())

@@ -408,11 +408,18 @@ def validate_levels(plan: Plan, vehicle_path: str | Path,
     Raises InputError naming the plan file and the parameter's line, with the loader's
     own sentence, for the first level the car refuses (an unknown key, an impossible value).
     """
+    from ..vehicle.loader import reusing_builds
+
+    # each level's car rebuilds only the sections its key touches (every value still read
+    # and checked as --set reads it)
+    with reusing_builds():
+        _validate_levels(plan, Path(vehicle_path), dict(base_overrides or {}))
+
+
+def _validate_levels(plan: Plan, path: Path, base: dict[str, Any]) -> None:
     from ..vehicle.loader import load_vehicle_data
 
-    path = Path(vehicle_path)
     data = tomllib.loads(path.read_text(encoding="utf-8"))
-    base = dict(base_overrides or {})
     try:
         load_vehicle_data(data, source=str(path), base_dir=path.parent, overrides=base)
     except FourDofError as exc:

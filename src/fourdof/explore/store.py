@@ -18,9 +18,11 @@ import json
 import os
 import re
 import tempfile
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
 from ..errors import InputError
@@ -93,20 +95,33 @@ class ResultStore:
 
     def write_chunk(self, number: int, frame: pd.DataFrame) -> Path:
         """Write one finished chunk atomically (temporary file, then rename)."""
-        import pyarrow as pa
-        import pyarrow.parquet as pq
+        return self.write_chunk_bytes(number, encode_chunk(frame))
 
+    def write_chunk_bytes(self, number: int, data: bytes) -> Path:
+        """Write one finished chunk's Parquet file (``encode_chunk``'s bytes) atomically:
+        a temporary file in ``chunks/``, then ``os.replace`` onto its name."""
         target = self.chunk_path(number)
-        table = pa.Table.from_pandas(frame, preserve_index=False)
         fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=self.chunk_dir)
-        os.close(fd)
         try:
-            pq.write_table(table, tmp)
+            with os.fdopen(fd, "wb") as f:
+                f.write(data)
             os.replace(tmp, target)
         except BaseException:
             Path(tmp).unlink(missing_ok=True)
             raise
         return target
+
+    def chunk_counts(self, numbers: Iterable[int]) -> tuple[int, int, int]:
+        """(rows, setups, setups whose every point converged) of the chunk files ``numbers``,
+        read from their ``setup_id`` and ``converged`` columns only."""
+        import pyarrow.parquet as pq
+
+        total = (0, 0, 0)
+        for i in numbers:
+            t = pq.read_table(self.chunk_path(i), columns=["setup_id", "converged"])
+            c = chunk_counts(t.column("setup_id").to_numpy(), t.column("converged").to_numpy())
+            total = (total[0] + c[0], total[1] + c[1], total[2] + c[2])
+        return total
 
     def read(self) -> pd.DataFrame:
         """Every row written so far, in chunk order (then the chunk's own order)."""
@@ -114,6 +129,28 @@ class ResultStore:
         if not files:
             return pd.DataFrame()
         return pd.concat([pd.read_parquet(f) for f in files], ignore_index=True)
+
+
+def encode_chunk(frame: pd.DataFrame) -> bytes:
+    """The Parquet file of one chunk's rows, as bytes (what ``write_chunk`` writes): made
+    where the chunk was evaluated, so the coordinator only writes bytes to disk."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    sink = pa.BufferOutputStream()
+    pq.write_table(pa.Table.from_pandas(frame, preserve_index=False), sink)
+    return sink.getvalue().to_pybytes()
+
+
+def chunk_counts(setup_id: np.ndarray, converged: np.ndarray) -> tuple[int, int, int]:
+    """(rows, setups, setups whose every point converged) of one chunk's ``setup_id`` and
+    ``converged`` columns (a chunk holds every point of its setups)."""
+    if not len(setup_id):
+        return 0, 0, 0
+    ids, inverse = np.unique(setup_id, return_inverse=True)
+    failed = np.zeros(len(ids), bool)
+    np.logical_or.at(failed, inverse, ~np.asarray(converged, bool))
+    return len(setup_id), len(ids), int(len(ids) - failed.sum())
 
 
 def open_results(root: str | Path) -> tuple[ResultStore, dict[str, Any]]:
