@@ -184,3 +184,43 @@ def test_scheduler_address_runs_the_same_plan(tmp_path, capsys):
     serial = explore(CAR, load_plan(plan), workers=1)
     pd.testing.assert_frame_equal(ResultStore(out).read(), serial)
 
+
+
+def test_summary_counts_come_from_the_chunks_and_match_the_rows(tmp_path):
+    # a point some setups cannot hold: failed setups counted per setup, resumed chunks too
+    text = PLAN.format(levels=3, chunk=4, points=THREE_POINTS.replace("ay_g = 1.0", "ay_g = 2.2"))
+    p = tmp_path / "plan.toml"
+    p.write_text(text)
+    plan = load_plan(p)
+    out = tmp_path / "r"
+    from fourdof.explore.execute import run_plan
+
+    first = run_plan(plan, CAR, out, workers=1)
+    per_setup = first.frame.groupby("setup_id")["converged"].all()
+    assert 0 < int(per_setup.sum()) < len(per_setup)  # some of each
+    s = first.summary
+    assert (s.setups, s.rows, s.converged, s.failed) == (27, 81, int(per_setup.sum()),
+                                                         int((~per_setup).sum()))
+    for f in _chunks(out)[::2]:  # every other chunk lost: the re-run solves those only
+        f.unlink()
+    again = run_plan(plan, CAR, out, workers=1)
+    assert 0 < again.summary.resumed_setups < 27
+    assert (again.summary.rows, again.summary.converged, again.summary.failed) == (
+        s.rows, s.converged, s.failed)
+    pd.testing.assert_frame_equal(again.frame, first.frame)
+
+
+def test_the_local_cluster_workers_run_without_dasks_malloc_trim_and_profiler():
+    from dask.distributed import Client
+
+    from fourdof.explore.execute import local_cluster
+
+    def probe():
+        import dask
+
+        return (os.environ.get("MALLOC_TRIM_THRESHOLD_"),
+                dask.config.get("distributed.worker.profile.enabled"))
+
+    expected = (os.environ.get("MALLOC_TRIM_THRESHOLD_"), False)  # the user's own setting kept
+    with local_cluster(1) as cluster, Client(cluster) as client:
+        assert list(client.run(probe).values()) == [expected]

@@ -232,24 +232,38 @@ def run_plan(plan: Plan, vehicle_path: str | Path, output: str | Path | None = N
     return ExploreRun(summary, None, frame=frame)
 
 
+#: Dask settings of explore's own LocalCluster (``local_cluster``): what its worker processes
+#: and this process's scheduler and nannies do besides running chunks
+LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
+    # glibc's own malloc trimming: Dask's MALLOC_TRIM_THRESHOLD_=65536 also pins the mmap
+    # threshold, so every array above 128 kB is mapped and unmapped anew; the batched
+    # solves allocate many and ran 13-17 % slower in such a worker than in this process
+    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+    # no statistical profiler sampling the computing thread every 10 ms (for a dashboard)
+    "distributed.worker.profile.enabled": False,
+    # event-loop health ticks, memory and system monitors at a slower pace: an idle
+    # 2-worker cluster cost about 50 ms/s of this process's CPU and 35 ms/s of each
+    # worker's (cores the workers need on a small machine), about 15 ms/s in all so
+    "distributed.admin.tick.interval": "500ms",
+    "distributed.admin.system-monitor.interval": "2s",
+    "distributed.worker.memory.monitor-interval": "500ms",
+}
+
+
 def local_cluster(workers: int):
     """The ``LocalCluster`` a run with ``--workers N`` starts: N worker processes of one
-    thread each (numpy work under the GIL), no dashboard, quiet logs.
-
-    The workers keep glibc's own malloc trimming: Dask's default environment for worker
-    processes sets ``MALLOC_TRIM_THRESHOLD_=65536``, which also pins glibc's mmap
-    threshold, so every array above 128 kB is mapped and unmapped anew; the batched
-    solves allocate many, and ran 13-17 % slower in such a worker than in this process.
-    A value the user sets in the environment is still passed on.
+    thread each (numpy work under the GIL), no dashboard, quiet logs, and the settings of
+    ``LOCAL_CLUSTER_CONFIG`` (a ``MALLOC_TRIM_THRESHOLD_`` set in the environment is
+    still passed on).
     """
     import logging
 
     import dask
     from dask.distributed import LocalCluster
 
-    with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
+    with dask.config.set(LOCAL_CLUSTER_CONFIG):
         return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                            dashboard_address=":0", silence_logs=logging.ERROR)
+                            dashboard_address=None, silence_logs=logging.ERROR)
 
 
 def _run_dask(todo, make_task, finished, bar, *, encode: bool, workers: int,
