@@ -96,6 +96,14 @@ def _solve_points_chunk(vehicle_path: str | Path, base_overrides: Mapping[str, A
     or when the batch refuses a setup as a whole (a combination the loader rejects), one
     car build and one ``fourdof.solve`` per setup and point, which names the bad setup.
     """
+    return pd.DataFrame(_points_columns(vehicle_path, base_overrides, setups_frame, points,
+                                        options))
+
+
+def _points_columns(vehicle_path: str | Path, base_overrides: Mapping[str, Any],
+                    setups_frame: pd.DataFrame, points: Sequence[Point],
+                    options: Mapping[str, Any]) -> dict[str, Any]:
+    """``_solve_points_chunk``'s rows as columns (name -> array or Series, in its order)."""
     from ..setups import batchable
     from ..solver import SolveOptions
     from ..vehicle.loader import reusing_builds
@@ -111,13 +119,14 @@ def _solve_points_chunk(vehicle_path: str | Path, base_overrides: Mapping[str, A
                 return _batched_points(base, setups_frame, keys, points, opts)
         except FourDofError:
             pass  # solved one by one below, where each setup's own error is kept
-    return _single_points(data, path, base_overrides, setups_frame, keys, points, opts)
+    frame = _single_points(data, path, base_overrides, setups_frame, keys, points, opts)
+    return {c: frame[c] for c in frame.columns}
 
 
 def _batched_points(base, setups_frame: pd.DataFrame, keys: Sequence[str],
-                    points: Sequence[Point], opts) -> pd.DataFrame:
-    """``solve_setups`` at each named point; rows (and columns, in the order the first row
-    gives them) as ``_single_points`` makes them, built column by column."""
+                    points: Sequence[Point], opts) -> dict[str, np.ndarray]:
+    """``solve_setups`` at each named point; the columns of the rows ``_single_points``
+    makes (in the order its first row gives them), built column by column."""
     from ..setups import solve_setups
 
     ids = setups_frame["setup_id"].to_numpy()
@@ -173,7 +182,7 @@ def _batched_points(base, setups_frame: pd.DataFrame, keys: Sequence[str],
             out[name] = np.repeat(params[name], m)
         else:
             out[name] = np.stack([part[name] for part in parts], axis=1).reshape(-1)
-    return pd.DataFrame(out)
+    return out
 
 
 _POINT_ROW_ORDER = (
@@ -220,9 +229,9 @@ def _single_points(data, path, base_overrides, setups_frame: pd.DataFrame, keys:
 
 
 @_register("points")
-def _points(task: dict[str, Any]) -> pd.DataFrame:
-    return _solve_points_chunk(task["vehicle_path"], task["base_overrides"], task["setups"],
-                               task["points"], task["solver"])
+def _points(task: dict[str, Any]) -> dict[str, Any]:
+    return _points_columns(task["vehicle_path"], task["base_overrides"], task["setups"],
+                           task["points"], task["solver"])
 
 
 def _sweep_rows(task: dict[str, Any], *, gradients_only: bool) -> pd.DataFrame:
@@ -290,20 +299,23 @@ def evaluate_chunk(task: dict[str, Any]) -> pd.DataFrame:
     solver (SolveOptions fields), metrics (kept columns; empty = all).
     """
     kind = task["analysis"]["type"]
-    frame = _EVALUATORS[kind](task)
+    got = _EVALUATORS[kind](task)  # a frame, or its columns (name -> array or Series)
+    if isinstance(got, pd.DataFrame):
+        n, got = len(got), {c: got[c] for c in got.columns}
+    else:
+        n = len(next(iter(got.values()))) if got else 0
     keys = [c for c in task["setups"].columns if c != "setup_id"]
     kept = list(task.get("metrics") or METRICS[kind])
     cols = [*IDENTITY[:2], *keys, *IDENTITY[2:], *kept]
-    for m in kept:
-        if m not in frame.columns:
-            frame[m] = math.nan
     types: dict[str, Any] = {"setup_id": np.int64, "iterations": np.int64, "converged": bool,
                              "point": str, "limit_cause": str, "error": str}
     types.update(dict.fromkeys(kept, float))
     types["max_scaled_residual"] = float
-    out = frame[cols]  # a new frame
-    for c, t in types.items():  # cast the columns not already of their type (text: always)
-        if t is str or out[c].dtype != np.dtype(t):
-            out[c] = out[c].astype(t)
-    return out
-
+    out: dict[str, Any] = {}
+    for c in cols:  # each column once, cast when not already of its type (text: always)
+        v = got[c] if c in got else np.full(n, math.nan)
+        t = types.get(c)
+        if t is str or (t is not None and v.dtype != np.dtype(t)):
+            v = pd.Series(v, copy=False).astype(t)
+        out[c] = v
+    return pd.DataFrame(out, index=pd.RangeIndex(n), copy=False)
