@@ -110,14 +110,14 @@ def main() -> None:
 
     big = _plan(LEVELS, "points")
     nb = LEVELS * LEVELS
-    t_in, _ = _timed(lambda: run_plan(big, CAR, workers=1), repeat=2)
+    t_in, _ = _timed(lambda: run_plan(big, CAR, workers=1), repeat=3)
     times = {}
     for k in (1, 2):
         t_start, cluster = _timed(lambda k=k: local_cluster(k))
         with cluster, Client(cluster) as client:
             warm = _plan(3, "points")  # one small chunk on every worker (imports, kernels)
             client.run(run_chunk, 0, _task(warm, CAR, {}, build_design(warm)), False)
-            times[k], _ = _timed(lambda c=client: run_plan(big, CAR, None, client=c), repeat=2)
+            times[k], _ = _timed(lambda c=client: run_plan(big, CAR, None, client=c), repeat=3)
         print(f"LocalCluster of {k} worker process(es): started in {t_start:.2f} s; "
               f"{nb} setups in {times[k]:.2f} s ({nb / times[k]:.0f} setups/s)")
     chunks = -(-nb // CHUNK)
