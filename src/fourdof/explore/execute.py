@@ -252,9 +252,9 @@ LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
 
 def local_cluster(workers: int):
     """The ``LocalCluster`` a run with ``--workers N`` starts: N worker processes of one
-    thread each (numpy work under the GIL), no dashboard, quiet logs, and the settings of
-    ``LOCAL_CLUSTER_CONFIG`` (a ``MALLOC_TRIM_THRESHOLD_`` set in the environment is
-    still passed on).
+    thread each (numpy work under the GIL), its HTTP server on a free port, quiet logs,
+    and the settings of ``LOCAL_CLUSTER_CONFIG`` (a ``MALLOC_TRIM_THRESHOLD_`` set in the
+    environment is still passed on).
     """
     import logging
 
@@ -263,7 +263,7 @@ def local_cluster(workers: int):
 
     with dask.config.set(LOCAL_CLUSTER_CONFIG):
         return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                            dashboard_address=None, silence_logs=logging.ERROR)
+                            dashboard_address=":0", silence_logs=logging.ERROR)
 
 
 def _run_dask(todo, make_task, finished, bar, *, encode: bool, workers: int,
