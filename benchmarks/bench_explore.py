@@ -14,7 +14,8 @@ exists, else the local copy below).
   started beforehand and every worker warmed with one small chunk; the run's time only),
   and the speed-up 1 -> 2;
 * Dask overhead: the 1-worker cluster against in-process, per chunk, and the time to
-  start a LocalCluster.
+  start a LocalCluster; and the 2-worker run writing its chunks to a results directory
+  (the rows kept in memory in the other figures).
 
 Each figure is the best of two or three runs (a shared machine's load inflates them).
 """
@@ -22,6 +23,7 @@ Each figure is the best of two or three runs (a shared machine's load inflates t
 from __future__ import annotations
 
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -118,8 +120,14 @@ def main() -> None:
             warm = _plan(3, "points")  # one small chunk on every worker (imports, kernels)
             client.run(run_chunk, 0, _task(warm, CAR, {}, build_design(warm)), False)
             times[k], _ = _timed(lambda c=client: run_plan(big, CAR, None, client=c), repeat=3)
+            if k == 2:  # as the CLI runs it: the chunks written to a results directory
+                with tempfile.TemporaryDirectory() as tmp:
+                    t_dir, _ = _timed(lambda c=client, t=tmp: run_plan(
+                        big, CAR, Path(t) / f"r{time.perf_counter_ns()}", client=c), repeat=2)
         print(f"LocalCluster of {k} worker process(es): started in {t_start:.2f} s; "
               f"{nb} setups in {times[k]:.2f} s ({nb / times[k]:.0f} setups/s)")
+    print(f"  the same on 2 workers, written to a results directory (Parquet chunks, as the "
+          f"CLI): {t_dir:.2f} s ({nb / t_dir:.0f} setups/s)")
     chunks = -(-nb // CHUNK)
     print(f"in this process (no Dask): {nb} setups in {t_in:.2f} s ({nb / t_in:.0f} setups/s)")
     print(f"scaling 1 -> 2 workers: {times[1] / times[2]:.2f}x (issue target >= 1.7x)")
