@@ -11,8 +11,8 @@ exists, else the local copy below).
 * sweep-to-the-limit setups: the same car, a constant-radius sweep per setup;
 * scaling: the single-point plan on a Dask LocalCluster of 1 and of 2 worker processes
   (explore's own, ``fourdof.explore.execute.local_cluster``, as ``--workers N`` starts it;
-  started beforehand and every worker warmed with one small chunk; the run's time only),
-  and the speed-up 1 -> 2;
+  both started beforehand and every worker warmed with one small chunk; the runs on the
+  two interleaved, best of three each; the run's time only), and the speed-up 1 -> 2;
 * Dask overhead: the 1-worker cluster against in-process, per chunk, and the time to
   start a LocalCluster; and the 2-worker run writing its chunks to a results directory
   (the rows kept in memory in the other figures).
@@ -113,18 +113,29 @@ def main() -> None:
     big = _plan(LEVELS, "points")
     nb = LEVELS * LEVELS
     t_in, _ = _timed(lambda: run_plan(big, CAR, workers=1), repeat=3)
-    times = {}
+    # both clusters up at once and their runs interleaved (1, 2, 1, 2, ...): a burst of
+    # load from elsewhere on a shared machine then hits both figures, not one
+    starts, clusters, clients = {}, {}, {}
+    warm = _plan(3, "points")  # one small chunk on every worker (imports, kernels)
     for k in (1, 2):
-        t_start, cluster = _timed(lambda k=k: local_cluster(k))
-        with cluster, Client(cluster) as client:
-            warm = _plan(3, "points")  # one small chunk on every worker (imports, kernels)
-            client.run(run_chunk, 0, _task(warm, CAR, {}, build_design(warm)), False)
-            times[k], _ = _timed(lambda c=client: run_plan(big, CAR, None, client=c), repeat=3)
-            if k == 2:  # as the CLI runs it: the chunks written to a results directory
-                with tempfile.TemporaryDirectory() as tmp:
-                    t_dir, _ = _timed(lambda c=client, t=tmp: run_plan(
-                        big, CAR, Path(t) / f"r{time.perf_counter_ns()}", client=c), repeat=2)
-        print(f"LocalCluster of {k} worker process(es): started in {t_start:.2f} s; "
+        starts[k], clusters[k] = _timed(lambda k=k: local_cluster(k))
+        clients[k] = Client(clusters[k])
+        clients[k].run(run_chunk, 0, _task(warm, CAR, {}, build_design(warm)), False)
+    times = {1: float("inf"), 2: float("inf")}
+    try:
+        for _ in range(3):
+            for k in (1, 2):
+                t, _ = _timed(lambda c=clients[k]: run_plan(big, CAR, None, client=c))
+                times[k] = min(times[k], t)
+        with tempfile.TemporaryDirectory() as tmp:  # as the CLI runs it: chunks written
+            t_dir, _ = _timed(lambda: run_plan(big, CAR, Path(tmp) / f"r{time.perf_counter_ns()}",
+                                               client=clients[2]), repeat=2)
+    finally:
+        for k in (2, 1):  # the reverse order: each cluster restores the log level it found
+            clients[k].close()
+            clusters[k].close()
+    for k in (1, 2):
+        print(f"LocalCluster of {k} worker process(es): started in {starts[k]:.2f} s; "
               f"{nb} setups in {times[k]:.2f} s ({nb / times[k]:.0f} setups/s)")
     print(f"  the same on 2 workers, written to a results directory (Parquet chunks, as the "
           f"CLI): {t_dir:.2f} s ({nb / t_dir:.0f} setups/s)")
