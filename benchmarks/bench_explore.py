@@ -11,8 +11,9 @@ exists, else the local copy below).
 * sweep-to-the-limit setups: the same car, a constant-radius sweep per setup;
 * scaling: the single-point plan on a Dask LocalCluster of 1 and of 2 worker processes
   (explore's own, ``fourdof.explore.execute.local_cluster``, as ``--workers N`` starts it;
-  both started beforehand and every worker warmed with one small chunk; the runs on the
-  two interleaved, best of three each; the run's time only), and the speed-up 1 -> 2;
+  both started beforehand and every worker warmed with one small chunk; the runs in this
+  process and on the two clusters interleaved, best of three each; the run's time only),
+  and the speed-up 1 -> 2;
 * Dask overhead: the 1-worker cluster against in-process, per chunk, and the time to
   start a LocalCluster; and the 2-worker run writing its chunks to a results directory
   (the rows kept in memory in the other figures).
@@ -112,20 +113,21 @@ def main() -> None:
 
     big = _plan(LEVELS, "points")
     nb = LEVELS * LEVELS
-    t_in, _ = _timed(lambda: run_plan(big, CAR, workers=1), repeat=3)
-    # both clusters up at once and their runs interleaved (1, 2, 1, 2, ...): a burst of
-    # load from elsewhere on a shared machine then hits both figures, not one
+    # both clusters up at once and the runs interleaved (in this process, 1 worker, 2
+    # workers, again...): a burst of load elsewhere on a shared machine then hits every
+    # figure, not one
     starts, clusters, clients = {}, {}, {}
     warm = _plan(3, "points")  # one small chunk on every worker (imports, kernels)
     for k in (1, 2):
         starts[k], clusters[k] = _timed(lambda k=k: local_cluster(k))
         clients[k] = Client(clusters[k])
         clients[k].run(run_chunk, 0, _task(warm, CAR, {}, build_design(warm)), False)
-    times = {1: float("inf"), 2: float("inf")}
+    times = {0: float("inf"), 1: float("inf"), 2: float("inf")}  # 0: in this process
     try:
         for _ in range(3):
-            for k in (1, 2):
-                t, _ = _timed(lambda c=clients[k]: run_plan(big, CAR, None, client=c))
+            for k in (0, 1, 2):
+                t, _ = _timed(lambda k=k: run_plan(big, CAR, None, workers=1) if k == 0 else
+                              run_plan(big, CAR, None, client=clients[k]))
                 times[k] = min(times[k], t)
         with tempfile.TemporaryDirectory() as tmp:  # as the CLI runs it: chunks written
             t_dir, _ = _timed(lambda: run_plan(big, CAR, Path(tmp) / f"r{time.perf_counter_ns()}",
@@ -140,6 +142,7 @@ def main() -> None:
     print(f"  the same on 2 workers, written to a results directory (Parquet chunks, as the "
           f"CLI): {t_dir:.2f} s ({nb / t_dir:.0f} setups/s)")
     chunks = -(-nb // CHUNK)
+    t_in = times[0]
     print(f"in this process (no Dask): {nb} setups in {t_in:.2f} s ({nb / t_in:.0f} setups/s)")
     print(f"scaling 1 -> 2 workers: {times[1] / times[2]:.2f}x (issue target >= 1.7x)")
     print(f"Dask (1 worker) vs in-process: {times[1] / t_in:.2f}x, "
