@@ -7,7 +7,8 @@ pass of ``np.sin(np.arctan(x))`` over 1e6 doubles (``benchmarks/calibration.py``
 exists, else the local copy below).
 
 * single-point setups: a full-factorial plan on the minimal linear car, one point per
-  setup, in this process: setup-points per overhead unit;
+  setup, in this process: setup-points per overhead unit, for a plan of 400 setups (one
+  chunk, the run's fixed work included) and for the 16,384-setup scaling plan;
 * sweep-to-the-limit setups: the same car, a constant-radius sweep per setup;
 * scaling: the single-point plan on a Dask LocalCluster of 1 and of 2 worker processes
   (explore's own, ``fourdof.explore.execute.local_cluster``, as ``--workers N`` starts it;
@@ -32,11 +33,11 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 CAR = REPO / "examples" / "minimal" / "vehicle.toml"
-#: setups per chunk of the point plans: explore's default for a plan of this size (about
-#: 0.1-0.2 s of work for a worker between messages)
+#: setups per chunk of the small point plan (one chunk)
 CHUNK = 500
-#: levels of each of the two parameters of the scaling plan (LEVELS**2 setups, 9 chunks)
-LEVELS = 64
+#: levels of each of the two parameters of the scaling plan (LEVELS**2 = 16,384 setups in
+#: explore's default chunks: 8 of 2,048, each about 0.1 s of work between messages)
+LEVELS = 128
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 
@@ -62,11 +63,13 @@ def _calibration() -> tuple[float, float]:
     return best_o, best_a
 
 
-def _plan(n_levels: int, analysis: str) -> object:
+def _plan(n_levels: int, analysis: str, chunk: int | None = CHUNK) -> object:
+    """A full-factorial plan on the minimal car: single points (``chunk`` setups a chunk;
+    None: explore's default) or sweeps to the limit (5 a chunk)."""
     from fourdof.explore.plan import parse_plan
 
     a = ({"type": "points", "point": [{"name": "mid", "ay_g": 0.8, "radius_m": 50}],
-          "chunk_size": CHUNK} if analysis == "points" else
+          **({} if chunk is None else {"chunk_size": chunk})} if analysis == "points" else
          {"type": "sweep", "radius_m": 50, "chunk_size": 5})
     return parse_plan({"design": {"type": "full_factorial", "levels": n_levels}, "analysis": a,
                        "parameter": [
@@ -90,7 +93,7 @@ def main() -> None:
     from dask.distributed import Client
 
     from fourdof.explore.design import build_design
-    from fourdof.explore.execute import _task, local_cluster, run_chunk, run_plan
+    from fourdof.explore.execute import _task, default_chunk_size, local_cluster, run_chunk, run_plan
 
     unit_o, unit_a = _calibration()
     print(f"calibration: overhead unit {unit_o * 1e3:.3f} ms, array unit {unit_a * 1e3:.2f} ms "
@@ -103,7 +106,7 @@ def main() -> None:
     n = r.summary.rows
     print(f"single-point setups, in this process: {n} setup-points in {t1:.2f} s = "
           f"{n / t1:.0f} /s = {n / (t1 / unit_o):.2f} per overhead unit "
-          f"(issue target >= 20 with the batched path)")
+          f"(one chunk: the run's own fixed work, plan checks and design, included)")
 
     sw = _plan(4, "sweep")  # 16 setups, a sweep each
     ts, r = _timed(lambda: run_plan(sw, CAR, workers=1), repeat=2)
@@ -111,8 +114,9 @@ def main() -> None:
           f"{r.summary.setups / ts:.1f} /s = {r.summary.setups / (ts / unit_o):.4f} per "
           "overhead unit")
 
-    big = _plan(LEVELS, "points")
+    big = _plan(LEVELS, "points", chunk=None)
     nb = LEVELS * LEVELS
+    size = default_chunk_size(big, nb)
     # both clusters up at once and the runs interleaved (in this process, 1 worker, 2
     # workers, again...): a burst of load elsewhere on a shared machine then hits every
     # figure, not one
@@ -141,12 +145,15 @@ def main() -> None:
               f"{nb} setups in {times[k]:.2f} s ({nb / times[k]:.0f} setups/s)")
     print(f"  the same on 2 workers, written to a results directory (Parquet chunks, as the "
           f"CLI): {t_dir:.2f} s ({nb / t_dir:.0f} setups/s)")
-    chunks = -(-nb // CHUNK)
+    chunks = -(-nb // size)
     t_in = times[0]
-    print(f"in this process (no Dask): {nb} setups in {t_in:.2f} s ({nb / t_in:.0f} setups/s)")
+    print(f"in this process (no Dask): {nb} setups in {t_in:.2f} s ({nb / t_in:.0f} setups/s = "
+          f"{nb / (t_in / unit_o):.2f} per overhead unit: the single-point rate of a plan of "
+          f"thousands, issue target >= 20)")
     print(f"scaling 1 -> 2 workers: {times[1] / times[2]:.2f}x (issue target >= 1.7x)")
     print(f"Dask (1 worker) vs in-process: {times[1] / t_in:.2f}x, "
-          f"{(times[1] - t_in) / chunks * 1e3:.1f} ms per chunk of {CHUNK} setups")
+          f"{(times[1] - t_in) / chunks * 1e3:.1f} ms per chunk of {size} setups "
+          f"({chunks} chunks)")
 
 
 if __name__ == "__main__":

@@ -115,9 +115,11 @@ def default_chunk_size(plan: Plan, n_setups: int) -> int:
     if "chunk_size" in plan.analysis:
         return int(plan.analysis["chunk_size"])
     if plan.analysis["type"] == "points":
-        # a batched point-setup costs 0.4-0.8 ms, a Dask message and its Parquet write
-        # 15-30 ms: at least 250 setups a chunk keep a worker working between messages
-        return max(250, min(2000, math.ceil(n_setups / 100)))
+        # a point-setup costs 0.03-0.1 ms where the batch builds the car once with arrays
+        # (0.5 ms where each setup is built on its own), a chunk's Dask round trip and
+        # Parquet file 10-30 ms: about 2,000 setups keep a worker at work for 0.1 s or more
+        # between messages; a small plan still gets about eight chunks
+        return max(500, min(4000, math.ceil(n_setups / 8)))
     return max(2, min(20, math.ceil(n_setups / 200)))
 
 
