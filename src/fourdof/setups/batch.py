@@ -26,7 +26,7 @@ import math
 import re
 import warnings
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 from types import SimpleNamespace
 
 import numpy as np
@@ -261,15 +261,25 @@ def _first_difference(stack: SetupStack, member: Assembly, i: int) -> str | None
              for name in (*_STACKED_SCALARS, *_STACKED_VECTORS)]
     for ax in range(2):
         for f in ("spring_rate_N_per_m", "bar_rate_N_per_m", "preload_N",
-                  "static_generalised_N", "stop_rate_N_per_m", "stop_gap_m"):
+                  "static_generalised_N", "stop_rate_N_per_m", "stop_gap_m",
+                  "stop_force_static_N"):
             pairs.append((f"{('front', 'rear')[ax]} {f}", getattr(stack.elastic[ax], f),
                           getattr(member.elastic[ax], f)))
     for k, (gs, gm) in enumerate(zip(stack.tire_groups, member.tire_groups, strict=True)):
         pairs.append((f"tyre group {k} pressure", gs.pressure, gm.pressure))
-    pairs += [("start heave rates", sc.heave_rate_N_per_m, mc.heave_rate_N_per_m),
-              ("start roll stiffness", sc.roll["roll_stiffness_N_m_per_rad"],
-               mc.roll["roll_stiffness_N_m_per_rad"]),
-              ("start tyre pressures", [w[5] for w in sc.wheels], [w[5] for w in mc.wheels])]
+    # every number the start estimate reads (its tyre calls are the shared models')
+    for f in fields(sc):
+        if f.name in ("loads", "downforce"):
+            continue
+        a, b = getattr(sc, f.name), getattr(mc, f.name)
+        if f.name == "roll":
+            pairs += [(f"start {k}", a[k], b[k]) for k in a]
+        elif f.name == "wheels":
+            pairs.append(("start wheels", [w[1:] for w in a], [w[1:] for w in b]))
+        else:
+            pairs.append((f"start {f.name}", a, b))
+    pairs.append(("downforce at 30 m/s", list(stack.aero.downforce_N(30.0)),
+                  list(member.aero.downforce_N(30.0))))
     for name, s_val, m_val in pairs:
         if not _same(_of_setup(s_val, i), m_val):
             return name
