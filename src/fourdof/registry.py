@@ -7,12 +7,15 @@ so choosing a model is never a guess from which keys happen to be present.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import operator
 import threading
 from collections.abc import Callable, Hashable, Iterator
 from contextlib import contextmanager
 from typing import Any, TypeVar
+
+import numpy as np
 
 from .errors import did_you_mean
 
@@ -83,12 +86,22 @@ class Registry:
                  ) -> Callable[..., Any]:
         def build(section: Any, **kw: Any) -> Any:
             key = json.dumps([name, str(section.file), section.path, section.data,
-                              {k: repr(v) for k, v in kw.items()}], sort_keys=True, default=repr)
+                              {k: repr(v) for k, v in kw.items()}], sort_keys=True,
+                             default=_json_key)
             if key not in memo:
                 memo[key] = fn(section, **kw)
             return memo[key]
 
         return build
+
+
+def _json_key(value: Any) -> str:
+    """A non-JSON value of a table in a build's memo key: a per-setup array
+    (``fourdof.setups``) by its exact bytes (its repr abbreviates a long one), else its repr."""
+    if isinstance(value, np.ndarray):
+        digest = hashlib.sha256(value.tobytes()).hexdigest()
+        return f"ndarray {value.dtype.str} {value.shape} {digest}"
+    return repr(value)
 
 
 TIRE_TYPES = Registry("tire")

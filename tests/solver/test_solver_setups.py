@@ -56,6 +56,9 @@ def _elementwise_setups(v):
         ov["mass.corner_weights_kg.FL"] = np.array([1.0, 0.97, 1.04]) * m["corner_weights_kg"]["FL"]
     else:
         ov["mass.front_weight_fraction"] = np.array([1.0, 0.96, 1.03]) * m["front_weight_fraction"]
+    if v.front.kinematics_type == "linear":  # linear roll-centre heights, per setup
+        ov["front.kinematics.roll_centre_height_m"] = np.array([0.03, 0.06, 0.09])
+        ov["rear.kinematics.roll_centre_height_m"] = np.array([0.08, 0.05, 0.11])
     stops = v.front.bump_stops[0]
     if stops is not None and "bump_stop" in v.source_data["front"]:
         ov["front.bump_stop.gap_m"] = np.array([1.0, 0.5, 2.0]) * stops.gap_m
@@ -325,3 +328,27 @@ def test_starts_at_many_points_are_each_points_own_start(car):
     assert X.shape == (4, 10)
     for j, op in enumerate(ops):
         assert np.array_equal(X[j], asm.initial_state(op))
+
+
+def test_linear_roll_centre_heights_are_batched_as_arrays():
+    # the linear kinematics take one roll-centre height per setup: five setups (the check
+    # against the first and last members and every member's answer against its single solve)
+    v = fourdof.load_vehicle(REPO / "examples/minimal/vehicle.toml")
+    ov = {"front.kinematics.roll_centre_height_m": np.array([0.0, 0.03, 0.06, 0.09, 0.12]),
+          "rear.kinematics.roll_centre_height_m": np.array([0.10, 0.04, 0.08, 0.0, 0.06]),
+          "front.bar.bench_rate_N_per_m": np.array([1e4, 2e4, 5e3, 1.5e4, 8e3])}
+    res = fourdof.solve_setups(v, ov, ay=6.0, radius=50.0)
+    assert res.build == "arrays" and res.converged.all()
+    share = res.to_pandas()["lateral_load_transfer_front_share"].to_numpy()
+    for i in range(5):
+        vi = with_overrides(v, {k: float(a[i]) for k, a in ov.items()})
+        single = fourdof.solve(vi, ay=6.0, radius=50.0)
+        assert share[i] == pytest.approx(
+            single.balance["lateral_load_transfer_front_share"], rel=1e-9)
+        assert res.result(i).axles["front"]["roll_centre_height_m"] == pytest.approx(
+            single.axles["front"]["roll_centre_height_m"], rel=1e-12, abs=1e-15)
+        assert res.iterations[i, 0] == single.convergence.iterations
+    # a higher front roll centre moves geometric load transfer to the front
+    geo = res.to_pandas()["front_load_transfer_geometric_N"].to_numpy()
+    order = np.argsort(ov["front.kinematics.roll_centre_height_m"])
+    assert np.all(np.diff(geo[order]) > 0)

@@ -282,14 +282,18 @@ class IndependentAxle(AxleKinematics):
     def evaluate(self, travel_left, travel_right, rack_m=0.0) -> AxleState:
         sl = self._shift(self.left.evaluate(travel_left, rack_m), 0)
         sr = self._shift(self.right.evaluate(travel_right, rack_m), 1)
-        shape = np.broadcast(sl.spring_ir, sr.spring_ir).shape
-        sj = np.zeros(shape + (2, 2))
+        # each matrix the shape of its channels: the travel's, or a batch's setups where a
+        # coefficient is one per setup
+        def both(f):
+            return np.broadcast_shapes(np.shape(getattr(sl, f)), np.shape(getattr(sr, f)))
+
+        sj = np.zeros(both("spring_ir") + (2, 2))
         sj[..., 0, 0] = sl.spring_ir
         sj[..., 1, 1] = sr.spring_ir
-        bj = np.zeros(shape + (2, 2))
+        bj = np.zeros(both("bar_ir") + (2, 2))
         bj[..., 0, 0] = sl.bar_ir
         bj[..., 1, 1] = sr.bar_ir
-        G = np.zeros(shape + (2, 2))
+        G = np.zeros(both("force_line_tan") + (2, 2))
         G[..., 0, 0] = sl.force_line_tan
         G[..., 1, 1] = sr.force_line_tan
         h, y, par = roll_centre_from_lines(sl.cp_y_m, G[..., 0, 0], sr.cp_y_m, G[..., 1, 1])

@@ -41,10 +41,9 @@ def build_linear(section: Section, *, context: AxleContext) -> AxleKinematics:
     bs = section.number("bump_steer_deg_per_m", 0.0)
     section.finish()
     half = 0.5 * context.track_m
-    if abs(abs(y) - half) < 1e-6:
-        raise section.error("roll_centre_lateral_m",
-                            "roll centre lies above a contact patch: "
-                            "its force line would be vertical")
+    section.require(abs(abs(y) - half) >= 1e-6, "roll_centre_lateral_m",
+                    lambda: "roll centre lies above a contact patch: its force line would be "
+                    "vertical")
     irs = context.spring_installation_ratio
     bar = _or(context.bar_installation_ratio, 1.0)
     corners = []

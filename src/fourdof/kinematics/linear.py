@@ -37,10 +37,12 @@ class LinearCorner(CornerKinematics):
                  travel_range_m: tuple[float, float] = (-np.inf, np.inf)) -> None:
         self.side = float(np.sign(side))
         self.track_m = float(track_m)
-        self.h = float(roll_centre_height_m)
-        self.y_rc = float(roll_centre_lateral_m)
-        self.camber_gain = float(camber_gain_rad_per_m)
-        self.bump_steer = float(bump_steer_rad_per_m)
+        # the roll centre and the camber and steer coefficients may be one per setup of a
+        # batch ((N, 1) arrays, ``fourdof.setups``): the channels broadcast over them
+        self.h = _coefficient(roll_centre_height_m)
+        self.y_rc = _coefficient(roll_centre_lateral_m)
+        self.camber_gain = _coefficient(camber_gain_rad_per_m)
+        self.bump_steer = _coefficient(bump_steer_rad_per_m)
         self.camber0 = float(static_camber_rad)
         self.toe0 = float(static_toe_in_rad)
         self.spring_ir0 = float(spring_ir)
@@ -48,7 +50,7 @@ class LinearCorner(CornerKinematics):
         self.travel_range_m = travel_range_m
         self.y_cp = self.side * 0.5 * self.track_m
         dy = self.y_rc - self.y_cp
-        if abs(dy) < 1e-9:
+        if np.any(np.abs(dy) < 1e-9):
             raise ValueError("roll centre lies above the contact patch: force line is vertical")
         self.tan = self.h / dy
 
@@ -74,7 +76,7 @@ class LinearCorner(CornerKinematics):
         if type(self).evaluate is not LinearCorner.evaluate:  # a subclass with its own curves
             return super().raw(travel_m)
         s = np.asarray(travel_m, dtype=float)
-        out = np.empty(s.shape + (8,))
+        out = np.empty(np.broadcast_shapes(s.shape, np.shape(self.tan)) + (8,))
         out[..., 0] = self.camber0 + self.camber_gain * s
         out[..., 1] = -self.side * (self.toe0 + self.bump_steer * s)
         out[..., 2] = self.y_cp
@@ -90,3 +92,8 @@ class LinearCorner(CornerKinematics):
                 "roll_centre_lateral_m": self.y_rc, "camber_gain_rad_per_m": self.camber_gain,
                 "bump_steer_rad_per_m": self.bump_steer, "spring_ir": self.spring_ir0,
                 "bar_ir": self.bar_ir0}
+
+
+def _coefficient(x):
+    """A coefficient as a float, or one per setup as an (N, 1) array of floats."""
+    return float(x) if np.ndim(x) == 0 else np.asarray(x, float)

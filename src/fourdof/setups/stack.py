@@ -166,7 +166,7 @@ class SetupStack(Assembly):
                                                  "cornering stiffness")
         self._static_heave_rate = _over(asm._static_heave_rate, n, (2,), "heave rate")
         self._static_roll = (_over(asm._static_roll[0], n, (2,), "roll stiffness"),
-                             asm._static_roll[1])
+                             _over(asm._static_roll[1], n, (2,), "roll centre height"))
         self._corner_tyres = asm._corner_tyres
         return self
 

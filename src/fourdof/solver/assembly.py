@@ -137,7 +137,7 @@ class Assembly:
         self._static_roll = (
             np.maximum(side_by_side(*(c[1]["roll_stiffness_N_m_per_rad"] for c in per_axle)),
                        1.0),
-            np.array([float(st.roll_centre_height_m) for st in st0]))
+            side_by_side(*(_number(st.roll_centre_height_m) for st in st0)))
         self._aero_cache: dict[float, tuple] = {}
 
     # -- the tyre block, called per group of corners ------------------------------------

@@ -279,24 +279,31 @@ def elastic_forces(axle, state: AxleState, travel, preload_N, static_generalised
 def roll_stiffness(axle, ch) -> dict:
     """Suspension roll stiffness [N m/rad] (spring, bar, total) at one kinematic state.
 
-    ``ch`` is the axle's packed state (``AxleChannels``) at one point: the installation
-    Jacobians (diagonal when independent) and the contact-patch lever arms y.
+    ``ch`` is the axle's packed state (``AxleChannels``) at one point (or one per setup of a
+    batch: leading axes): the installation Jacobians (diagonal when independent) and the
+    contact-patch lever arms y.
     K = y^T J^T k J y for the springs and y^T Jb^T k_b [[1, -1], [-1, 1]] Jb y for the bar.
     """
-    v = np.asarray(ch.values, float).reshape(2, -1)
-    J = (np.diag(v[:, 5]) if ch.spring_jacobian is None
-         else np.asarray(ch.spring_jacobian, float).reshape(2, 2))
-    Jb = (np.diag(v[:, 7]) if ch.bar_jacobian is None
-          else np.asarray(ch.bar_jacobian, float).reshape(2, 2))
+    v = np.asarray(ch.values, float)  # (..., 2 sides, channels)
+    y = v[..., 2]
+    # J y, with J diagonal (each wheel's own ratio) where no Jacobian is given
+    u = v[..., 5] * y if ch.spring_jacobian is None else _matvec(ch.spring_jacobian, y)
+    ub = v[..., 7] * y if ch.bar_jacobian is None else _matvec(ch.bar_jacobian, y)
     k = _spring_rates(axle)
     kb = axle.bar.bench_rate_N_per_m if axle.bar is not None else 0.0
-    y = v[:, 2]
     # y^T J^T diag(k) J y = sum_i k_i (J y)_i^2; the bar's [[1, -1], [-1, 1]] form gives
     # k_b ((Jb y)_L - (Jb y)_R)^2 (either rate may be one per setup)
-    u, ub = J @ y, Jb @ y
     ks = _number(np.sum(k * u**2, axis=-1))
-    kbar = _number(kb * (ub[0] - ub[1]) ** 2)
+    kbar = _number(kb * (ub[..., 0] - ub[..., 1]) ** 2)
     return {"spring": ks, "bar": kbar, "total": ks + kbar}
+
+
+def _matvec(J, y) -> np.ndarray:
+    """``J @ y`` over any leading axes: J (..., 2, 2) (a 4-element array reads as 2 x 2),
+    y (..., 2)."""
+    J = np.asarray(J, float)
+    J = J.reshape(J.shape[:-1] + (2, 2)) if J.shape[-1] == 4 else J
+    return (J @ y[..., None])[..., 0]
 
 
 def _number(x):

@@ -485,12 +485,12 @@ def _check_static_kinematics(kin: AxleKinematics, ksec: Section) -> None:
         raise KinematicsError(f"{ksec.file}: key '{ksec.path}': cannot evaluate the "
                               f"kinematics at static ride: {exc}") from exc
     for side, c in (("left", st.left), ("right", st.right)):
+        # every value (one per setup where the kinematics take per-setup coefficients)
         for attr in ("spring_ir", "bar_ir", "camber_rad", "steer_rad", "cp_y_m"):
-            v = float(np.asarray(getattr(c, attr)).reshape(-1)[0])
-            if not math.isfinite(v):
+            if not np.all(np.isfinite(np.asarray(getattr(c, attr), float))):
                 raise KinematicsError(f"{ksec.file}: key '{ksec.path}': the {side} {attr} at "
                                       "static ride is not finite")
-        if not float(np.asarray(c.spring_ir).reshape(-1)[0]) > 0.0:
+        if not np.all(np.asarray(c.spring_ir, float) > 0.0):
             raise KinematicsError(f"{ksec.file}: key '{ksec.path}': the {side} spring "
                                   "installation ratio at static ride is not positive")
 
