@@ -5,12 +5,13 @@ The car is built once with one value per setup where its file has one number
 every value exactly as ``--set`` checks it, and the first it refuses raises that
 setup's own error). Where every overridden value then goes through the loader and
 the assembly elementwise (spring, bar and bump-stop rates and gaps, tyre pressures,
-aero, Ackermann, ...), the stack's constants come out as arrays over the setups
+aero, Ackermann, masses and CG, chassis stiffness, linear roll-centre heights), the
+stack's constants come out as arrays over the setups
 (``SetupStack.from_assembly``), checked exactly against the first and last setups
 built on their own, and its start estimates in one call (``initial_states``); the
 setups' own assemblies are built only when one is asked for. Where a value does not
-go elementwise (a mass, a roll-centre height, an installation ratio: a section that
-branches on its numbers), each setup is built on its own and the assemblies are
+go elementwise (an installation ratio, a static camber, a tyre parameter: a build
+that keeps plain numbers), each setup is built on its own and the assemblies are
 stacked (``SetupStack(members, ...)``). Either way a vectorised Newton method
 (``fourdof.solver.stacked.newton_stacked``) solves all N × M problems together:
 each residual call evaluates every problem at once, a Jacobian call every
