@@ -76,7 +76,9 @@ class LinearCorner(CornerKinematics):
         if type(self).evaluate is not LinearCorner.evaluate:  # a subclass with its own curves
             return super().raw(travel_m)
         s = np.asarray(travel_m, dtype=float)
-        out = np.empty(np.broadcast_shapes(s.shape, np.shape(self.tan)) + (8,))
+        shape = s.shape if type(self.tan) is float else np.broadcast_shapes(s.shape,
+                                                                             self.tan.shape)
+        out = np.empty(shape + (8,))
         out[..., 0] = self.camber0 + self.camber_gain * s
         out[..., 1] = -self.side * (self.toe0 + self.bump_steer * s)
         out[..., 2] = self.y_cp
