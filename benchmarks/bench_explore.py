@@ -13,7 +13,7 @@ exists, else the local copy below).
 * scaling: the single-point plan on a Dask LocalCluster of 1 and of 2 worker processes
   (explore's own, ``fourdof.explore.execute.local_cluster``, as ``--workers N`` starts it;
   both started beforehand and every worker warmed with one small chunk; the runs in this
-  process and on the two clusters interleaved, best of three each; the run's time only),
+  process and on the two clusters interleaved, best of ROUNDS (5) each; the run's time only),
   and the speed-up 1 -> 2;
 * Dask overhead: the 1-worker cluster against in-process, per chunk, and the time to
   start a LocalCluster; and the 2-worker run writing its chunks to a results directory
@@ -38,6 +38,8 @@ CHUNK = 500
 #: levels of each of the two parameters of the scaling plan (LEVELS**2 = 16,384 setups in
 #: explore's default chunks: 8 of 2,048, each about 0.1 s of work between messages)
 LEVELS = 128
+#: rounds of the interleaved in-process / 1-worker / 2-worker runs (each figure the best)
+ROUNDS = 5
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 
@@ -128,7 +130,7 @@ def main() -> None:
         clients[k].run(run_chunk, 0, _task(warm, CAR, {}, build_design(warm)), False)
     times = {0: float("inf"), 1: float("inf"), 2: float("inf")}  # 0: in this process
     try:
-        for _ in range(3):
+        for _ in range(ROUNDS):
             for k in (0, 1, 2):
                 t, _ = _timed(lambda k=k: run_plan(big, CAR, None, workers=1) if k == 0 else
                               run_plan(big, CAR, None, client=clients[k]))
