@@ -86,3 +86,15 @@ def test_corner_call_reuses_only_rows_that_repeat_their_first():
     want = [[tire.lateral_force(float(a[b, k]), float(g[b, k]), float(fz[b, k]))
              for k in range(4)] for b in range(3)]
     np.testing.assert_array_equal(out, want)
+
+
+
+@pytest.mark.parametrize("path", FILES, ids=lambda p: p.name)
+def test_a_nan_load_gives_nan_on_the_scalar_path_as_on_the_array_path(path):
+    # a NaN load is never a silent zero force; a negative load is no load on both paths
+    tire = MagicFormula.from_tir(path)
+    one = np.ones(1)
+    assert np.isnan(tire.lateral_force(0.05, 0.0, float("nan")))
+    assert np.isnan(tire.lateral_force(0.05 * one, 0.0 * one, np.nan * one)[0])
+    assert float(tire.lateral_force(0.05, 0.0, -10.0)) == float(
+        tire.lateral_force(0.05 * one, 0.0 * one, -10.0 * one)[0]) == 0.0

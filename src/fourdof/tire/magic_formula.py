@@ -240,7 +240,8 @@ class MagicFormula(TireModel):
         return inputs and dpi."""
         c = self.c
         if ops is _MathOps:
-            fz = fz if fz > 0.0 else 0.0
+            # Fz >= 0 as np.maximum gives it: a NaN load stays NaN (never a silent 0)
+            fz = fz if fz > 0.0 or fz != fz else 0.0
             if self.limits == "clip":
                 a = min(max(a, c.ALPMIN), c.ALPMAX)
                 g = min(max(g, c.CAMMIN), c.CAMMAX)
