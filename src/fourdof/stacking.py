@@ -19,3 +19,9 @@ def side_by_side(*values) -> np.ndarray:
     if all(np.ndim(v) == 0 for v in values):
         return np.array(values, dtype=float)
     return np.stack(np.broadcast_arrays(*(np.asarray(v, float) for v in values)), axis=-1)
+
+
+def number_or_per_setup(x):
+    """``x`` as a plain float where it is one number (a float or a 0-d array); one value per
+    setup (an array) as it is."""
+    return float(x) if np.ndim(x) == 0 else x

@@ -239,7 +239,7 @@ def _over(value, n: int, tail: tuple, name: str) -> np.ndarray:
     if a.shape == (n, 1, *tail):
         return a
     raise NotStackableError(f"{name} has shape {a.shape}, expected {tuple(tail)} or "
-                       f"{(n, 1, *tail)}")
+                            f"{(n, 1, *tail)}")
 
 
 def _over_elastic(c: ElasticConstants, n: int) -> ElasticConstants:

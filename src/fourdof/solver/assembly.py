@@ -33,6 +33,7 @@ from ..errors import InputError, KinematicsError
 from ..kinematics import wheel
 from ..kinematics.base import static_state
 from ..registry import reused
+from ..stacking import number_or_per_setup as _number
 from ..stacking import side_by_side
 from ..state import STATE
 from ..tire.base import TireForces
@@ -501,10 +502,3 @@ def _columns(a) -> list:
     for a stack."""
     a = np.asarray(a, float)
     return a.tolist() if a.ndim == 1 else [a[..., k] for k in range(a.shape[-1])]
-
-
-def _number(x):
-    """One car's value as a float (``x`` may be a 1-element array); a stack's (N, 1) as is."""
-    a = np.asarray(x, float)
-    return float(a.reshape(())) if a.size == 1 and a.ndim <= 1 else (
-        a.reshape(a.shape[0], 1) if a.ndim > 1 else a)

@@ -15,6 +15,7 @@ import numpy as np
 from .. import roll, springs
 from ..conventions import CORNERS, G0
 from ..errors import InputError
+from ..stacking import number_or_per_setup as _number
 from ..stacking import side_by_side
 from ..state import STATE
 
@@ -98,8 +99,3 @@ def axle_constants(axle, preload, q0, st_axle) -> tuple:
     heave = (springs.series(k_susp, k_tyre) if k_susp > 0 else 1.0) if np.ndim(k_susp) == 0 \
         else np.where(k_susp > 0, springs.series(k_susp, k_tyre), 1.0)
     return elastic, rates, heave
-
-
-def _number(x):
-    """A plain float where ``x`` is one number; one per setup stays an array."""
-    return float(x) if np.ndim(x) == 0 else x

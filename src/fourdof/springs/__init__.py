@@ -34,6 +34,7 @@ import numpy as np
 
 from ..kinematics.base import AxleState
 from ..kinematics.base import static_state as _static
+from ..stacking import number_or_per_setup as _number
 from ..stacking import side_by_side
 from .kernels import elastic_rows
 from .kernels import softplus_rows as _softplus_rows
@@ -304,11 +305,6 @@ def _matvec(J, y) -> np.ndarray:
     J = np.asarray(J, float)
     J = J.reshape(J.shape[:-1] + (2, 2)) if J.shape[-1] == 4 else J
     return (J @ y[..., None])[..., 0]
-
-
-def _number(x):
-    """A plain float where ``x`` is one number; per-setup values stay an array."""
-    return float(x) if np.ndim(x) == 0 else x
 
 
 def _listed(x):
