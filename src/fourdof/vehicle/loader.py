@@ -385,7 +385,7 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
     mirror = sec.boolean("mirror_right_tire", True)
 
     tires = section_once(sec.data.get("tire"), ("tires", sec.file, sec.path, mirror),
-                          lambda: _tires(sec, mirror=mirror))
+                         lambda: _tires(sec, mirror=mirror))
 
     r_file = per_side(sec, "loaded_radius_m", None, positive=True, max=2.0)
     radius, why = [], []
@@ -460,7 +460,7 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
         return k
 
     kin: AxleKinematics = section_once(ksec.data, ("kinematics", ksec.file, ksec.path, ctx),
-                                        kinematics)
+                                       kinematics)
     if not ir_required:
         if ir_l is None or ir_r is None:
             notes.append(f"{name} spring installation ratio from the {ktype} kinematics")
@@ -548,8 +548,8 @@ def _build_car(data: dict[str, Any], file: str) -> Vehicle:
 
     radii = (sum(front.loaded_radius_m) / 2, sum(rear.loaded_radius_m) / 2)
     mass, extras = section_once(data.get("mass"),
-                                 ("mass", file, wheelbase, front.track_m, rear.track_m, radii),
-                                 mass_section, notes)
+                                ("mass", file, wheelbase, front.track_m, rear.track_m, radii),
+                                mass_section, notes)
 
     def aero_section() -> Aero:
         asec = root.section("aero", None)
