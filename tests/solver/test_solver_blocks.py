@@ -56,7 +56,8 @@ def test_the_assembly_calls_the_blocks_equations():
              ("springs", "series")}
     assert module_calls - extra <= listed
     # result-only functions (the split, the parts) are used by fourdof.solver.result
-    result_only = {("roll", "load_transfer_split"), ("springs", "elastic_parts_from")}
+    result_only = {("roll", "load_transfer_split"), ("roll", "longitudinal_load_transfer_split"),
+                   ("springs", "elastic_parts_from")}
     assert listed - result_only <= module_calls
 
 

@@ -9,6 +9,11 @@ acceleration a = V^2/R acts toward the turn centre, perpendicular to the
 velocity. In the vehicle frame it has components (-a sin β, a cos β), so the
 balance is ΣFy = m a cos β, ΣFx = -m a sin β (+ drag, the drive force makes up
 the difference), ΣMz = 0.
+
+With a longitudinal acceleration a_t along the path (braking, power), the CG's acceleration
+is ``a_t`` along the velocity and ``a_n = V²/R`` normal to it, so in the vehicle frame
+``a_x,v = a_t cos β − a_n sin β`` and ``a_y,v = a_n cos β + a_t sin β``
+(``vehicle_frame_acceleration``): ΣFy = m a_y,v, ΣFx − D = m a_x,v, ΣMz = 0.
 """
 
 from __future__ import annotations
@@ -17,9 +22,10 @@ import numpy as np
 
 from .kernels import vehicle_forces, wheel_slip
 
-__all__ = ["axle_lateral_forces", "balance_residuals", "slip_angles", "to_vehicle_frame",
-           "vehicle_forces", "vehicle_frame", "wheel_slip", "wheel_slip_angles", "wheel_steer",
-           "wheel_steer_front"]
+__all__ = ["axle_lateral_forces", "balance_residuals", "lateral_balance_residual_N",
+           "longitudinal_balance_residual_N", "slip_angles", "to_vehicle_frame",
+           "vehicle_forces", "vehicle_frame", "vehicle_frame_acceleration", "wheel_slip",
+           "wheel_slip_angles", "wheel_steer", "wheel_steer_front"]
 
 
 def _filled(shape, a) -> np.ndarray:
@@ -130,6 +136,25 @@ def balance_residuals(fx_v, fy_v, mz, x, y, mass_kg: float, accel, beta, x_cg: f
     """(ΣFy - m a cos β [N], ΣMz about the CG [N m]) over the last axis (the four corners),
     of forces already in the vehicle frame (``vehicle_frame`` at zero steer)."""
     return vehicle_frame(fx_v, fy_v, mz, 0.0, x, y, mass_kg, accel, beta, x_cg, y_cg)[2:]
+
+
+def vehicle_frame_acceleration(normal_m_s2, path_m_s2, beta_rad):
+    """(a_x,v, a_y,v) [m/s²]: the CG's acceleration, ``a_n`` normal to its path and ``a_t``
+    along it, in the vehicle frame at body slip β [rad] (the module docstring)."""
+    cb, sb = np.cos(beta_rad), np.sin(beta_rad)
+    return path_m_s2 * cb - normal_m_s2 * sb, normal_m_s2 * cb + path_m_s2 * sb
+
+
+def lateral_balance_residual_N(fy_vehicle_N, mass_kg, lateral_acceleration_vehicle_m_s2):
+    """``ΣFy − m a_y,v`` [N] over the last axis (the four corners) of vehicle-frame forces."""
+    return np.asarray(fy_vehicle_N, float).sum(-1) - mass_kg * lateral_acceleration_vehicle_m_s2
+
+
+def longitudinal_balance_residual_N(fx_vehicle_N, drag_N, mass_kg,
+                                    longitudinal_acceleration_vehicle_m_s2):
+    """``ΣFx − D − m a_x,v`` [N] over the last axis (the four corners) of vehicle-frame forces."""
+    return (np.asarray(fx_vehicle_N, float).sum(-1) - drag_N
+            - mass_kg * longitudinal_acceleration_vehicle_m_s2)
 
 
 def axle_lateral_forces(fy_vehicle_N):

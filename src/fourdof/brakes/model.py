@@ -77,6 +77,22 @@ def brake_demand(brakes: Brakes, total_force_N, loaded_radius_m) -> BrakeDemand:
     return BrakeDemand(wheel_force, wheel_torque, pad, limited, axle_force.sum(-1))
 
 
+def wheel_shares(brakes: Brakes) -> np.ndarray:
+    """Each wheel's share of the total brake force (FL FR RL RR) [-]: ``φ/2, φ/2, (1−φ)/2,
+    (1−φ)/2`` (one pressure per axle: equal torque at its two wheels)."""
+    phi = float(brakes.front_share)
+    return np.array([phi / 2, phi / 2, (1.0 - phi) / 2, (1.0 - phi) / 2])
+
+
+def axle_torque_limited(brakes: Brakes, wheel_force_N, loaded_radius_m) -> np.ndarray:
+    """(..., 2) front, rear: the axle's brake torque ``|Fx_left + Fx_right| r`` for the wheels'
+    brake forces ``wheel_force_N`` (..., 4) [N] and loaded radii (front, rear) [m] is above
+    its limit ``torque_limit_N_m``."""
+    f = np.abs(np.asarray(wheel_force_N, float))
+    axle = np.stack([f[..., 0] + f[..., 1], f[..., 2] + f[..., 3]], -1)
+    return axle * np.asarray(loaded_radius_m, float) > np.asarray(brakes.torque_limit_N_m, float)
+
+
 def ideal_front_share(deceleration_g, cg_to_rear_axle_m, cg_height_m, wheelbase_m):
     """``φ_ideal = b/L + D h/L`` [-] at deceleration D [g] (the module docstring)."""
     return (cg_to_rear_axle_m + np.asarray(deceleration_g, float) * cg_height_m) / wheelbase_m

@@ -215,3 +215,53 @@ def anti_geometry(axle_kin: AxleKinematics, axle: str, travel_m: ArrayLike = 0.0
                     braking_percent=percent_from_tan(tb, axle, fb, wheelbase_m, cg_height_m),
                     drive_percent=percent_from_tan(td, axle, fd, wheelbase_m, cg_height_m),
                     case_names=CASE_NAMES[axle], corners=corners)
+
+
+#: wheel travels [m] over which ``corner_reaction_tables`` tabulates a hardpoint corner's lines
+REACTION_TABLE_TRAVEL_M = np.linspace(-0.08, 0.08, 33)
+
+
+@dataclass(frozen=True)
+class CornerReactionTables:
+    """Each corner's side-view reaction-line slopes [-] against its wheel travel [m], for the
+    solve (``reaction_tan``): ``travel_m`` (n,), ``braking_tan`` and ``drive_tan`` (2, n)
+    (left, right) of one axle, from its hardpoints (moving with travel) or its percentages
+    (constant)."""
+
+    travel_m: np.ndarray
+    braking_tan: np.ndarray
+    drive_tan: np.ndarray
+    source: str
+
+    def reaction_tan(self, travel_left_m, travel_right_m, fx_left_N, fx_right_N):
+        """(left, right) slopes [-] at the wheels' travels [m] (held at the table's ends
+        beyond it): the braking line where a wheel's force is negative, else the drive line."""
+        out = []
+        for j, (s, fx) in enumerate(((travel_left_m, fx_left_N), (travel_right_m, fx_right_N))):
+            tb = np.interp(s, self.travel_m, self.braking_tan[j])
+            td = np.interp(s, self.travel_m, self.drive_tan[j])
+            out.append(np.where(np.asarray(fx) < 0.0, tb, td))
+        return out[0], out[1]
+
+
+def corner_reaction_tables(axle_kin: AxleKinematics, axle: str, *, wheelbase_m: float,
+                           cg_height_m: float, brake_front_share: float,
+                           drive_front_share: float) -> CornerReactionTables:
+    """One axle's ``CornerReactionTables`` (``anti_geometry`` on ``REACTION_TABLE_TRAVEL_M``
+    within the axle's travel range; a percentage axle whose share of a case is 0 takes a
+    level line for it: no force, no jacking)."""
+    lo, hi = getattr(axle_kin, "travel_range_m", (-np.inf, np.inf))
+    s = REACTION_TABLE_TRAVEL_M
+    s = np.unique(np.clip(s, max(lo, s[0]), min(hi, s[-1])))
+    a = anti_geometry(axle_kin, axle, s, wheelbase_m=wheelbase_m, cg_height_m=cg_height_m,
+                      brake_front_share=brake_front_share, drive_front_share=drive_front_share)
+    if a.corners is not None:
+        tb = np.stack([c.tan(a.brakes_inboard) for c in a.corners])
+        td = np.stack([c.tan_wheel_centre for c in a.corners])
+    else:
+        tb = np.repeat(np.nan_to_num(a.braking_tan, nan=0.0)[None], 2, 0)
+        td = np.repeat(np.nan_to_num(a.drive_tan, nan=0.0)[None], 2, 0)
+    if not (np.all(np.isfinite(tb)) and np.all(np.isfinite(td))):
+        raise ValueError(f"the {axle} axle's side-view reaction lines are not finite over its "
+                         "travel (a link vertical in the side view?)")
+    return CornerReactionTables(s, tb, td, a.source)

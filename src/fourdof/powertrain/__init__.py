@@ -1,7 +1,7 @@
 """The powertrain block: tractive force limited by power or by a torque curve through the
 gears, and the differential's left/right torque split (``fourdof.powertrain.model``). Pure
-physics: the solver's drive to hold speed is ``fourdof.tire.drive``; this block is not wired
-into the solver yet."""
+physics; the solve takes each wheel's share of the drive (``drive_shares``) and the largest
+tractive force (``max_tractive_force_N``), ``fourdof.tire.drive`` the slip ratios."""
 
 from .model import (
                     DIFFERENTIALS,
@@ -11,8 +11,9 @@ from .model import (
                     Tractive,
                     acceleration_limit_m_s2,
                     differential_split,
+                    drive_shares,
                     max_tractive_force_N,
 )
 
 __all__ = ["DIFFERENTIALS", "DiffSplit", "Differential", "Powertrain", "Tractive",
-           "acceleration_limit_m_s2", "differential_split", "max_tractive_force_N"]
+           "acceleration_limit_m_s2", "differential_split", "drive_shares", "max_tractive_force_N"]

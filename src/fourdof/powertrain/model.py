@@ -154,6 +154,44 @@ class DiffSplit:
     spinning: str
 
 
+def drive_shares(pt: Powertrain, load_N, yaw_rate_rad_s, demand_N, loaded_radius_m):
+    """Each wheel's share of the drive force (FL FR RL RR) [-], (..., 4), summing to 1.
+
+    Two driven axles take half each (a fixed 50/50 centre split); within a driven axle the
+    differential (the module docstring) splits its force ``F_a``: open, equal halves; locked,
+    in proportion to the wheels' loads ``load_N`` [N] (their grip); limited slip, the clutch
+    moves ``ΔF = preload / r + λ F_a`` (bounded by ``F_a``) to the slower wheel, the inside
+    one of a turn (``yaw_rate_rad_s`` > 0: the left), and within ``ΔF`` of the locked split
+    on a straight. ``demand_N`` [N] (...) is the drive force, ``loaded_radius_m`` (front,
+    rear) [m] the driven tyres' radius. (A wheel that then spins is the limit: the clutch's
+    transfer once a wheel spins is not followed.)
+    """
+    fz = np.maximum(np.asarray(load_N, float), 0.0)
+    shares = np.zeros(fz.shape)
+    axles = [i for i, a in enumerate(("front", "rear")) if a in pt.driven_axles]
+    per_axle = 1.0 / len(axles)
+    diff = pt.differential
+    for i in axles:
+        left, right = fz[..., 2 * i], fz[..., 2 * i + 1]
+        total = np.where(left + right > 0.0, left + right, 1.0)
+        locked = np.where(left + right > 0.0, left / total, 0.5)  # the left's share
+        if diff.kind == "open":
+            share_left = np.full(np.shape(locked), 0.5)
+        elif diff.kind == "locked":
+            share_left = locked
+        else:
+            f_axle = per_axle * np.abs(np.asarray(demand_N, float))
+            f_safe = np.where(f_axle > 0.0, f_axle, 1.0)
+            d = np.minimum(diff.preload_N_m / loaded_radius_m[i] / f_safe
+                           + diff.locking_ratio, 1.0)  # ΔF / F_a
+            turning = np.sign(np.broadcast_to(np.asarray(yaw_rate_rad_s, float), np.shape(d)))
+            share_left = np.where(turning != 0.0, 0.5 + 0.5 * turning * d,
+                                  np.clip(locked, 0.5 - 0.5 * d, 0.5 + 0.5 * d))
+        shares[..., 2 * i] = per_axle * share_left
+        shares[..., 2 * i + 1] = per_axle * (1.0 - share_left)
+    return shares
+
+
 def differential_split(diff: Differential, torque_N_m: float,
                        grip_limit_N_m: tuple[float, float] = (np.inf, np.inf),
                        wheel_speed_difference_rad_s: float = 0.0) -> DiffSplit:

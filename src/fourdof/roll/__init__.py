@@ -44,13 +44,36 @@ from .kernels import (
     suspension_loads,
     wheel_travel_rows,
 )
+from .longitudinal import (
+    longitudinal_load_transfer_split,
+    longitudinal_suspension_loads,
+    pitch_inertia_moment_N_m,
+    unsprung_longitudinal_coefficient,
+)
 
-__all__ = ["BODY", "HalfBody", "HalfBodyRow", "aero_corner_loads", "body_constants",
-           "body_residuals", "half_body_weight_terms",
-           "held_attitude_residuals", "load_transfer", "load_transfer_split",
-           "rigid_chassis_estimate", "rigid_split_loads", "roll_stability", "static_loads",
-           "suspension_loads",
-           "unsprung_transfer", "wheel_travel_rows"]
+__all__ = [
+    "BODY",
+    "HalfBody",
+    "HalfBodyRow",
+    "aero_corner_loads",
+    "body_constants",
+    "body_residuals",
+    "half_body_weight_terms",
+    "held_attitude_residuals",
+    "load_transfer",
+    "load_transfer_split",
+    "longitudinal_load_transfer_split",
+    "longitudinal_suspension_loads",
+    "pitch_inertia_moment_N_m",
+    "rigid_chassis_estimate",
+    "rigid_split_loads",
+    "roll_stability",
+    "static_loads",
+    "suspension_loads",
+    "unsprung_longitudinal_coefficient",
+    "unsprung_transfer",
+    "wheel_travel_rows",
+]
 
 
 def unsprung_transfer(m_u_axle_kg: float, h_u_m: float, track_m: float, accel):

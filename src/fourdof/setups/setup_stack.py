@@ -174,7 +174,7 @@ class SetupStack(Assembly):
         self.rigid = m0.rigid
         self.steered = m0.steered
         self.linkage_steer, self.parametric_steer = m0.linkage_steer, m0.parametric_steer
-        self._drive_corners = None
+        self._lon = None  # the longitudinal plane: single points only (``Assembly``)
         self.axles = m0.axles
         self.alignment_offset = m0.alignment_offset  # a stack of members: (None, None)
 

@@ -9,9 +9,12 @@ the block that owns it and hands its named outputs to the next block::
       -> balance.wheel_slip                      steer input, body slip, yaw rate -> slip angles
       -> kinematics.wheel.wheel_angles           body camber, roll -> tyre inclination
       -> tyre (TireModel)                        slip, inclination, load -> Fy, Mz
-         (tire.drive, drive = "combined")         drive force, open differential -> κ, Fx
+         (tire.drive: a_x != 0, drive = "combined")
+                                                 the x balance's demand, its share per wheel
+                                                 (brakes / powertrain) -> κ, Fx, combined Fy
       -> balance.vehicle_forces                  vehicle frame; ΣFy - m a cos β, ΣMz
       -> roll.suspension_loads                   link forces, jacking (geometric), unsprung
+         (roll.longitudinal_*: a_x, Fx)            the same through the side-view reaction lines
       -> springs.elastic_rows                    travel, IR -> elastic wheel forces
       -> springs.elements (each axle's)          travel -> third spring... wheel forces
       -> chassis.torsion_moments, roll.body_residuals, chassis.roll_residuals
@@ -27,14 +30,15 @@ attributes a leading setup axis and runs this same chain.
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
 
-from .. import balance, chassis, roll, springs
-from ..conventions import G0, SIDE_SIGN
+from .. import balance, brakes, chassis, powertrain, roll, springs
+from ..conventions import CORNERS, G0, SIDE_SIGN
 from ..errors import InputError, KinematicsError
-from ..kinematics import wheel
+from ..kinematics import anti, wheel
 from ..kinematics.base import CH, static_state
 from ..per_setup import number_or_per_setup as _number
 from ..per_setup import side_by_side
@@ -125,19 +129,9 @@ class Assembly:
                                     lambda t=g.tire, f=fz_g: np.abs(t.cornering_stiffness(
                                         f, np.zeros(f.shape))))
         self._static_cornering_stiffness = C0
-        # combined slip at the driven wheels, where the option asks and the tyres have Fx
-        self._drive_corners = None
-        if self.options.drive == "combined":
-            driven = [i for i in range(4) if self.axles[i // 2].driven]
-            if not driven:
-                raise InputError("drive = 'combined' needs a driven axle ([rear] driven = true)",
-                                 file=vehicle.source_file, key="driven")
-            if all(self.axles[i // 2].tires[i % 2].gives_longitudinal_force for i in driven):
-                self._drive_corners = np.array(driven)
-            else:
-                raise InputError("drive = 'combined' needs a tyre model with a longitudinal force "
-                                 "(a Magic Formula .tir) at every driven wheel",
-                                 file=vehicle.source_file, key="tire")
+        # the longitudinal plane's constants (brakes, drive, reaction lines), built on first
+        # use: where the option asks for the drive that holds speed, now
+        self._lon = None
         # (tyre model, mirror sign, pressure) per corner, for scalar calls
         self._corner_tyres = [None] * 4
         for g in self.tire_groups:
@@ -150,6 +144,8 @@ class Assembly:
                        1.0),
             side_by_side(*(_number(st.roll_centre_height_m) for st in st0)))
         self._aero_cache: dict[float, tuple] = {}
+        if self.options.drive == "combined":
+            self._longitudinal_plane()
 
     # -- the tyre block, called per group of corners ------------------------------------
     def tire_forces(self, alpha, gamma, fz):
@@ -277,8 +273,14 @@ class Assembly:
         # tyre block
         fz_t = np.maximum(Fz, 0.0)
         fy, mz = self.tire_forces(alpha, gamma, fz_t)
-        if self._drive_corners is not None:
-            fx, fy, kappa = self._combined_drive(alpha, gamma, fz_t, steer, fy, beta, a, V)
+        a_t = op.longitudinal_acceleration_m_s2
+        lon = None
+        if self._lon is not None or np.any(a_t != 0.0):
+            # the longitudinal plane: the x balance's demand shared by the brakes or the
+            # differential, each wheel's slip ratio for its share (``tire.drive``)
+            lon = self._longitudinal_forces(alpha, gamma, fz_t, steer, fy, beta, a,
+                                            np.broadcast_to(np.asarray(a_t, float), lead), V, r)
+            fx, fy, kappa = lon["fx"], lon["fy"], lon["kappa"]
             fx_rows = np.ascontiguousarray(fx).reshape(nr, 4)
         else:
             fx, kappa, fx_rows = 0.0, None, NO_ROWS
@@ -290,6 +292,18 @@ class Assembly:
                                mz.reshape(nr, 4), cos_s, sin_s, kc.x, y_rows, kc.mass, a_rows,
                                X2[:, STATE.body_slip], kc.x_cg, kc.y_cg, fx_v, fy_v,
                                R2[:, STATE.lateral_force], R2[:, STATE.yaw_moment], ay_rows)
+        if lon is not None:
+            # the path acceleration's vehicle-frame components replace the cornering ones
+            ax_v, ay_v = balance.vehicle_frame_acceleration(a, lon["a_t"], beta)
+            ay_rows[:] = np.broadcast_to(ay_v, lead).reshape(nr)
+            R2[:, STATE.lateral_force] = balance.lateral_balance_residual_N(fy_v, self.m, ay_rows)
+            lon["ax_vehicle"] = np.broadcast_to(ax_v, lead)
+            # the inertia that pitches the body: the path acceleration's x part, a_t cos β
+            # (the centripetal acceleration's x part, -a_n sin β, stays out of the pitch
+            # balance as in the lateral plane, so that a_x = 0 answers are the lateral ones)
+            lon["ax_pitch"] = np.broadcast_to(lon["a_t"] * np.cos(beta), lead)
+            lon["residual_N"] = balance.longitudinal_balance_residual_N(
+                fx_v.reshape(shape4), lon["drag_N"], self.m, lon["ax_vehicle"])
         df, dr_ = self._downforce(V)
         # roll / load-transfer block (with springs & bars and chassis): the lateral force
         # through each corner's links, its jacking load and the unsprung load transfer
@@ -300,6 +314,15 @@ class Assembly:
         roll.suspension_loads(fy_v, ay_rows, kc.m_u, k3[:, :, CH.force_line_tan],
                               NO_MATRICES if jm[0] is None and jm[1] is None else pair_matrices(jm, nr),
                               coupled_j, kc.unsprung_coef, f_link, jack, unspr)
+        if lon is not None:
+            # the longitudinal forces through each corner's side-view reaction line
+            tan_x = self._reaction_tan(travel_k, fx)
+            _, jack_x, unspr_x = roll.longitudinal_suspension_loads(
+                fx_v.reshape(shape4), lon["ax_pitch"], self.m_u, tan_x,
+                self._lon["unsprung_coefficient"])
+            lon["jacking_N"], lon["unsprung_N"], lon["reaction_tan"] = jack_x, unspr_x, tan_x
+            jack += jack_x.reshape(nr, 4)
+            unspr += unspr_x.reshape(nr, 4)
         fx_v, fy_v, f_link = fx_v.reshape(shape4), fy_v.reshape(shape4), f_link.reshape(shape4)
         if body_on:
             k_ch, elastic_p, moment_scale = self._pair_constants()
@@ -332,12 +355,18 @@ class Assembly:
                                 R2[:, STATE.vertical_force], R2[:, STATE.pitch_moment], rr,
                                 fz_model)
             rr = rr.reshape(lead + (2,))
+            if lon is not None:  # the sprung mass's longitudinal inertia in the pitch balance
+                R[..., STATE.pitch_moment] += roll.pitch_inertia_moment_N_m(
+                    self.ms, lon["ax_pitch"], self.h_s)
             R[..., STATE.roll_moment_front], R[..., STATE.roll_moment_rear] = \
                 chassis.roll_residuals(rr[..., 0], rr[..., 1], phi[..., 0], phi[..., 1],
                                        self.rigid, moment_scale)
             dq, jack, unspr = dq.reshape(shape4), jack.reshape(shape4), unspr.reshape(shape4)
             fz_model = fz_model.reshape(shape4)
         else:
+            if lon is not None and np.any(lon["a_t"] != 0.0):
+                raise InputError("a longitudinal acceleration needs the full load model "
+                                 f"(loads = 'full'), found loads = '{o.loads}'", key="loads")
             (R[..., STATE.vertical_force], R[..., STATE.pitch_moment],
              R[..., STATE.roll_moment_front], R[..., STATE.roll_moment_rear]) = \
                 roll.held_attitude_residuals(X[..., STATE.heave], phi, self.W, self.L)
@@ -356,38 +385,131 @@ class Assembly:
                        fx_v=fx_v, mz=mz, travel=travel, dq=dq, jack=jack, unsprung=unspr,
                        y_cp=y_cp, Fz=Fz, f_link=f_link, downforce=(df, dr_), channels=chs,
                        fx=np.zeros(fy.shape) if kappa is None else fx, kappa=kappa,
-                       ay_vehicle=ay_rows.reshape(lead))
+                       ay_vehicle=ay_rows.reshape(lead), longitudinal=lon)
 
-    def _combined_drive(self, alpha, gamma, fz, steer, fy, beta, a, V):
-        """Driven wheels' (Fx, combined Fy) and longitudinal slip for the drive that holds speed.
+    def _longitudinal_plane(self) -> dict:
+        """The longitudinal plane's constants, built on first use: each wheel's brake share
+        (``brakes``), the drive (``powertrain``; without a ``[drive]`` section an open
+        differential on the driven axles with no power limit), the driven tyres' radius, each
+        axle's side-view reaction lines (``kinematics.anti``) and the unsprung longitudinal
+        load transfer (``roll.longitudinal``)."""
+        if self._lon is not None:
+            return self._lon
+        v = self.vehicle
+        if np.ndim(self.m):
+            raise InputError("a longitudinal acceleration (or drive = 'combined') is solved for "
+                             "one setup at a time, not a stack of setups", key="ax")
+        driven = tuple(a.name for a in self.axles if a.driven)
+        if self.options.drive == "combined" and not driven:
+            raise InputError("drive = 'combined' needs a driven axle ([rear] driven = true)",
+                             file=v.source_file, key="driven")
+        pt = v.drive
+        if pt is None and driven:
+            pt = powertrain.Powertrain(driven_axles=driven, peak_power_W=math.inf)
+        radius = tuple(sum(a.loaded_radius_m) / 2 for a in self.axles)
+        brake_share = v.brakes.front_share if v.brakes is not None else 0.5
+        drive_front = 0.0 if pt is None else (1.0 if pt.driven_axles == ("front",) else
+                                              0.5 if len(pt.driven_axles) == 2 else 0.0)
+        try:
+            tables = tuple(anti.corner_reaction_tables(
+                a.kinematics, a.name, wheelbase_m=float(self.L), cg_height_m=float(self.cg_height),
+                brake_front_share=brake_share, drive_front_share=drive_front)
+                for a in self.axles)
+        except ValueError as exc:
+            raise InputError(str(exc), file=v.source_file, key="kinematics") from None
+        self._lon = {
+            "brakes": v.brakes, "powertrain": pt, "loaded_radius_m": radius, "tables": tables,
+            "brake_shares": None if v.brakes is None else brakes.wheel_shares(v.brakes),
+            "unsprung_coefficient": roll.unsprung_longitudinal_coefficient(
+                self.m_u, self.h_u, self.L)}
+        return self._lon
 
-        The tyre block's drive (``fourdof.tire.drive``): the drive force that holds speed,
-        shared by an open differential, and each driven wheel's slip ratio on its own Fx(κ).
-        """
-        idx = self._drive_corners
-        f_drive = drive.drive_force_to_hold_speed_N(self.m, a, beta, self.aero.drag_N(V), fy,
-                                                    steer)
-        target = drive.open_differential_forces_N(f_drive, steer[..., idx])
-        a_i, g_i, fz_i = alpha[..., idx], gamma[..., idx], fz[..., idx]
-        kappa = drive.slip_ratio_for_force(
-            lambda k: self._corner_forces(idx, a_i, g_i, fz_i, k).fx, target)
-        forces = self._corner_forces(idx, a_i, g_i, fz_i, kappa)
-        fx = np.zeros_like(fy)
-        fy = fy.copy()
-        fx[..., idx] = forces.fx
-        fy[..., idx] = forces.fy
-        k_all = np.zeros_like(fy)
-        k_all[..., idx] = kappa
-        return fx, fy, k_all
+    def _wheel_shares(self, lp, braking, fz, yaw_rate, demand):
+        """(each wheel's share of the demand, its share of a drive force) (..., 4): the brakes'
+        where the demand brakes, the differential's where it drives."""
+        pt = lp["powertrain"]
+        if np.any(braking) and lp["brake_shares"] is None:
+            raise InputError("a braking point needs the brakes' balance: add a [brakes] section "
+                             "with front_share", file=self.vehicle.source_file, key="brakes")
+        if np.any(~braking) and pt is None:
+            raise InputError("a point under drive needs a driven axle ([rear] driven = true, or "
+                             "a [drive] section)", file=self.vehicle.source_file, key="driven")
+        drive_shares = np.zeros(np.shape(fz))
+        if pt is not None:
+            drive_shares = powertrain.drive_shares(pt, fz, yaw_rate, demand, lp["loaded_radius_m"])
+        if lp["brake_shares"] is None:
+            return drive_shares, drive_shares
+        return np.where(braking[..., None], lp["brake_shares"], drive_shares), drive_shares
+
+    def _check_longitudinal_tyres(self, target) -> None:
+        """Refuse a longitudinal force at a wheel whose tyre model has none (one sentence)."""
+        for i in np.nonzero(np.any(target != 0.0, axis=tuple(range(target.ndim - 1))))[0]:
+            tire = self._corner_tyres[i][0]
+            if not tire.gives_longitudinal_force:
+                raise InputError("a longitudinal force at the tyres (braking, drive, or "
+                                 "drive = 'combined') needs a tyre model with a longitudinal "
+                                 f"force; found '{tire.name}' at {CORNERS[i]}",
+                                 file=self.vehicle.source_file, key="tire")
+
+    def _reaction_tan(self, travel, fx):
+        """Each corner's side-view reaction-line slope [-] (..., 4) at its travel [m] and for
+        the sign of its longitudinal force (``kinematics.anti.CornerReactionTables``)."""
+        out = np.empty(np.shape(travel))
+        for i, t in enumerate(self._lon["tables"]):
+            out[..., 2 * i], out[..., 2 * i + 1] = t.reaction_tan(
+                travel[..., 2 * i], travel[..., 2 * i + 1], fx[..., 2 * i], fx[..., 2 * i + 1])
+        return out
+
+    def _longitudinal_forces(self, alpha, gamma, fz, steer, fy, beta, a_n, a_t, V, r) -> dict:
+        """The wheels' longitudinal forces and their combined-slip lateral forces (..., 4):
+        the x balance's demand (``tire.drive.longitudinal_force_demand_N``) shared by the
+        brakes (demand < 0) or the differential, each wheel's slip ratio for its share, and
+        the flags of what cannot be given (a saturated wheel, the drive's largest tractive
+        force, an axle's brake torque limit)."""
+        lp = self._longitudinal_plane()
+        drag = self.aero.drag_N(V)
+        pt = lp["powertrain"]
+        idx = np.arange(4)
+        fy_free, kappa, scale = fy, None, self.W
+        for _ in range(drive.MAX_DEMAND_PASSES):
+            demand = drive.longitudinal_force_demand_N(self.m, a_n, a_t, beta, drag, fy, steer)
+            braking = np.asarray(demand < 0.0)
+            shares, drive_shares = self._wheel_shares(lp, braking, fz, r, demand)
+            target = drive.wheel_force_targets_N(demand, shares, steer)
+            if kappa is None:
+                self._check_longitudinal_tyres(target)
+            kappa, _, saturated = drive.slip_ratios(
+                lambda k: self._corner_forces(idx, alpha, gamma, fz, k).fx, target, fz, kappa)
+            forces = self._corner_forces(idx, alpha, gamma, fz, kappa)
+            on = target != 0.0
+            fx = np.where(on, forces.fx, 0.0)
+            fy = np.where(on, forces.fy, fy_free)
+            moved = drive.longitudinal_force_demand_N(self.m, a_n, a_t, beta, drag, fy, steer)
+            if np.all(np.abs(moved - demand) <= drive.DEMAND_TOLERANCE * scale):
+                break
+        power_limited = np.zeros(np.shape(demand), bool)
+        f_max = np.full(np.shape(demand), np.inf)
+        if pt is not None and math.isfinite(pt.peak_engine_power_W):
+            driven_r = [lp["loaded_radius_m"][i] for i, a in enumerate(("front", "rear"))
+                        if a in pt.driven_axles]
+            f_max = powertrain.max_tractive_force_N(pt, V, sum(driven_r) / len(driven_r)).force_N
+            power_limited = ~braking & (demand > f_max)
+        brake_limited = np.zeros(np.shape(demand) + (2,), bool)
+        if lp["brakes"] is not None:
+            brake_limited = braking[..., None] & brakes.axle_torque_limited(
+                lp["brakes"], fx, lp["loaded_radius_m"])
+        return {"fx": fx, "fy": fy, "kappa": np.where(on, kappa, 0.0), "a_t": a_t,
+                "demand_N": demand, "target_N": target, "braking": braking,
+                "saturated": saturated, "power_limited": power_limited,
+                "brake_limited": brake_limited, "drag_N": drag, "tractive_limit_N": f_max,
+                "brake_shares": lp["brake_shares"], "drive_shares": drive_shares}
 
     def lateral_forces(self, alpha, gamma, fz, kappa=None):
         """Fy (..., 4) of the four tyres; with ``kappa`` the driven wheels' combined-slip Fy."""
         fy, _mz = self.tire_forces(alpha, gamma, fz)
-        if kappa is not None and self._drive_corners is not None:
-            idx = self._drive_corners
-            fy = fy.copy()
-            fy[..., idx] = self._corner_forces(idx, alpha[..., idx], gamma[..., idx],
-                                               fz[..., idx], kappa[..., idx]).fy
+        if kappa is not None and np.any(kappa != 0.0):
+            idx = np.arange(4)
+            fy = np.where(kappa != 0.0, self._corner_forces(idx, alpha, gamma, fz, kappa).fy, fy)
         return fy
 
     def _corner_forces(self, idx, a, g, fz, kappa):

@@ -170,10 +170,13 @@ def fixed_point(asm: Assembly, op, X0, rec: ConvergenceRecord):
 # -- the same Newton over a stack of setups (fourdof.setups) ------------------------------
 @dataclass(frozen=True)
 class ArrayPoint:
-    """Operating points as (N, B) arrays (the stack's residual calls)."""
+    """Operating points as (N, B) arrays (the stack's residual calls): lateral acceleration
+    [m/s^2], speed [m/s] and the longitudinal acceleration along the path [m/s^2] (a number
+    or an array of the same shape; 0: steady cornering)."""
 
     lateral_acceleration_m_s2: np.ndarray
     speed_m_s: np.ndarray
+    longitudinal_acceleration_m_s2: np.ndarray | float = 0.0
 
     @property
     def yaw_rate_rad_s(self):

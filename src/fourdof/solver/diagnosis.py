@@ -30,13 +30,21 @@ NON_PHYSICAL = "non-physical solution"
 CAP = "cap"
 NO_STEADY_STATE = "no steady state"
 SPEED_CAP = "speed cap"
+FRONT_LOCK = "front lock"
+REAR_LOCK = "rear lock"
+WHEEL_SPIN = "driven-wheel spin"
+POWER_LIMIT = "power limit"
+BRAKE_TORQUE_LIMIT = "brake torque limit"
 #: every kind a cause can have
 KINDS = (FRONT_SATURATION, REAR_SATURATION, WHEEL_LIFT, TRAVEL_LIMIT, NO_CONVERGENCE, CAP,
-         NO_STEADY_STATE, SPEED_CAP, NON_PHYSICAL)
+         NO_STEADY_STATE, SPEED_CAP, NON_PHYSICAL, FRONT_LOCK, REAR_LOCK, WHEEL_SPIN,
+         POWER_LIMIT, BRAKE_TORQUE_LIMIT)
 SATURATION = {"front": FRONT_SATURATION, "rear": REAR_SATURATION}
+LOCK = {"front": FRONT_LOCK, "rear": REAR_LOCK}
 #: which failing-point cause is named first when a point has several
-PRECEDENCE = {WHEEL_LIFT: 0, FRONT_SATURATION: 1, REAR_SATURATION: 2, TRAVEL_LIMIT: 3,
-              NON_PHYSICAL: 4, NO_CONVERGENCE: 5}
+PRECEDENCE = {WHEEL_LIFT: 0, POWER_LIMIT: 1, BRAKE_TORQUE_LIMIT: 2, FRONT_LOCK: 3,
+              REAR_LOCK: 4, WHEEL_SPIN: 5, FRONT_SATURATION: 6, REAR_SATURATION: 7,
+              TRAVEL_LIMIT: 8, NON_PHYSICAL: 9, NO_CONVERGENCE: 10}
 
 #: utilisation above which the axle with the most stiffness lost is named as saturated
 SATURATION_UTILISATION = 0.97
@@ -165,6 +173,7 @@ def diagnose(asm, ay_m_s2: float, result, converged: bool | None = None) -> list
     if travel and not converged:
         causes.append(LimitCause(TRAVEL_LIMIT, f"travel limit reached: {travel}"))
     Fz = d["Fz"]
+    causes.extend(longitudinal_causes(d.get("longitudinal")))
     for i, name in enumerate(CORNERS):
         if Fz[i] <= 0.0:
             causes.append(LimitCause(WHEEL_LIFT, f"inside-wheel lift at {name} (load {Fz[i]:.0f} N)",
@@ -218,6 +227,41 @@ def diagnose(asm, ay_m_s2: float, result, converged: bool | None = None) -> list
             margin=1.0 - float(ratio[worst]), load_N=float(demand[worst]),
             capacity_N=float(cap[worst])))
     return causes
+
+
+def longitudinal_causes(lon) -> list[LimitCause]:
+    """What the longitudinal plane of one point cannot give (``lon``: the assembly's
+    ``longitudinal`` details, or None): the drive's largest tractive force, an axle's brake
+    torque limit, a wheel whose tyre cannot give its share of the brake force (front or rear
+    lock) or of the drive (driven-wheel spin)."""
+    if lon is None:
+        return []
+    out: list[LimitCause] = []
+    demand = float(lon["demand_N"])
+    if bool(lon["power_limited"]):
+        out.append(LimitCause(POWER_LIMIT, f"power limit: the drive must give {demand:.0f} N, "
+                              "more than the engine's largest tractive force at this speed",
+                              load_N=demand))
+    for ax, name in enumerate(AXLES):
+        if bool(np.asarray(lon["brake_limited"])[ax]):
+            out.append(LimitCause(BRAKE_TORQUE_LIMIT, f"brake torque limit of the {name} axle "
+                                  "reached", axle=name, load_N=demand))
+    sat = np.asarray(lon["saturated"], bool)
+    target = np.asarray(lon["target_N"], float)
+    for ax, name in enumerate(AXLES):
+        hit = [CORNERS[i] for i in (2 * ax, 2 * ax + 1) if sat[i]]
+        if not hit:
+            continue
+        need = float(target[2 * ax] + target[2 * ax + 1])
+        if bool(lon["braking"]):
+            out.append(LimitCause(LOCK[name], f"{name} lock: {' and '.join(hit)} cannot give "
+                                  f"the {name} brakes' share ({-need:.0f} N at the axle)",
+                                  axle=name, corner=hit[0], load_N=-need))
+        else:
+            out.append(LimitCause(WHEEL_SPIN, f"driven-wheel spin: {' and '.join(hit)} cannot "
+                                  f"give its share of the drive ({need:.0f} N at the {name} "
+                                  "axle)", axle=name, corner=hit[0], load_N=need))
+    return out
 
 
 def primary(causes: list[LimitCause]) -> LimitCause | None:

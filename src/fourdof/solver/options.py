@@ -17,6 +17,9 @@ RADIUS_RANGE_M = (0.1, 1e7)
 MAX_LATERAL_ACCELERATION_M_S2 = 50.0 * 9.80665
 """Largest accepted |lateral acceleration| [m/s^2] (50 g)."""
 
+MAX_LONGITUDINAL_ACCELERATION_M_S2 = 50.0 * 9.80665
+"""Largest accepted |longitudinal acceleration| [m/s^2] (50 g)."""
+
 
 @dataclass(frozen=True)
 class SolveOptions:
@@ -61,16 +64,23 @@ class SolveOptions:
 
 @dataclass(frozen=True)
 class OperatingPoint:
-    """Steady cornering: any two of lateral acceleration, speed and radius (ay = V^2/R).
+    """A quasi-steady state: any two of lateral acceleration, speed and radius (ay = V^2/R),
+    and the longitudinal acceleration along the path.
 
-    lateral_acceleration_m_s2 : centripetal acceleration V^2/R [m/s^2] (left turn +)
+    lateral_acceleration_m_s2 : centripetal acceleration V^2/R [m/s^2] (left turn +), normal
+                                to the CG's path
     speed_m_s : [m/s] (> 0)
-    radius_m : path radius of the CG [m] (left turn +)
+    radius_m : path radius of the CG [m] (left turn +; ``inf`` on a straight, where the
+               lateral acceleration is 0)
+    longitudinal_acceleration_m_s2 : the CG's acceleration along its path [m/s^2] (ISO: > 0
+                                     speeding up, < 0 braking); 0 is steady cornering, the
+                                     lateral plane alone
     """
 
     lateral_acceleration_m_s2: float
     speed_m_s: float
     radius_m: float
+    longitudinal_acceleration_m_s2: float = 0.0
 
     @property
     def yaw_rate_rad_s(self) -> float:
@@ -78,14 +88,23 @@ class OperatingPoint:
 
     @classmethod
     def from_any(cls, ay: float | None = None, speed: float | None = None,
-                 radius: float | None = None) -> OperatingPoint:
+                 radius: float | None = None, ax: float | None = None) -> OperatingPoint:
+        """The point from two of ``ay`` [m/s^2], ``speed`` [m/s], ``radius`` [m], and ``ax``
+        [m/s^2] (None: 0). With ``ax`` given, ``ay`` = 0 with a speed is a straight."""
         given = sum(v is not None for v in (ay, speed, radius))
         if given != 2:
             raise InputError("give exactly two of lateral acceleration, speed and radius "
                              f"(got {given})", key="operating point")
         ay, speed, radius = (None if v is None else _number(v, k) for v, k in
                              ((ay, "ay"), (speed, "speed"), (radius, "radius")))
+        a_x = 0.0 if ax is None else _number(ax, "ax")
+        if not abs(a_x) <= MAX_LONGITUDINAL_ACCELERATION_M_S2:
+            raise InputError(f"found longitudinal acceleration {a_x:g} m/s^2, expected at most "
+                             f"{MAX_LONGITUDINAL_ACCELERATION_M_S2 / 9.80665:g} g in magnitude",
+                             key="ax")
         _check_point(ay, speed, radius)
+        if ax is not None and ay == 0.0 and speed is not None:  # a straight
+            return cls(0.0, float(speed), math.inf, a_x)
         check_point_signs(ay, speed, radius)  # the CLI's check too (``fourdof.solve_ranges``)
         if ay is None:
             ay = speed**2 / radius
@@ -94,7 +113,7 @@ class OperatingPoint:
         else:
             radius = speed**2 / ay
         _check_point(ay, speed, radius)
-        return cls(float(ay), float(speed), float(radius))
+        return cls(float(ay), float(speed), float(radius), a_x)
 
 
 def _number(value, key: str) -> float:

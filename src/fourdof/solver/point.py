@@ -22,11 +22,13 @@ _DEFAULT = SolveOptions()
 def solve(vehicle, ay: float | None = None, speed: float | None = None,
           radius: float | None = None, method: str = "newton", *,
           options: SolveOptions | None = None, initial=None, assembly: Assembly | None = None,
-          **option_kwargs):
-    """Solve one steady-state cornering point.
+          ax: float | None = None, **option_kwargs):
+    """Solve one quasi-steady point: steady cornering, or with ``ax`` braking or accelerating.
 
     Parameters (SI): ``ay`` lateral acceleration [m/s^2], ``speed`` [m/s], ``radius`` [m];
-    give exactly two. ``method`` "newton" or "fixed-point". Further keyword
+    give exactly two. ``ax`` [m/s^2] the longitudinal acceleration along the path (ISO: < 0
+    braking; with ``ax`` given, ``ay=0`` with a speed is a straight). ``method`` "newton" or
+    "fixed-point". Further keyword
     arguments set ``SolveOptions`` fields (``tolerance``, ``relaxation``,
     ``freeze_motion_ratio``, ``raise_on_failure`` ...). ``initial`` is a state
     vector (or a previous result) to start from, for continuation.
@@ -42,7 +44,7 @@ def solve(vehicle, ay: float | None = None, speed: float | None = None,
     elif option_kwargs or method != "newton":
         options = replace(options, method=method if method != "newton" else options.method,
                           **option_kwargs)
-    op = OperatingPoint.from_any(ay, speed, radius)
+    op = OperatingPoint.from_any(ay, speed, radius, ax)
     asm = assembly if assembly is not None and assembly.options == options else get_assembly(
         vehicle, options)
     t0 = time.perf_counter()
@@ -79,7 +81,9 @@ def solve(vehicle, ay: float | None = None, speed: float | None = None,
     if not result.converged and options.raise_on_failure:
         cls = LimitExceededError if result.limit_causes else ConvergenceError
         why = "; ".join(result.limit_causes) or rec.message or "did not converge"
+        a_x = op.longitudinal_acceleration_m_s2
+        along = f", a_x {a_x / G0:.3f} g" if a_x else ""
         raise cls(f"the point at {op.lateral_acceleration_m_s2 / G0:.3f} g "
-                  f"({op.speed_m_s:.2f} m/s, R {op.radius_m:.1f} m) was not solved: {why}",
-                  result=result)
+                  f"({op.speed_m_s:.2f} m/s, R {op.radius_m:.1f} m{along}) was not solved: "
+                  f"{why}", result=result)
     return result

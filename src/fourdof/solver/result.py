@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import chassis, roll, springs
+from .. import balance, chassis, roll, springs
 from ..conventions import AXLES, CORNERS, G0
 from ..kinematics.base import CH
 from ..tire import drive as tire_drive
@@ -26,9 +26,12 @@ RAD2DEG = 180.0 / math.pi
 
 MODEL_SCOPE = (
     "steady state only: no dampers, no transient turn-in, no time response, no driver model",
-    "no braking or traction events: the drive force that holds speed is reported (and carried "
-    "by the driven tyres with combined slip only when drive = 'combined')",
-    "no pitch from longitudinal load transfer, no bushing compliance, no compliance steer",
+    "quasi-steady braking and drive (a_x): the brake balance and the differential share the "
+    "longitudinal force, each wheel at the slip ratio that gives its share; at a_x = 0 the "
+    "drive force that holds speed is reported (carried by the driven tyres only when drive = "
+    "'combined')",
+    "no bushing compliance, no compliance steer; drag's pitching moment is in the aero's "
+    "front/rear downforce split",
     "constant aero coefficients: no ride-height or attitude sensitivity",
 )
 
@@ -101,7 +104,9 @@ class SolveResult:
             vehicle=asm.vehicle.name, operating_point={
                 "lateral_acceleration_m_s2": op.lateral_acceleration_m_s2,
                 "lateral_acceleration_g": op.lateral_acceleration_m_s2 / G0,
-                "speed_m_s": op.speed_m_s, "radius_m": op.radius_m},
+                "speed_m_s": op.speed_m_s, "radius_m": op.radius_m,
+                "longitudinal_acceleration_m_s2": op.longitudinal_acceleration_m_s2,
+                "longitudinal_acceleration_g": op.longitudinal_acceleration_m_s2 / G0},
             converged=bool(rec.converged), convergence=rec, state=np.array(X, float),
             limits=limits,
             options={"method": o.method, "loads": o.loads, "drive": o.drive,
@@ -182,6 +187,11 @@ def _tables(asm, op, X, R, d: dict) -> dict:
              for el in elastic]
     cvs = [ch.values.reshape(2, -1).tolist() for ch in chs]
     fz_static = asm.Fz_static.tolist()
+    lon = d.get("longitudinal")
+    zeros = [0.0] * 4
+    jack_x, unspr_x, tan_x = ((zeros, zeros, zeros) if lon is None else
+                              (np.asarray(lon[k], float).reshape(4).tolist()
+                               for k in ("jacking_N", "unsprung_N", "reaction_tan")))
     for i, name in enumerate(CORNERS):
         ax, j = divmod(i, 2)
         cv = cvs[ax][j]
@@ -206,6 +216,11 @@ def _tables(asm, op, X, R, d: dict) -> dict:
             "bar_installation_ratio": cv[CH.bar_ir],
             "wheel_rate_N_per_m": springs.wheel_rate(k, ir),
             "jacking_force_N": L["jack"][i],
+            "longitudinal_jacking_force_N": jack_x[i],
+            "reaction_line_tan": tan_x[i],
+            "brake_share": (0.0 if lon is None or lon["brake_shares"] is None
+                            else float(lon["brake_shares"][i])),
+            "drive_share": 0.0 if lon is None else float(np.reshape(lon["drive_shares"], 4)[i]),
             "elastic_force_N": L["dq"][i],
             "spring_force_change_N": el[0][j] if el is not None else 0.0,
             "bar_force_N": el[1][j] if el is not None else 0.0,
@@ -242,6 +257,9 @@ def _tables(asm, op, X, R, d: dict) -> dict:
             "load_transfer_N": split,
             "track_m": float(asm.axles[ax].track_m),
             "downforce_N": float(d["downforce"][ax]),
+            "longitudinal_load_transfer_N": roll.longitudinal_load_transfer_split(
+                np.subtract(L["Fz"][sl], fz_static[sl]), d["downforce"][ax], jack_x[sl],
+                unspr_x[sl]),
         }
     share = roll.front_load_transfer_share(
         axles["front"]["load_transfer_N"]["total"], axles["rear"]["load_transfer_N"]["total"],
@@ -262,25 +280,33 @@ def _tables(asm, op, X, R, d: dict) -> dict:
     body.update(_rack_and_steering_wheel(asm, x["steer"]))
     beta = x["body_slip"]
     a = op.lateral_acceleration_m_s2
+    a_t = op.longitudinal_acceleration_m_s2
     drag = float(v.aero.drag_N(op.speed_m_s))
+    ax_v, ay_v = (float(q) for q in balance.vehicle_frame_acceleration(a, a_t, beta))
     fx_v = float(np.sum(d["fx_v"]))
     fy_sum = float(np.sum(d["fy_v"]))
     # the drive force that holds speed: the x balance with the free-rolling forces; with
     # drive = "combined" the driven tyres carry it and the x residual shows how well
     drive = float(tire_drive.drive_force_to_hold_speed_N(
         asm.m, a, beta, drag, np.asarray(d["fy"]), np.asarray(d["steer"])))
-    x_residual = fx_v - (-asm.m * a * math.sin(beta) + drag)
-    balance = {
+    x_residual = float(balance.longitudinal_balance_residual_N(d["fx_v"], drag, asm.m, ax_v))
+    out = {
         "sum_lateral_force_N": fy_sum,
-        "required_lateral_force_N": asm.m * a * math.cos(beta),
+        "required_lateral_force_N": asm.m * ay_v,
         "sum_yaw_moment_N_m": float(R[STATE.yaw_moment]),
         "sum_normal_load_N": float(np.sum(d["Fz"])),
         "weight_plus_downforce_N": asm.W + float(sum(d["downforce"])),
         "drag_N": drag,
         "drive_force_N": drive,
-        "longitudinal_force_residual_N": x_residual if asm.options.drive == "combined" else None,
+        "longitudinal_force_residual_N": x_residual if lon is not None else None,
+        "sum_longitudinal_force_N": fx_v,
+        "required_longitudinal_force_N": asm.m * ax_v + drag,
+        "longitudinal_force_demand_N": None if lon is None else float(lon["demand_N"]),
+        "tractive_force_limit_N": (None if lon is None or not math.isfinite(lon["tractive_limit_N"])
+                                   else float(lon["tractive_limit_N"])),
         "lateral_load_transfer_front_share": share,
         "lateral_acceleration_vehicle_m_s2": float(d["ay_vehicle"]),
+        "longitudinal_acceleration_vehicle_m_s2": ax_v,
     }
     notes = []
     for i, name in enumerate(CORNERS):
@@ -293,7 +319,7 @@ def _tables(asm, op, X, R, d: dict) -> dict:
                 msgs = []
             for m in msgs or []:
                 notes.append(f"{name}: {m}")
-    return {"body": body, "corners": corners, "axles": axles, "balance": balance,
+    return {"body": body, "corners": corners, "axles": axles, "balance": out,
             "notes": notes}
 
 

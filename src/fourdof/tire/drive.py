@@ -1,17 +1,27 @@
-"""The drive at the tyres: the longitudinal force that holds speed in a steady turn, and how
-an open differential shares it between the driven wheels (a slip ratio κ per driven wheel).
+"""The longitudinal forces at the tyres: the force the x balance needs, its share per wheel
+(from the brakes or the differential), and each wheel's slip ratio κ for its share.
 
-Equations (steady state, vehicle frame, x forward; Milliken & Milliken, *Race Car Vehicle
-Dynamics*, 1995, ch. 5 on the steady-state force balance):
+Equations (quasi-steady state, vehicle frame, x forward; Milliken & Milliken, *Race Car
+Vehicle Dynamics*, 1995, ch. 5 on the steady-state force balance):
 
-* x balance: the drive force that holds speed on the circle is
-  ``F_drive = -m a_y sin β + D + Σ_i Fy_i sin δ_i`` [N], with ``a_y`` the lateral
-  acceleration, ``β`` the body slip angle, ``D`` the drag and ``Fy_i sin δ_i`` the free-rolling
-  tyres' lateral forces' components against the direction of travel (``δ_i`` each wheel's steer);
-* open differential: each of the n driven wheels carries the same torque, so the same force
-  along its own heading, ``Fx_i = F_drive / (n cos δ_i)``;
-* each driven wheel's slip ratio solves ``Fx_tyre(κ_i; α_i, γ_i, Fz_i) = Fx_i`` by a few
-  Newton steps on the tyre's own Fx(κ), κ held within ±0.3.
+* the CG's acceleration has a component ``a_n`` normal to its path (V²/R, left +) and ``a_t``
+  along it (+ speeding up); with the body slip angle β (the path's direction in the vehicle
+  frame) its vehicle-frame components are ``a_x,v = a_t cos β − a_n sin β`` and
+  ``a_y,v = a_n cos β + a_t sin β``;
+* x balance: ``Σ_i (Fx_i cos δ_i − Fy_i sin δ_i) − D = m a_x,v``, so the wheels' longitudinal
+  forces along their headings must add up to
+  ``F_x = m (a_t cos β − a_n sin β) + D + Σ_i Fy_i sin δ_i`` [N] (``D`` the drag, along −x;
+  ``δ_i`` each wheel's steer). At ``a_t = 0`` this is the drive force that holds speed;
+* each wheel carries the share ``s_i`` of it (``Σ s_i = 1``: the brake balance when
+  ``F_x < 0``, the differential's split over the driven wheels when ``F_x > 0``), so
+  ``Fx_i = s_i F_x / Σ_j s_j cos δ_j`` (equal torque at the two wheels of an open
+  differential or of one brake circuit);
+* each wheel's slip ratio solves ``Fx_tyre(κ_i; α_i, γ_i, Fz_i) = Fx_i`` by Newton steps on the
+  tyre's own Fx(κ) from κ = 0, κ held within ±``KAPPA_LIMIT``; a wheel whose target the tyre
+  cannot reach (past its peak: a locked or spinning wheel) is flagged ``saturated``;
+* the demand reads the lateral forces, which combined slip changes, so the demand and the
+  slip ratios are repeated (from the last κ) until the demand moves by less than
+  ``DEMAND_TOLERANCE`` of the weight-scale force it is given.
 
 The functions broadcast over any leading axes (points, setups); the last axis is the
 corners (or the driven corners).
@@ -24,6 +34,19 @@ import numpy as np
 KAPPA_LIMIT = 0.3
 """The largest slip ratio magnitude the drive's Newton steps take [-]."""
 NEWTON_STEPS = 4
+"""Newton steps of ``slip_ratio_for_force`` (the drive that holds speed)."""
+MAX_NEWTON_STEPS = 30
+"""Most Newton steps of ``slip_ratios`` (a wheel's Fx(κ) is concave toward its peak, so the
+steps from κ = 0 climb to the target from below and slow near the peak)."""
+FORCE_TOLERANCE = 1e-9
+"""``slip_ratios`` stops when every wheel's |Fx − target| is below this share of its load [-]."""
+SATURATION_TOLERANCE = 1e-6
+"""A wheel whose |Fx − target| is still above this share of its load [-] (and 1 N) after the
+steps is saturated: its tyre cannot give the force."""
+DEMAND_TOLERANCE = 1e-12
+"""The demand's passes stop when it moves by less than this share of its scale [-]."""
+MAX_DEMAND_PASSES = 6
+"""Most passes of the demand and the slip ratios."""
 KAPPA_STEP = 1e-5
 """The finite-difference step in κ for the tyre's dFx/dκ [-]."""
 
@@ -34,6 +57,51 @@ def drive_force_to_hold_speed_N(mass_kg, lateral_acceleration_m_s2, body_slip_ra
     fx_from_lateral_N = -(lateral_force_N * np.sin(steer_rad)).sum(-1)
     return -mass_kg * lateral_acceleration_m_s2 * np.sin(body_slip_rad) + drag_N \
         - fx_from_lateral_N
+
+
+def longitudinal_force_demand_N(mass_kg, normal_acceleration_m_s2, path_acceleration_m_s2,
+                                body_slip_rad, drag_N, lateral_force_N, steer_rad):
+    """``F_x = m (a_t cos β − a_n sin β) + D + Σ Fy_i sin δ_i`` [N]: what the wheels'
+    longitudinal forces along their headings must add up to (the module docstring); the
+    drive force that holds speed plus ``m a_t cos β``."""
+    hold = drive_force_to_hold_speed_N(mass_kg, normal_acceleration_m_s2, body_slip_rad, drag_N,
+                                       lateral_force_N, steer_rad)
+    return hold + mass_kg * path_acceleration_m_s2 * np.cos(body_slip_rad)
+
+
+def wheel_force_targets_N(demand_N, shares, steer_rad):
+    """Each wheel's longitudinal force [N] (..., 4): ``Fx_i = s_i F_x / Σ_j s_j cos δ_j`` for
+    the demand ``F_x`` [N] (...), the shares ``s`` (..., 4) (summing to 1) and the wheels'
+    steer [rad] (..., 4)."""
+    along = (shares * np.cos(steer_rad)).sum(-1)
+    return shares * (np.asarray(demand_N, float) / along)[..., None]
+
+
+def slip_ratios(fx_of_kappa, target_N, load_N, start=None):
+    """(κ, Fx, saturated) (..., n) for the targets ``target_N``: Newton steps on the tyres'
+    ``fx_of_kappa(κ)`` [N] (a forward-difference slope) from κ = 0, κ within ±``KAPPA_LIMIT``,
+    until every |Fx − target| < ``FORCE_TOLERANCE`` × load (``load_N``, [N]) or
+    ``MAX_NEWTON_STEPS``; ``saturated`` where the target is still missed by more than
+    ``SATURATION_TOLERANCE`` × load (and 1 N): the tyre cannot give it. A zero target keeps
+    κ = 0 (a free-rolling wheel). ``start``: slip ratios to start from instead of 0."""
+    target = np.asarray(target_N, float)
+    kappa = np.zeros_like(target) if start is None else np.where(target != 0.0, start, 0.0)
+    scale = np.maximum(np.asarray(load_N, float), 1.0)
+    active = target != 0.0
+    f0 = fx_of_kappa(kappa)
+    for _ in range(MAX_NEWTON_STEPS):
+        miss = np.where(active, target - f0, 0.0)
+        if not np.any(np.abs(miss) > FORCE_TOLERANCE * scale):
+            break
+        f1 = fx_of_kappa(kappa + np.where(target < 0, -KAPPA_STEP, KAPPA_STEP))
+        slope = (f1 - f0) / np.where(target < 0, -KAPPA_STEP, KAPPA_STEP)
+        # past the peak (no slope toward the target): step to the limit's side, held below
+        step = np.where(slope > 1e-9 * scale, miss / np.where(
+            slope == 0.0, 1.0, slope), 0.0)
+        kappa = np.clip(kappa + step, -KAPPA_LIMIT, KAPPA_LIMIT)
+        f0 = fx_of_kappa(kappa)
+    saturated = active & (np.abs(target - f0) > np.maximum(SATURATION_TOLERANCE * scale, 1.0))
+    return kappa, f0, saturated
 
 
 def open_differential_forces_N(drive_force_N, steer_driven_rad):
