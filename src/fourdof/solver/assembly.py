@@ -441,9 +441,10 @@ class Assembly:
             return drive_shares, drive_shares
         return np.where(braking[..., None], lp["brake_shares"], drive_shares), drive_shares
 
-    def _check_longitudinal_tyres(self, target) -> None:
-        """Refuse a longitudinal force at a wheel whose tyre model has none (one sentence)."""
-        for i in np.nonzero(np.any(target != 0.0, axis=tuple(range(target.ndim - 1))))[0]:
+    def _check_longitudinal_tyres(self, corners) -> None:
+        """Refuse a longitudinal force at a wheel (``corners``, indices) whose tyre model has
+        none (one sentence)."""
+        for i in corners:
             tire = self._corner_tyres[i][0]
             if not tire.gives_longitudinal_force:
                 raise InputError("a longitudinal force at the tyres (braking, drive, or "
@@ -469,21 +470,32 @@ class Assembly:
         lp = self._longitudinal_plane()
         drag = self.aero.drag_N(V)
         pt = lp["powertrain"]
-        idx = np.arange(4)
         fy_free, kappa, scale = fy, None, self.W
         for _ in range(drive.MAX_DEMAND_PASSES):
             demand = drive.longitudinal_force_demand_N(self.m, a_n, a_t, beta, drag, fy, steer)
             braking = np.asarray(demand < 0.0)
             shares, drive_shares = self._wheel_shares(lp, braking, fz, r, demand)
             target = drive.wheel_force_targets_N(demand, shares, steer)
+            # the wheels that carry a share somewhere (the tyre calls are made for these only)
+            idx = np.nonzero(np.any(target != 0.0, axis=tuple(range(target.ndim - 1))))[0]
             if kappa is None:
-                self._check_longitudinal_tyres(target)
-            kappa, _, saturated = drive.slip_ratios(
-                lambda k: self._corner_forces(idx, alpha, gamma, fz, k).fx, target, fz, kappa)
-            forces = self._corner_forces(idx, alpha, gamma, fz, kappa)
+                self._check_longitudinal_tyres(idx)
+                kappa = np.zeros(np.shape(target))
+            a_i, g_i, fz_i = alpha[..., idx], gamma[..., idx], fz[..., idx]
+            k_i, _, sat_i = drive.slip_ratios(
+                lambda k: self._corner_fx(idx, a_i, g_i, fz_i, k), target[..., idx], fz_i,
+                kappa[..., idx])
+            kappa = np.zeros(np.shape(target))
+            kappa[..., idx] = k_i
+            saturated = np.zeros(np.shape(target), bool)
+            saturated[..., idx] = sat_i
             on = target != 0.0
-            fx = np.where(on, forces.fx, 0.0)
-            fy = np.where(on, forces.fy, fy_free)
+            fx = np.zeros(np.shape(target))
+            fx[..., idx] = self._corner_fx(idx, a_i, g_i, fz_i, k_i)
+            fx = np.where(on, fx, 0.0)
+            fy = np.array(fy_free, float, copy=True)
+            fy[..., idx] = np.where(on[..., idx], self._corner_fy(idx, a_i, g_i, fz_i, k_i),
+                                    fy[..., idx])
             moved = drive.longitudinal_force_demand_N(self.m, a_n, a_t, beta, drag, fy, steer)
             if np.all(np.abs(moved - demand) <= drive.DEMAND_TOLERANCE * scale):
                 break
@@ -513,16 +525,28 @@ class Assembly:
         return fy
 
     def _corner_forces(self, idx, a, g, fz, kappa):
-        """Fx, Fy of the corners ``idx`` (vehicle-side ISO-W inputs; mirrored where mounted so)."""
-        fx = np.empty_like(a)
-        fy = np.empty_like(a)
-        for j, i in enumerate(idx.tolist()):
+        """Fx, Fy of the corners ``idx`` (vehicle-side ISO-W inputs (..., len(idx)); mirrored
+        where mounted so)."""
+        return TireForces(fx=self._corner_fx(idx, a, g, fz, kappa),
+                          fy=self._corner_fy(idx, a, g, fz, kappa), mz=np.zeros(np.shape(a)))
+
+    def _corner_fx(self, idx, a, g, fz, kappa):
+        """Fx [N] of the corners ``idx`` (``_corner_forces``' inputs), the tyres' own."""
+        fx = np.empty(np.shape(a))
+        for j, i in enumerate(np.asarray(idx).tolist()):
             tire, sign, p = self._corner_tyres[i]
-            f = tire.forces(a[..., j] * sign, g[..., j] * sign, fz[..., j],
-                            longitudinal_slip=kappa[..., j], pressure=p)
-            fx[..., j] = f.fx
-            fy[..., j] = f.fy * sign
-        return TireForces(fx=fx, fy=fy, mz=np.zeros_like(fx))
+            fx[..., j] = tire.longitudinal_force(a[..., j] * sign, g[..., j] * sign, fz[..., j],
+                                                 longitudinal_slip=kappa[..., j], pressure=p)
+        return fx
+
+    def _corner_fy(self, idx, a, g, fz, kappa):
+        """Fy [N] of the corners ``idx`` (``_corner_forces``' inputs), vehicle-side sign."""
+        fy = np.empty(np.shape(a))
+        for j, i in enumerate(np.asarray(idx).tolist()):
+            tire, sign, p = self._corner_tyres[i]
+            fy[..., j] = sign * tire.lateral_force(a[..., j] * sign, g[..., j] * sign, fz[..., j],
+                                                   longitudinal_slip=kappa[..., j], pressure=p)
+        return fy
 
     def _downforce(self, V):
         if type(V) is not float and np.ndim(V):
