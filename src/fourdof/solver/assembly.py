@@ -483,7 +483,8 @@ class Assembly:
                 kappa = np.zeros(np.shape(target))
             a_i, g_i, fz_i = alpha[..., idx], gamma[..., idx], fz[..., idx]
             k_i, _, sat_i = drive.slip_ratios(
-                lambda k: self._corner_fx(idx, a_i, g_i, fz_i, k), target[..., idx], fz_i,
+                lambda k, i=idx, a=a_i, g=g_i, f=fz_i: self._corner_fx(i, a, g, f, k),
+                target[..., idx], fz_i,
                 kappa[..., idx])
             kappa = np.zeros(np.shape(target))
             kappa[..., idx] = k_i

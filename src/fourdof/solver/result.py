@@ -137,15 +137,20 @@ class SolveResult:
         conv = self.convergence.to_dict()
         if not history:
             conv.pop("history", None)
+        # a straight has no radius and no lateral load-transfer share: null, not inf / NaN
+        op = {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+              for k, v in self.operating_point.items()}
+        bal = {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+               for k, v in self.balance.items()}
         return {
             "vehicle": self.vehicle,
-            "operating_point": dict(self.operating_point),
+            "operating_point": op,
             "converged": self.converged,
             "convergence": conv,
             "body": dict(self.body),
             "corners": {k: dict(v) for k, v in self.corners.items()},
             "axles": {k: dict(v) for k, v in self.axles.items()},
-            "balance": dict(self.balance),
+            "balance": bal,
             "limits": list(self.limit_causes) + list(self.limits),
             "limit_causes": list(self.limit_causes),
             "notes": list(self.notes),
@@ -380,9 +385,15 @@ def force_path_summary(res: SolveResult) -> str:
     c = res.convergence
     lines = []
     status = "converged" if res.converged else "NOT CONVERGED"
+    lon = res.balance["longitudinal_force_demand_N"] is not None
+    ax_g = op.get("longitudinal_acceleration_g", 0.0)
+    along = f", a_x {ax_g:+.3f} g" if ax_g else ""
+    where = (f"on R {op['radius_m']:.1f} m" if math.isfinite(op["radius_m"]) else
+             "on a straight")
     lines.append(f"{res.vehicle}: {op['lateral_acceleration_g']:.3f} g at {op['speed_m_s']:.2f} m/s "
-                 f"on R {op['radius_m']:.1f} m: {status} ({c.method}, {c.iterations} iterations, "
-                 f"max scaled residual {c.max_scaled_residual:.1e}, tolerance {c.tolerance:.0e})")
+                 f"{where}{along}: {status} ({c.method}, {c.iterations} "
+                 f"iterations, max scaled residual {c.max_scaled_residual:.1e}, tolerance "
+                 f"{c.tolerance:.0e})")
     if res.limit_causes:
         lines.append("  limit: " + "; ".join(res.limit_causes))
     lines.append("")
@@ -399,6 +410,9 @@ def force_path_summary(res: SolveResult) -> str:
     lines.append(row("steer [deg]", "steer_deg", "{:10.3f}"))
     lines.append(row("load [N]", "normal_load_N", "{:10.0f}"))
     lines.append(row("lateral force [N]", "lateral_force_N", "{:10.0f}"))
+    if lon:
+        lines.append(row("longitudinal force [N]", "longitudinal_force_N", "{:10.0f}"))
+        lines.append(row("slip ratio [%]", "longitudinal_slip", "{:10.2f}", 100.0))
     lines.append(row("wheel travel [mm]", "wheel_travel_m", "{:10.1f}", 1e3))
     lines.append(row("installation ratio", "installation_ratio", "{:10.3f}"))
     lines.append(row("wheel rate [N/mm]", "wheel_rate_N_per_m", "{:10.1f}", 1e-3))
@@ -420,6 +434,11 @@ def force_path_summary(res: SolveResult) -> str:
                                                f", steering wheel {sw:.1f} deg"))
     lines.append(f"  ΣFz = {b['sum_normal_load_N']:.1f} N = weight + downforce "
                  f"{b['weight_plus_downforce_N']:.1f} N")
+    if lon:
+        lines.append(f"  ΣFx = {b['sum_longitudinal_force_N']:.1f} N against m·a_x + drag = "
+                     f"{b['required_longitudinal_force_N']:.1f} N (residual "
+                     f"{b['longitudinal_force_residual_N']:.2e} N); the wheels' demand "
+                     f"{b['longitudinal_force_demand_N']:.0f} N")
     lines.append("")
     lines.append("Load transfer (half the right-minus-left change, N) = geometric + elastic + unsprung")
     for name in AXLES:
@@ -430,8 +449,15 @@ def force_path_summary(res: SolveResult) -> str:
                      f" ({a['roll_centre_lateral_m'] * 1e3:+.1f} mm lateral), roll stiffness "
                      f"{a['roll_stiffness_N_m_per_deg']:.0f} N·m/deg "
                      f"(bar {a['bar_roll_stiffness_N_m_per_deg']:.0f})")
-    lines.append(f"  front share of lateral load transfer: "
-                 f"{100 * b['lateral_load_transfer_front_share']:.1f} %")
+    share = b["lateral_load_transfer_front_share"]
+    lines.append("  front share of lateral load transfer: " + (
+        f"{100 * share:.1f} %" if math.isfinite(share) else "none (no lateral load transfer)"))
+    if lon:
+        lt = res.axles["front"]["longitudinal_load_transfer_N"]
+        lines.append(f"  longitudinal (front axle's load change less its downforce, N) = geometric "
+                     f"+ elastic + unsprung: {lt['total']:.1f} = {lt['geometric']:.1f} + "
+                     f"{lt['elastic']:.1f} + {lt['unsprung']:.1f}; pitch "
+                     f"{res.body['pitch_deg']:.3f} deg")
     bd = res.body
     lines.append(f"  roll front {bd['roll_front_deg']:.3f} deg, rear {bd['roll_rear_deg']:.3f} deg; "
                  f"chassis torque {bd['chassis_torque_N_m']:.1f} N·m; heave front "
