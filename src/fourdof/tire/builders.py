@@ -8,14 +8,17 @@ right-side tyres with ``TireModel.mirrored()``.
     ``cornering_stiffness_N_per_deg`` or ``cornering_stiffness_N_per_rad``
     (exactly one; per tyre, positive magnitude), ``camber_stiffness_N_per_deg``
     (or ``_N_per_rad``; optional, default 0), optional ``unloaded_radius_m``,
-    ``vertical_rate_N_per_m``, ``nominal_load_N``.
+    ``vertical_rate_N_per_m``, ``nominal_load_N``, ``longitudinal_stiffness_N``
+    (dFx/dkappa [N per unit slip ratio], default 20 x nominal load; Fx = C_kappa kappa).
 
 ``type = "load_sensitive"`` (see ``fourdof.tire.load_sensitive``)
     ``nominal_load_N``, ``cornering_stiffness_N_per_deg`` (or ``_N_per_rad``, at the
     nominal load), ``friction_coefficient``; optional ``friction_load_sensitivity``
     (default -0.1), ``stiffness_peak_load_N`` (default 2 x nominal),
     ``camber_stiffness_N_per_deg`` (or ``_N_per_rad``, at the nominal load, default 0),
-    ``shape_factor`` (default 1.3), ``unloaded_radius_m``, ``vertical_rate_N_per_m``.
+    ``shape_factor`` (default 1.3), ``unloaded_radius_m``, ``vertical_rate_N_per_m``,
+    ``longitudinal_stiffness_N`` (dFx/dkappa at the nominal load [N per unit slip ratio],
+    default 20 x nominal load), ``longitudinal_friction_ratio`` (mu_x/mu_y, default 1).
 
 ``type = "tir"``
     ``file`` (path to the .tir, relative to the vehicle file), optional
@@ -79,6 +82,8 @@ def build_linear(section: Section, *, side: str) -> TireModel:
     fz0 = section.number("nominal_load_N", None, positive=True)
     if fz0 is not None:
         kw["nominal_load_N"] = fz0
+    kw["longitudinal_stiffness_N"] = section.number("longitudinal_stiffness_N", None,
+                                                    positive=True)
     section.finish()
     return LinearTire(ca, cg, **kw)
 
@@ -98,12 +103,15 @@ def build_load_sensitive(section: Section, *, side: str) -> TireModel:
     mu1 = section.number("friction_load_sensitivity", -0.1, max=0.0, unit="1")
     fzc = section.number("stiffness_peak_load_N", None, positive=True)
     cs = section.number("shape_factor", 1.3, min=1.0, max=1.999, unit="1")
+    ck = section.number("longitudinal_stiffness_N", None, positive=True)
+    rx = section.number("longitudinal_friction_ratio", 1.0, positive=True, unit="1")
     kw = _common(section)
     section.finish()
     try:
         return LoadSensitiveTire(fz0, ca, mu0, friction_load_sensitivity=mu1,
                                  stiffness_peak_load_N=fzc, camber_stiffness_N_per_rad=cg,
-                                 shape_factor=cs, **kw)
+                                 shape_factor=cs, longitudinal_stiffness_N=ck,
+                                 longitudinal_friction_ratio=rx, **kw)
     except ValueError as exc:
         raise section.error(None, str(exc)) from None
 

@@ -5,6 +5,12 @@ magnitudes ``C_alpha``, ``C_gamma`` > 0 [N/rad]: a positive slip angle gives a
 negative force, and a wheel leaning with its top to the right (gamma > 0)
 pushes to the right (negative Fy). The cornering stiffness dFy/dalpha is
 therefore ``-C_alpha``.
+
+Longitudinal: ``Fx = C_kappa * kappa`` with the longitudinal slip stiffness ``C_kappa`` >= 0
+[N per unit slip ratio] (ISO: kappa > 0 driving gives Fx > 0), load-insensitive and
+unsaturated like Fy. The two directions are not coupled: a linear tyre has no friction
+limit to share, so Fy does not depend on kappa and Fx not on alpha (combined slip needs a
+saturating tyre: ``LoadSensitiveTire`` or the Magic Formula).
 """
 
 from __future__ import annotations
@@ -26,10 +32,14 @@ class LinearTire(TireModel):
     camber_stiffness_N_per_rad : magnitude of dFy/dgamma [N/rad], >= 0
     unloaded_radius_m : optional unloaded radius [m]
     vertical_stiffness_N_per_m : optional tyre vertical rate [N/m] (None = rigid)
-    nominal_load_N : nominal load [N] (only for reports)
+    nominal_load_N : nominal load [N] (reports, and the default longitudinal stiffness)
+    longitudinal_stiffness_N : C_kappa, dFx/dkappa [N per unit slip ratio], >= 0
+        (default 20 x nominal_load_N, the order of a Magic Formula PKX1: Kx/Fz at the
+        nominal load)
     """
 
     name = "linear"
+    gives_longitudinal_force = True
 
     def __init__(
         self,
@@ -39,18 +49,24 @@ class LinearTire(TireModel):
         unloaded_radius_m: float | None = None,
         vertical_stiffness_N_per_m: float | None = None,
         nominal_load_N: float = 4000.0,
+        longitudinal_stiffness_N: float | None = None,
     ) -> None:
         ca = float(cornering_stiffness_N_per_rad)
         cg = float(camber_stiffness_N_per_rad)
+        ck = (20.0 * float(nominal_load_N) if longitudinal_stiffness_N is None
+              else float(longitudinal_stiffness_N))
         if not (math.isfinite(ca) and ca >= 0.0):
             raise ValueError(f"cornering stiffness must be a finite magnitude >= 0, got {ca}")
         if not (math.isfinite(cg) and cg >= 0.0):
             raise ValueError(f"camber stiffness must be a finite magnitude >= 0, got {cg}")
+        if not (math.isfinite(ck) and ck >= 0.0):
+            raise ValueError(f"longitudinal stiffness must be a finite magnitude >= 0, got {ck}")
         self.C_alpha = ca
         self.C_gamma = cg
         self.unloaded_radius_m = unloaded_radius_m
         self.vertical_stiffness_N_per_m = vertical_stiffness_N_per_m
         self.nominal_load_N = float(nominal_load_N)
+        self.C_kappa = ck
 
     def lateral_force(self, slip_angle: ArrayLike, inclination: ArrayLike, normal_load: ArrayLike,
                       *, longitudinal_slip: ArrayLike = 0.0,
@@ -61,6 +77,15 @@ class LinearTire(TireModel):
         fz = np.asarray(normal_load, float)
         fy = -self.C_alpha * a - self.C_gamma * g
         return fy + 0.0 * fz + 0.0 * np.asarray(longitudinal_slip, float)
+
+    def longitudinal_force(self, slip_angle: ArrayLike, inclination: ArrayLike,
+                           normal_load: ArrayLike, *, longitudinal_slip: ArrayLike = 0.0,
+                           pressure: ArrayLike | None = None) -> FloatArray:
+        """Fx [N] = C_kappa*kappa (slip angle, inclination and load ignored, but broadcast)."""
+        k = np.asarray(longitudinal_slip, float)
+        zero = 0.0 * (np.asarray(slip_angle, float) + np.asarray(inclination, float)
+                      + np.asarray(normal_load, float))
+        return self.C_kappa * k + zero
 
     def cornering_stiffness(self, normal_load: ArrayLike, inclination: ArrayLike = 0.0, *,
                             pressure: ArrayLike | None = None) -> FloatArray:
@@ -77,4 +102,5 @@ class LinearTire(TireModel):
     def describe(self) -> dict:
         return {"model": self.name,
                 "cornering_stiffness_N_per_deg": self.C_alpha * math.pi / 180.0,
-                "camber_stiffness_N_per_deg": self.C_gamma * math.pi / 180.0}
+                "camber_stiffness_N_per_deg": self.C_gamma * math.pi / 180.0,
+                "longitudinal_stiffness_N": self.C_kappa}

@@ -114,6 +114,10 @@ _KEYS: dict[str, Bound] = {
     "axle.tire.friction_coefficient": _b(0.05, 5.0, "a friction coefficient"),
     "axle.tire.friction_load_sensitivity": _b(-1.0, 0.0, "friction change per nominal load"),
     "axle.tire.shape_factor": _b(1.0, 1.999, "the Magic Formula shape factor C"),
+    "axle.tire.longitudinal_stiffness_N": _b(100.0, 1e7, "a tyre's longitudinal slip "
+                                                         "stiffness, dFx/dkappa"),
+    "axle.tire.longitudinal_friction_ratio": _b(0.1, 10.0, "the ratio of longitudinal to "
+                                                           "lateral friction"),
     "axle.tire.pressure_Pa": _PRESSURE,
     "axle.tire.unloaded_radius_m": _TYRE_RADIUS,
     "axle.tire.vertical_rate_N_per_m": _TYRE_RATE,
