@@ -152,3 +152,154 @@ def test_cornering_stiffness_follows_the_pressure_it_is_given(model):
         fd = (tire.lateral_force(h, 0.0, fz, pressure=p)
               - tire.lateral_force(-h, 0.0, fz, pressure=p)) / (2 * h)
         np.testing.assert_allclose(tire.cornering_stiffness(fz, 0.0, pressure=p), fd, rtol=2e-6)
+
+
+# -- the longitudinal plane: every model that gives Fx(kappa) -----------------------------------
+# Loads (x nominal) the longitudinal contract is checked at. Generic_Pac02Tire.tir is held to
+# 0.5-1 x FNOMIN: with its LFZO = 0.58 its slip stiffness Kx = Fz (PKX1 + PKX2 dfz) e^(PKX3 dfz)
+# reverses sign at about 1.46 x FNOMIN (test_generic_pac02_slip_stiffness_reverses_in_the_file).
+LONGITUDINAL_LOADS = {"mf:Generic_Pac02Tire.tir": (0.5, 1.0)}
+DEFAULT_LOADS = (0.5, 1.0, 1.5)
+# |Fx(kappa = 0, alpha = 0)| / Fz allowed: zero (to rounding) for the simple models and the
+# symmetric example sets; the fitted reference files carry the longitudinal offsets
+# SHx (PHX1, PHX2) and SVx (PVX1, PVX2), which give a few per cent of the load at kappa = 0
+# (2.7 % at most over the loads above): they are held to 5 %.
+FX0_SYMMETRIC, FX0_ASYMMETRIC = 1e-12, 0.05
+
+
+@pytest.fixture(params=MODELS, ids=[m[0] for m in MODELS])
+def lmodel(request):
+    mid, make, symmetric, saturates = request.param
+    tire = make()
+    base = mid.removeprefix("mirrored:")
+    loads = tire.nominal_load_N * np.array(LONGITUDINAL_LOADS.get(base, DEFAULT_LOADS))
+    return tire, symmetric, saturates, loads
+
+
+def _fx(tire, a, fz, k):
+    return np.asarray(tire.longitudinal_force(a, 0.0, fz, longitudinal_slip=k), float)
+
+
+def test_every_model_gives_a_longitudinal_force(lmodel):
+    tire, _, _, _ = lmodel
+    assert tire.gives_longitudinal_force
+
+
+def test_no_longitudinal_force_at_zero_slip(lmodel):
+    tire, symmetric, _, loads = lmodel
+    tol = FX0_SYMMETRIC if symmetric else FX0_ASYMMETRIC
+    for fz in loads:
+        assert abs(float(_fx(tire, 0.0, fz, 0.0))) <= tol * fz
+
+
+def test_slip_stiffness_is_positive_at_zero_slip(lmodel):
+    tire, _, _, loads = lmodel
+    h = 1e-6
+    for fz in loads:
+        for a in (0.0, 3 * D):
+            slope = (_fx(tire, a, fz, h) - _fx(tire, a, fz, -h)) / (2 * h)
+            assert slope > 0, (fz, a, slope)
+
+
+def test_longitudinal_force_follows_the_sign_of_the_slip(lmodel):
+    """Driving (kappa > 0) pushes forward, braking back, with and without lateral slip; the
+    smallest slip ratio is 1e-4 for the simple models and the symmetric sets, 0.01 for the
+    fitted files (above their offset slip SHx, about 1e-3)."""
+    tire, symmetric, _, loads = lmodel
+    k = np.array([0.01, 0.02, 0.05, 0.1, 0.2, 0.3])
+    if symmetric:
+        k = np.concatenate([[1e-4, 1e-3], k])
+    for fz in loads:
+        for a in (0.0, 3 * D, -3 * D):
+            assert np.all(_fx(tire, a, fz, k) > 0)
+            assert np.all(_fx(tire, a, fz, -k) < 0)
+
+
+def _peak_slip(tire, fz, sign):
+    k = sign * np.linspace(0.0, 0.6, 6001)
+    return k[np.argmax(sign * _fx(tire, 0.0, fz, k))]
+
+
+def test_combined_slip_takes_lateral_force_away(lmodel):
+    """At a fixed slip angle |Fy| falls as |kappa| grows from 0 to the pure-slip peak of Fx:
+    monotonically for the simple saturating model and the symmetric sets; for the fitted
+    files, whose kappa-induced side force SVyk (RVY*) and shift SHyk (RHY*) can lift |Fy|
+    slightly at a small slip ratio of one sign, only at the peak itself. A linear tyre has
+    no friction limit to share: its Fy does not depend on kappa."""
+    tire, symmetric, saturates, loads = lmodel
+    for fz in loads:
+        for a in (2 * D, 5 * D, -5 * D):
+            fy0 = abs(float(tire.lateral_force(a, 0.0, fz)))
+            for sign in (1.0, -1.0):
+                if not saturates:
+                    k = sign * np.linspace(0.0, 0.3, 31)
+                    np.testing.assert_array_equal(tire.lateral_force(a, 0.0, fz,
+                                                                     longitudinal_slip=k),
+                                                  tire.lateral_force(a, 0.0, fz))
+                    continue
+                kp = _peak_slip(tire, fz, sign)
+                k = np.linspace(0.0, kp, 41)
+                fy = np.abs(tire.lateral_force(a, 0.0, fz, longitudinal_slip=k))
+                assert fy[-1] < fy0
+                if symmetric:
+                    assert np.all(np.diff(fy) <= 1e-9 * fz), (fz, a, sign)
+
+
+def test_combined_force_stays_within_the_pure_slip_peaks(lmodel):
+    """Over slip angles within +-20 deg and slip ratios within +-0.5: for the symmetric sets and
+    the simple saturating model each component stays within its own pure-slip peak (the
+    combined-slip weights are at most 1), for the fitted files the resultant stays within
+    the hypotenuse of the two peaks (their offsets lift one component a few per cent above
+    its peak). The pure-slip peaks are maxima over grids ten times finer that hold the
+    combined grid's points, so the bound is exact up to rounding. A linear tyre does not
+    saturate: nothing to bound."""
+    tire, symmetric, saturates, loads = lmodel
+    if not saturates:
+        pytest.skip("linear tyre: no saturation (Fx = C_kappa kappa, checked in closed form)")
+    a = np.radians(np.linspace(-20.0, 20.0, 81))[:, None]
+    k = np.linspace(-0.5, 0.5, 201)[None, :]
+    for fz in loads:
+        f = tire.forces(a, 0.0, fz, longitudinal_slip=k)
+        px = np.max(np.abs(_fx(tire, 0.0, fz, np.linspace(-1.0, 1.0, 4001))))
+        py = np.max(np.abs(tire.lateral_force(np.radians(np.linspace(-20.0, 20.0, 801)), 0.0,
+                                              fz)))
+        if symmetric:
+            assert np.max(np.abs(f.fx)) <= px * (1 + 1e-12)
+            assert np.max(np.abs(f.fy)) <= py * (1 + 1e-12)
+        else:
+            assert np.max(np.hypot(f.fx, f.fy)) <= math.hypot(px, py)
+
+
+def _second_difference(f, h):
+    return abs(float(f(h) - 2.0 * f(0.0) + f(-h)))
+
+
+def test_longitudinal_force_is_smooth_for_newton(lmodel):
+    """The drive's Newton steps take forward differences in kappa: Fx has no kink in kappa at
+    kappa = 0 (with and without lateral slip) nor in alpha through alpha = 0 at a fixed
+    kappa. A kink (a jump J in slope) gives second differences J h that halve with h; a
+    smooth curve's (f'' h^2) quarter: the second difference at h/2 is held to 0.3 of that
+    at h (h = 1e-4), above a floor of 1e-11 Fz for a curve straight to rounding."""
+    tire, _, _, loads = lmodel
+    h = 1e-4
+    for fz in loads:
+        curves = [lambda x, a=a: _fx(tire, a, fz, x) for a in (0.0, 3 * D)]
+        curves += [lambda x, k=k: _fx(tire, x, fz, k) for k in (0.02, -0.05)]
+        for f in curves:
+            assert _second_difference(f, h / 2) <= 0.3 * _second_difference(f, h) + 1e-11 * fz
+
+
+def test_generic_pac02_slip_stiffness_reverses_in_the_file():
+    """Why the contract holds Generic_Pac02Tire.tir to 0.5-1 x FNOMIN: its slip stiffness
+    Kx = Fz (PKX1 + PKX2 dfz) exp(PKX3 dfz) LKX (Pacejka 2012, eq. 4.E15), with
+    dfz = (Fz - Fz0')/Fz0' and Fz0' = LFZO FNOMIN, is zero at dfz = -PKX1/PKX2: the file's
+    own Fx(kappa) slope changes sign there."""
+    tire = MagicFormula.from_tir(data("Generic_Pac02Tire.tir"))
+    p = tire.params
+    fz0p = p["LFZO"] * p["FNOMIN"]
+    fz_zero = fz0p * (1.0 - p["PKX1"] / p["PKX2"])
+    assert 1.3 * p["FNOMIN"] < fz_zero < p["FZMAX"]
+    h = 1e-6
+    for fz, sign in ((0.97 * fz_zero, 1.0), (1.03 * fz_zero, -1.0)):
+        slope = (_fx(tire, 0.0, fz, h) - _fx(tire, 0.0, fz, -h)) / (2 * h)
+        assert sign * slope > 0
