@@ -163,7 +163,7 @@ DEFAULT_LOADS = (0.5, 1.0, 1.5)
 # |Fx(kappa = 0, alpha = 0)| / Fz allowed: zero (to rounding) for the simple models and the
 # symmetric example sets; the fitted reference files carry the longitudinal offsets
 # SHx (PHX1, PHX2) and SVx (PVX1, PVX2), which give a few per cent of the load at kappa = 0
-# (2.7 % at most over the loads above): they are held to 5 %.
+# (2.2 % at most over the loads above, MagicFormula52 at 1.5 FNOMIN): they are held to 5 %.
 FX0_SYMMETRIC, FX0_ASYMMETRIC = 1e-12, 0.05
 
 
@@ -283,8 +283,8 @@ def test_longitudinal_force_is_smooth_for_newton(lmodel):
     tire, _, _, loads = lmodel
     h = 1e-4
     for fz in loads:
-        curves = [lambda x, a=a: _fx(tire, a, fz, x) for a in (0.0, 3 * D)]
-        curves += [lambda x, k=k: _fx(tire, x, fz, k) for k in (0.02, -0.05)]
+        curves = [lambda x, a=a, fz=fz: _fx(tire, a, fz, x) for a in (0.0, 3 * D)]
+        curves += [lambda x, k=k, fz=fz: _fx(tire, x, fz, k) for k in (0.02, -0.05)]
         for f in curves:
             assert _second_difference(f, h / 2) <= 0.3 * _second_difference(f, h) + 1e-11 * fz
 

@@ -116,8 +116,15 @@ class LoadSensitiveTire(TireModel):
                   (1.0 <= cs < 2.0, "shape factor must be in [1, 2)"),
                   (ck0 > 0, "longitudinal stiffness must be > 0"),
                   (rx > 0, "longitudinal friction ratio must be > 0")]
+        values = {"nominal load": fz0, "cornering stiffness": c0, "friction coefficient": mu0,
+                  "friction load sensitivity": mu1, "stiffness peak load": fzc,
+                  "camber stiffness": cg0, "shape factor": cs, "longitudinal stiffness": ck0,
+                  "longitudinal friction ratio": rx}
+        for what, v in values.items():
+            if not math.isfinite(v):
+                raise ValueError(f"{what} must be finite, got {v}")
         for ok, msg in checks:
-            if not (ok and all(map(math.isfinite, (fz0, c0, mu0, mu1, fzc, cg0, cs, ck0, rx)))):
+            if not ok:
                 raise ValueError(msg)
         self.nominal_load_N = fz0
         self.C0, self.mu0, self.mu1, self.Fzc, self.Cg0, self.Cs = c0, mu0, mu1, fzc, cg0, cs
