@@ -215,6 +215,28 @@ def test_longitudinal_force_follows_the_sign_of_the_slip(lmodel):
             assert np.all(_fx(tire, a, fz, -k) < 0)
 
 
+def test_forces_agree_with_the_single_calls_at_combined_slip(lmodel):
+    """``forces`` (which models override to share terms) gives the numbers of
+    ``longitudinal_force`` and ``lateral_force`` at combined slip, and the mirrored tyre is
+    the reflection there too (Fy, Mz flip with alpha and gamma, Fx does not)."""
+    tire, _, _, loads = lmodel
+    a = np.radians(np.array([-6.0, -1.0, 0.0, 2.0, 7.0]))[:, None]
+    k = np.array([-0.15, -0.02, 0.0, 0.03, 0.2])[None, :]
+    g = 0.02
+    m = tire.mirrored()
+    for fz in loads:
+        f = tire.forces(a, g, fz, longitudinal_slip=k)
+        np.testing.assert_allclose(f.fx, tire.longitudinal_force(a, g, fz, longitudinal_slip=k),
+                                   rtol=1e-12, atol=1e-9)
+        np.testing.assert_allclose(f.fy, tire.lateral_force(a, g, fz, longitudinal_slip=k),
+                                   rtol=1e-12, atol=1e-9)
+        fm = m.forces(a, g, fz, longitudinal_slip=k)
+        fr = tire.forces(-a, -g, fz, longitudinal_slip=k)
+        np.testing.assert_allclose(fm.fx, fr.fx, rtol=1e-12, atol=1e-9)
+        np.testing.assert_allclose(fm.fy, -fr.fy, rtol=1e-12, atol=1e-9)
+        np.testing.assert_allclose(fm.mz, -fr.mz, rtol=1e-12, atol=1e-9)
+
+
 def _peak_slip(tire, fz, sign):
     k = sign * np.linspace(0.0, 0.6, 6001)
     return k[np.argmax(sign * _fx(tire, 0.0, fz, k))]

@@ -18,7 +18,7 @@ negative force as for ``LinearTire``):
   and ``B = C / (Cs mu Fz)`` so the slope at zero is exactly -C(Fz).
 
 Longitudinal and combined slip (the slip ratio kappa, ISO: > 0 driving, < 0
-braking), by the normalised-slip ("similarity") construction of Pacejka, *Tyre and
+braking), by the normalised-slip ("similarity") construction of Pacejka, *Tire and
 Vehicle Dynamics*, 3rd ed. (2012), ch. 4 (the similarity method: combined-slip forces from
 the pure-slip curves through slips normalised by their stiffness and friction), on the
 friction-ellipse bound of ch. 3 (the brush model: at combined slip the resultant force is
