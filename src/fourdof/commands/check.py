@@ -80,8 +80,9 @@ def _tire_text(d: dict[str, Any]) -> str:
 
 
 def _longitudinal_lines(lo: dict[str, Any]) -> list[str]:
-    """The ``[brakes]``, ``[drive]`` and ``[aero.map]`` lines (data loaded and checked; the
-    solver's longitudinal plane that uses them is not built yet)."""
+    """The ``[brakes]``, ``[drive]`` and ``[aero.map]`` lines (the brakes and the drive are
+    used by the solve at a_x != 0 and with drive = "combined"; the aero map is loaded and
+    checked, not used by the solve yet)."""
     out = []
     br = lo.get("brakes")
     if br:
@@ -118,9 +119,12 @@ def _longitudinal_lines(lo: dict[str, Any]) -> list[str]:
         elif st:
             line += "; the static ride height is outside the map"
         out.append(line)
-    if out:
-        out.append("  (loaded and checked; the solver does not use brakes, drive or the aero "
-                   "map yet)")
+    if br or dr:
+        out.append("  (brakes and drive: used by the solve at a_x ≠ 0 (solve --ax); the drive "
+                   "also with --drive combined)")
+    if am:
+        out.append("  (aero map: loaded and checked; the solve does not use it yet, it takes "
+                   "the constant [aero] coefficients)")
     return out
 
 

@@ -6,7 +6,8 @@ corner type has them), the travel sweep of each corner (camber, toe-in,
 scrub, spring and bar installation ratios, jacking angle) and the roll
 centre's height and lateral position vs body roll and vs body heave. With ``--anti``, the
 axle's anti-geometry too (anti-dive / anti-lift / anti-squat and the side-view instant centre,
-at static and across travel; ``fourdof.kinematics.anti``; not used by the solver yet).
+at static and across travel; ``fourdof.kinematics.anti``; the solve uses the same geometry
+at a_x != 0, with the car's own ``[brakes]`` balance rather than this command's default).
 """
 
 from __future__ import annotations
@@ -240,7 +241,8 @@ def format_anti(rep: dict, axle: str) -> str:
     lines = [f"\n{axle} anti-geometry ({source}; brakes "
              f"{'inboard' if an['brakes_inboard'] else 'outboard'}; brake share "
              f"{an['brake_share']:.3f}, drive share {an['drive_share']:.3f}, L "
-             f"{an['wheelbase_m']:.3f} m, h {an['cg_height_m']:.3f} m; not in the solve yet)",
+             f"{an['wheelbase_m']:.3f} m, h {an['cg_height_m']:.3f} m; the solve at a_x ≠ 0 uses this "
+             "geometry with the car's own [brakes] balance)",
              f"{'travel mm':>10} " + " ".join(f"{k.replace('_percent', ' %'):>20}" for k in names)
              + (f" {'SVIC ahead mm':>14} {'SVIC height mm':>15}" if "svic_height_m" in an else "")]
     for i, t in enumerate(an["travel_m"]):

@@ -1,8 +1,10 @@
 """Anti-geometry: anti-dive, anti-squat and anti-lift from the side view of each corner.
 
-Pure physics of the kinematics block; the solver does not use it yet (the longitudinal plane
-of issue 18 will take ``pitch_force_line_tan`` from here, as the lateral plane takes the
-front-view ``force_line_tan``).
+Pure physics of the kinematics block. The solver's longitudinal plane (a_x != 0, or
+drive = "combined") takes each corner's side-view reaction line from here
+(``corner_reaction_tables``: the braking and the drive line's slope against travel, chosen by
+the sign of the corner's Fx), as the lateral plane takes the front-view ``force_line_tan``;
+the roll block turns it into the longitudinal jacking (``fourdof.roll.longitudinal``).
 
 Conventions (ISO 8855 vehicle frame: x forward, z up, y left; a_x > 0 accelerating; pitch
 about +y, nose down positive; ``Fx`` the road's longitudinal force on a tyre, > 0 driving,

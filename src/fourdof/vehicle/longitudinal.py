@@ -2,8 +2,11 @@
 ``[drive]`` (with ``[drive.torque_curve]``), into the pure blocks ``fourdof.aero``,
 ``fourdof.brakes`` and ``fourdof.powertrain``; and their summary for ``fourdof check``.
 
-The solver does not use these yet (the longitudinal plane is not built): a car with them
-solves exactly as without them. The format is in ``docs/vehicle_file.md``.
+The solver's longitudinal plane uses the brakes and the drive at a_x != 0 and with
+drive = "combined" (``fourdof.solver.assembly``); at a_x = 0 without drive = "combined" a car
+with them solves exactly as without them. The aero map is loaded and checked but not used by
+the solver yet (the constant ``[aero]`` coefficients are). The format is in
+``docs/vehicle_file.md``.
 """
 
 from __future__ import annotations

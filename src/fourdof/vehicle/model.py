@@ -167,8 +167,10 @@ class Vehicle:
     chassis_torsional_stiffness_N_m_per_rad: float = math.inf
     aero: Aero = field(default_factory=Aero)
     steering: Steering = field(default_factory=Steering)
-    #: the longitudinal plane's data (``[aero.map]``, ``[brakes]``, ``[drive]``), loaded and
-    #: checked but not used by the solver yet; None where the file has no such section
+    #: the longitudinal plane's data (``[aero.map]``, ``[brakes]``, ``[drive]``); None where
+    #: the file has no such section. The solver uses the brakes and the drive at a_x != 0 and
+    #: with drive = "combined"; the aero map is loaded and checked, not used yet (constant
+    #: ``aero`` coefficients)
     aero_map: Any = field(default=None, compare=False)
     brakes: Any = field(default=None, compare=False)
     drive: Any = field(default=None, compare=False)
