@@ -88,3 +88,46 @@ def test_next_to_nothing_of_the_front_gain_goes_through_the_links(point):
     assert lt["elastic"] > lt["unsprung"] > 0.0  # the springs most of it, the unsprung the rest
     assert lt["geometric"] + lt["elastic"] + lt["unsprung"] == pytest.approx(lt["total"],
                                                                               abs=1e-9)
+
+
+CARS = ("formula_ford_a", "formula_ford_b", "cart_indy", "imsa_gts", "winston_cup")
+
+
+def _example_command(car: str) -> list[str]:
+    """The ``fourdof solve ... --ax`` command of the example README's brakes-and-drive section."""
+    text = (REPO / "examples" / car / "README.md").read_text(encoding="utf-8")
+    part = text.split("\n## Brakes", 1)[1]
+    cmds = [line for line in part.splitlines() if line.startswith("fourdof solve ")]
+    assert len(cmds) == 1, cmds
+    args = shlex.split(cmds[0])[1:]
+    assert args[1] == f"examples/{car}/vehicle.toml" and "--ax" in args
+    return args
+
+
+@pytest.mark.parametrize("car", CARS)
+def test_each_example_readmes_braking_command_is_solved(car, capsys, monkeypatch):
+    monkeypatch.chdir(REPO)  # the README's path is relative to the repository
+    args = _example_command(car)
+    assert main(args) == 0
+    assert f"a_x {_value(args, '--ax'):.3f} g: converged" in capsys.readouterr().out
+
+
+def _straight(car: str):
+    args = _example_command(car)
+    v = fourdof.load_vehicle(REPO / args[1])
+    return fourdof.solve(v, ay=_value(args, "--ay") * G0, speed=_value(args, "--speed"),
+                         ax=_value(args, "--ax") * G0)
+
+
+def test_the_formula_ford_a_readme_next_to_none_through_the_links():
+    res = _straight("formula_ford_a")
+    for axle in ("front", "rear"):
+        lt = res.axles[axle]["longitudinal_load_transfer_N"]
+        assert abs(lt["geometric"]) < 0.01 * abs(lt["total"]), axle
+
+
+def test_the_winston_cup_readme_level_rear_reaction_lines():
+    res = _straight("winston_cup")
+    assert [res.corners[c]["reaction_line_tan"] for c in ("RL", "RR")] == [0.0, 0.0]
+    assert res.axles["rear"]["longitudinal_load_transfer_N"]["geometric"] == 0.0
+    assert res.corners["FL"]["reaction_line_tan"] != 0.0  # the front's wishbones give one
