@@ -17,6 +17,7 @@ METHODS = ("newton", "fixed-point")
 LOADS = ("full", "rigid_split", "static")
 KINEMATICS = ("full", "static")
 DRIVES = ("reported", "combined")
+AEROS = ("constant", "map")
 
 MAX_TOLERANCE = 1e-3
 """Largest accepted tolerance on the scaled residuals: a looser one can pass a starting
@@ -33,7 +34,7 @@ def _quoted(choices: tuple[str, ...]) -> str:
 def check_solve_options(*, method: str = "newton", tolerance: float = 1e-9,
                         max_iterations: int | None = None, relaxation: float = 1.0,
                         loads: str = "full", kinematics: str = "full",
-                        drive: str = "reported") -> None:
+                        drive: str = "reported", aero: str = "constant") -> None:
     """Refuse solve options that cannot mean what they say: one ``InputError`` sentence whose
     ``key`` is the field (``SolveOptions`` raises it; the CLI names the flag)."""
     if method not in METHODS:
@@ -47,6 +48,8 @@ def check_solve_options(*, method: str = "newton", tolerance: float = 1e-9,
     if drive not in DRIVES:
         raise InputError(f"drive '{drive}' is not known, expected {_quoted(DRIVES)}",
                          key="drive")
+    if aero not in AEROS:
+        raise InputError(f"aero '{aero}' is not known, expected {_quoted(AEROS)}", key="aero")
     if kinematics not in KINEMATICS:
         raise InputError(f"found kinematics '{kinematics}', expected {_quoted(KINEMATICS)}",
                          key="kinematics")

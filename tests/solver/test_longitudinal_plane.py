@@ -247,3 +247,32 @@ def test_the_cli_solves_a_braking_point_and_refuses_a_bad_ax(capsys):
     assert "a_x -0.800 g" in out and "longitudinal force [N]" in out and "on a straight" in out
     assert main(["solve", car_file, "--ay", "1", "--speed", "30", "--ax", "nan"]) == 2
     assert "--ax" in capsys.readouterr().err
+
+
+def test_the_aero_map_feeds_the_solved_ride_heights_back_into_the_loads():
+    v = fourdof.load_vehicle(REPO / "examples" / "cart_indy" / "vehicle.toml")
+    const = fourdof.solve(v, ay=12.0, speed=30.0, ax=-5.0)
+    res = fourdof.solve(v, ay=12.0, speed=30.0, ax=-5.0, aero="map")
+    _invariants(v, res)
+    # the downforce is the map's own at static ride height + the solved heave
+    rh = [0.5 * sum(a.ride_height_m) for a in v.axles]
+    hf, hr = res.body["heave_front_m"], res.body["heave_rear_m"]
+    f = v.aero_map.forces_N(30.0, rh[0] + hf, rh[1] + hr)
+    assert not np.any(f.clamped)  # inside the map at this speed
+    assert res.axles["front"]["downforce_N"] == pytest.approx(float(f.front_N), rel=1e-12)
+    assert res.axles["rear"]["downforce_N"] == pytest.approx(float(f.rear_N), rel=1e-12)
+    assert res.balance["drag_N"] == pytest.approx(float(f.drag_N), rel=1e-12)
+    # the car sits lower than static, where this map gives more front downforce than the
+    # constant coefficients (which are the map's at static ride height)
+    static = v.aero_map.forces_N(30.0, rh[0], rh[1])
+    assert float(static.front_N) == pytest.approx(float(v.aero.downforce_N(30.0)[0]), rel=1e-9)
+    assert hf < 0
+    assert res.axles["front"]["downforce_N"] > const.axles["front"]["downforce_N"]
+    assert res.options["aero"] == "map"
+
+
+def test_the_aero_map_option_needs_a_map_in_one_sentence():
+    v = fourdof.load_vehicle(REPO / "examples" / "formula_ford_a" / "vehicle.toml")
+    with pytest.raises(InputError) as e:
+        fourdof.solve(v, ay=9.0, speed=30.0, aero="map")
+    assert "[aero.map]" in str(e.value) and "\n" not in str(e.value)

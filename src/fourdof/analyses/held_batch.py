@@ -72,7 +72,8 @@ def solve_held_batch(vehicle, ays, *, options, radius_m: float | None = None,
     """
     ays = [float(a) for a in ays]
     out: list = [None] * len(ays)
-    if not ays or options.method != "newton" or options.drive != "reported":
+    if not ays or options.method != "newton" or options.drive != "reported" or \
+            options.aero != "constant":
         return out
     t0 = time.perf_counter()
     asm = get_assembly(vehicle, options)

@@ -408,7 +408,7 @@ def held_batch(vehicle, options, *, radius_m: float | None = None,
     ``speed_m_s`` [m/s] (``fourdof.analyses.held_batch.solve_held_batch``); None for options the
     stacked Newton does not solve (fixed-point, combined drive: one point at a time)."""
     options = search_options(options)
-    if options.method != "newton" or options.drive != "reported":
+    if options.method != "newton" or options.drive != "reported" or options.aero != "constant":
         return None
 
     def batch(ays, start, highest_only=False):

@@ -48,6 +48,9 @@ def add_solver(p: argparse.ArgumentParser) -> None:
     p.add_argument("--drive", choices=("reported", "combined"), default="reported",
                    help="'combined': the driven tyres carry the drive force that holds speed, "
                         "with combined slip (default: the drive force is only reported)")
+    p.add_argument("--aero", choices=("constant", "map"), default="constant",
+                   help="'map': downforce and drag from the vehicle file's [aero.map] at the "
+                        "solved ride heights (default: the constant [aero] coefficients)")
 
 
 def flagged(exc: InputError, default: str) -> InputError:
@@ -79,9 +82,9 @@ def check_solver_args(args: argparse.Namespace) -> None:
 
 _ABSENT = object()
 _SOLVER_FIELDS = ("method", "relaxation", "tolerance", "max_iterations", "freeze_motion_ratio",
-                  "aligning_moment", "drive")
+                  "aligning_moment", "drive", "aero")
 #: the fields with a range or a choice
-_CHECKED_FIELDS = ("method", "relaxation", "tolerance", "max_iterations", "drive")
+_CHECKED_FIELDS = ("method", "relaxation", "tolerance", "max_iterations", "drive", "aero")
 
 
 def _solver_fields(args: argparse.Namespace) -> dict:

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import InputError
 from ..kinematics.base import AxleChannels
 from ..solver.assembly import Assembly, TireGroup, group_tire_forces
 from ..solver.state import STATE
@@ -175,6 +176,10 @@ class SetupStack(Assembly):
         self.steered = m0.steered
         self.linkage_steer, self.parametric_steer = m0.linkage_steer, m0.parametric_steer
         self._lon = None  # the longitudinal plane: single points only (``Assembly``)
+        if m0.options.aero != "constant":
+            raise InputError("aero = 'map' is solved one setup at a time, not as a stack",
+                             key="aero")
+        self._aero_map = None
         self.axles = m0.axles
         self.alignment_offset = m0.alignment_offset  # a stack of members: (None, None)
 

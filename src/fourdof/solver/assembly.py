@@ -144,6 +144,8 @@ class Assembly:
                        1.0),
             side_by_side(*(_number(st.roll_centre_height_m) for st in st0)))
         self._aero_cache: dict[float, tuple] = {}
+        # the aero map at the solved ride heights (options.aero = "map"), else None
+        self._aero_map = _aero_map(vehicle, self.options)
         if self.options.drive == "combined":
             self._longitudinal_plane()
 
@@ -270,6 +272,16 @@ class Assembly:
         camber, gamma = np.empty((2, nr, 4))
         wheel.wheel_angles(k3[:, :, CH.camber], X2[:, STATE.roll], body_on, camber, gamma)
         camber, gamma = camber.reshape(shape4), gamma.reshape(shape4)
+        # aero: constant coefficients, or the map at the ride heights (static + heave)
+        if self._aero_map is None:
+            df, dr_ = self._downforce(V)
+            drag, aero_clamped = None, False
+        else:
+            amap, rh0 = self._aero_map
+            f = amap.forces_N(np.broadcast_to(np.asarray(V, float), lead),
+                              rh0[0] + X[..., STATE.heave_front], rh0[1] + X[..., STATE.heave_rear])
+            df, dr_, drag = f.front_N, f.rear_N, f.drag_N
+            aero_clamped = f.clamped
         # tyre block
         fz_t = np.maximum(Fz, 0.0)
         fy, mz = self.tire_forces(alpha, gamma, fz_t)
@@ -279,7 +291,8 @@ class Assembly:
             # the longitudinal plane: the x balance's demand shared by the brakes or the
             # differential, each wheel's slip ratio for its share (``tire.drive``)
             lon = self._longitudinal_forces(alpha, gamma, fz_t, steer, fy, beta, a,
-                                            np.broadcast_to(np.asarray(a_t, float), lead), V, r)
+                                            np.broadcast_to(np.asarray(a_t, float), lead), V, r,
+                                            drag)
             fx, fy, kappa = lon["fx"], lon["fy"], lon["kappa"]
             fx_rows = np.ascontiguousarray(fx).reshape(nr, 4)
         else:
@@ -304,7 +317,6 @@ class Assembly:
             lon["ax_pitch"] = np.broadcast_to(lon["a_t"] * np.cos(beta), lead)
             lon["residual_N"] = balance.longitudinal_balance_residual_N(
                 fx_v.reshape(shape4), lon["drag_N"], self.m, lon["ax_vehicle"])
-        df, dr_ = self._downforce(V)
         # roll / load-transfer block (with springs & bars and chassis): the lateral force
         # through each corner's links, its jacking load and the unsprung load transfer
         c0, c1 = chs
@@ -351,7 +363,9 @@ class Assembly:
             fz_model = np.empty((nr, 4))
             roll.body_residuals(kc.body, dq, jack, unspr, y_rows, X2[:, STATE.roll], rc,
                                 np.ascontiguousarray(torsion).reshape(nr, 2), ay_rows,
-                                row_matrix(self.__dict__.setdefault("_rows_c", {}), (df, dr_)),
+                                (row_matrix(self.__dict__.setdefault("_rows_c", {}), (df, dr_))
+                                 if self._aero_map is None else np.ascontiguousarray(
+                                     np.stack([df, dr_], -1).reshape(nr, 2))),
                                 R2[:, STATE.vertical_force], R2[:, STATE.pitch_moment], rr,
                                 fz_model)
             rr = rr.reshape(lead + (2,))
@@ -385,7 +399,9 @@ class Assembly:
                        fx_v=fx_v, mz=mz, travel=travel, dq=dq, jack=jack, unsprung=unspr,
                        y_cp=y_cp, Fz=Fz, f_link=f_link, downforce=(df, dr_), channels=chs,
                        fx=np.zeros(fy.shape) if kappa is None else fx, kappa=kappa,
-                       ay_vehicle=ay_rows.reshape(lead), longitudinal=lon)
+                       ay_vehicle=ay_rows.reshape(lead), longitudinal=lon,
+                       drag_N=self.aero.drag_N(V) if drag is None else drag,
+                       aero_map_clamped=aero_clamped)
 
     def _longitudinal_plane(self) -> dict:
         """The longitudinal plane's constants, built on first use: each wheel's brake share
@@ -461,14 +477,16 @@ class Assembly:
                 travel[..., 2 * i], travel[..., 2 * i + 1], fx[..., 2 * i], fx[..., 2 * i + 1])
         return out
 
-    def _longitudinal_forces(self, alpha, gamma, fz, steer, fy, beta, a_n, a_t, V, r) -> dict:
+    def _longitudinal_forces(self, alpha, gamma, fz, steer, fy, beta, a_n, a_t, V, r,
+                             drag=None) -> dict:
         """The wheels' longitudinal forces and their combined-slip lateral forces (..., 4):
         the x balance's demand (``tire.drive.longitudinal_force_demand_N``) shared by the
         brakes (demand < 0) or the differential, each wheel's slip ratio for its share, and
         the flags of what cannot be given (a saturated wheel, the drive's largest tractive
         force, an axle's brake torque limit)."""
         lp = self._longitudinal_plane()
-        drag = self.aero.drag_N(V)
+        if drag is None:  # constant coefficients (else the map's, at the ride heights)
+            drag = self.aero.drag_N(V)
         pt = lp["powertrain"]
         fy_free, kappa, scale = fy, None, self.W
         for _ in range(drive.MAX_DEMAND_PASSES):
@@ -650,6 +668,29 @@ def linkage_steer(kin, steered, source_file=None) -> tuple[tuple, tuple]:
                 raise InputError(f"the steer grid cannot be built: {exc}", file=source_file,
                                  key=f"{('front', 'rear')[i]}.kinematics.rack_range_mm") from None
     return link, tuple(bool(steered[i] and not link[i]) for i in range(2))
+
+
+def _aero_map(vehicle, options: SolveOptions):
+    """(the vehicle's ``AeroMap``, its static (front, rear) ride heights [m]) where the options
+    ask for the map; None for constant coefficients. A map needs the full load model and the
+    axles' static ride heights (one sentence otherwise)."""
+    if options.aero != "map":
+        return None
+    if vehicle.aero_map is None:
+        raise InputError("aero = 'map' needs an [aero.map] table in the vehicle file",
+                         file=vehicle.source_file, key="aero.map")
+    if options.loads != "full":
+        raise InputError(f"aero = 'map' needs the full load model (loads = 'full'), found "
+                         f"loads = '{options.loads}'", key="aero")
+    rh = []
+    for a in (vehicle.front, vehicle.rear):
+        sides = a.ride_height_m  # (left, right) [m]
+        if any(h is None for h in sides):
+            raise InputError(f"aero = 'map' needs the static ride heights: {a.name}."
+                             "ride_height_m is not given", file=vehicle.source_file,
+                             key=f"{a.name}.ride_height_m")
+        rh.append(0.5 * (sides[0] + sides[1]))  # the axle's centreline ride height
+    return vehicle.aero_map, (float(rh[0]), float(rh[1]))
 
 
 def get_assembly(vehicle, options: SolveOptions) -> Assembly:

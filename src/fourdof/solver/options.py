@@ -41,6 +41,9 @@ class SolveOptions:
             tyres run free-rolling) or "combined" (the driven wheels carry it, split
             equally as by an open differential, and their lateral force is the
             tyre model's combined-slip value at the longitudinal slip that gives it)
+    aero : "constant" (default: the [aero] coefficients) or "map" (the vehicle file's
+           [aero.map]: downforce front and rear and drag at the solved front and rear ride
+           heights, static ride height + heave, so the platform feeds back into the loads)
     raise_on_failure : raise ConvergenceError (default) or return a result flagged not converged
     """
 
@@ -53,13 +56,15 @@ class SolveOptions:
     freeze_motion_ratio: bool = False
     aligning_moment: bool = False
     drive: str = "reported"
+    aero: str = "constant"
     raise_on_failure: bool = True
 
     def __post_init__(self) -> None:
         # the ranges and choices are ``fourdof.solve_ranges``'s, which the CLI checks too
         check_solve_options(method=self.method, tolerance=self.tolerance,
                             max_iterations=self.max_iterations, relaxation=self.relaxation,
-                            loads=self.loads, kinematics=self.kinematics, drive=self.drive)
+                            loads=self.loads, kinematics=self.kinematics, drive=self.drive,
+                            aero=self.aero)
 
 
 @dataclass(frozen=True)

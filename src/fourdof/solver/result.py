@@ -109,7 +109,7 @@ class SolveResult:
                 "longitudinal_acceleration_g": op.longitudinal_acceleration_m_s2 / G0},
             converged=bool(rec.converged), convergence=rec, state=np.array(X, float),
             limits=limits,
-            options={"method": o.method, "loads": o.loads, "drive": o.drive,
+            options={"method": o.method, "loads": o.loads, "drive": o.drive, "aero": o.aero,
                      "kinematics": o.kinematics, "freeze_motion_ratio": o.freeze_motion_ratio,
                      "relaxation": o.relaxation},
             details=dict(d), _source=(asm, op, R),
@@ -170,7 +170,6 @@ def _tables(asm, op, X, R, d: dict) -> dict:
     """The result's tables at state X from the blocks' outputs ``d`` there (residuals R):
     body, corners, axles, balance and the tyres' range notes. Adds the springs block's
     breakdown of the elastic forces to ``d`` as ``d["elastic"]``."""
-    v = asm.vehicle
     corners = {}
     chs = d["channels"]  # the kinematics block's packed state at the solution
     # the springs & bars block's breakdown of the elastic forces (spring, bar, stop)
@@ -286,7 +285,7 @@ def _tables(asm, op, X, R, d: dict) -> dict:
     beta = x["body_slip"]
     a = op.lateral_acceleration_m_s2
     a_t = op.longitudinal_acceleration_m_s2
-    drag = float(v.aero.drag_N(op.speed_m_s))
+    drag = float(d["drag_N"])  # the aero's: constant coefficients, or the map's
     ax_v, ay_v = (float(q) for q in balance.vehicle_frame_acceleration(a, a_t, beta))
     fx_v = float(np.sum(d["fx_v"]))
     fy_sum = float(np.sum(d["fy_v"]))
@@ -314,6 +313,9 @@ def _tables(asm, op, X, R, d: dict) -> dict:
         "longitudinal_acceleration_vehicle_m_s2": ax_v,
     }
     notes = []
+    if np.any(d.get("aero_map_clamped", False)):
+        notes.append("aero map: a ride height lies outside the map; its coefficients are held "
+                     "at the map's edge there")
     for i, name in enumerate(CORNERS):
         t = asm.axles[i // 2].tires[i % 2]
         chk = getattr(t, "out_of_range", None)
