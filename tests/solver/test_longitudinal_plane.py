@@ -276,3 +276,22 @@ def test_the_aero_map_option_needs_a_map_in_one_sentence():
     with pytest.raises(InputError) as e:
         fourdof.solve(v, ay=9.0, speed=30.0, aero="map")
     assert "[aero.map]" in str(e.value) and "\n" not in str(e.value)
+
+
+def test_the_held_batch_solves_combined_points_as_the_single_solves_do():
+    from fourdof.analyses.held_batch import solve_held_batch
+    from fourdof.analyses.limits import search_options
+
+    v = fourdof.load_vehicle(REPO / "examples" / "formula_ford_a" / "vehicle.toml")
+    o = search_options(None)
+    ays, axs = [9.0, 6.0, 0.0, 3.0, 0.0], [-3.0, -6.0, -9.0, 2.0, 1.5]
+    out = solve_held_batch(v, ays, options=o, speed_m_s=30.0, axs=axs)
+    for ay, ax, r in zip(ays, axs, out, strict=True):
+        one = fourdof.solve(v, ay=ay, speed=30.0, ax=ax, options=o)
+        assert r is not None and r.converged
+        # the same Newton on a stack of one: the same answer to well inside the tolerance
+        assert np.max(np.abs(r.state - one.state) / np.maximum(np.abs(one.state), 1.0)) < 1e-9
+        assert r.operating_point["longitudinal_acceleration_m_s2"] == ax
+    # a point past the front's lock is not held by the batch either
+    past = solve_held_batch(v, [0.0], options=o, speed_m_s=30.0, axs=[-30.0])
+    assert past == [None]

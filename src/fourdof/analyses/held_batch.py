@@ -59,7 +59,8 @@ MAX_ITERATIONS = 8
 
 def solve_held_batch(vehicle, ays, *, options, radius_m: float | None = None,
                      speed_m_s: float | None = None, start=None,
-                     max_iterations: int = MAX_ITERATIONS, highest_only: bool = False) -> list:
+                     max_iterations: int = MAX_ITERATIONS, highest_only: bool = False,
+                     axs=None) -> list:
     """Solve the points at lateral accelerations ``ays`` [m/s^2] together (module docstring).
 
     ``radius_m`` [m] or ``speed_m_s`` [m/s] is held; ``options`` the SolveOptions (Newton,
@@ -68,9 +69,12 @@ def solve_held_batch(vehicle, ays, *, options, radius_m: float | None = None,
     start estimate, ``Assembly.initial_state``). Returns one entry per point: the held ``SolveResult``
     (as ``solve`` builds it) or ``None`` where the caller must solve the point itself.
     ``highest_only``: return only the highest-|ay| held point (the others as ``None``), which
-    saves building the results nobody asks for.
+    saves building the results nobody asks for. ``axs``: the points' longitudinal
+    accelerations [m/s^2] (None: steady cornering; with them, ``ay`` 0 at a held speed is a
+    straight).
     """
     ays = [float(a) for a in ays]
+    axs = None if axs is None else [float(a) for a in axs]
     out: list = [None] * len(ays)
     if not ays or options.method != "newton" or options.drive != "reported" or \
             options.aero != "constant":
@@ -80,7 +84,8 @@ def solve_held_batch(vehicle, ays, *, options, radius_m: float | None = None,
     ops, idx = [], []
     for k, a in enumerate(ays):
         try:
-            ops.append(OperatingPoint.from_any(a, speed_m_s, radius_m))
+            ops.append(OperatingPoint.from_any(a, speed_m_s, radius_m,
+                                               None if axs is None else axs[k]))
             idx.append(k)
         except InputError:  # a point the search may never reach (e.g. past the speed range)
             continue
@@ -89,6 +94,7 @@ def solve_held_batch(vehicle, ays, *, options, radius_m: float | None = None,
     m = len(ops)
     A = np.array([o.lateral_acceleration_m_s2 for o in ops])
     V = np.array([o.speed_m_s for o in ops])
+    AX = None if axs is None else np.array([o.longitudinal_acceleration_m_s2 for o in ops])
     if start is None:
         X = asm.initial_states(*(np.array([getattr(o, f) for o in ops]) for f in
                                  ("lateral_acceleration_m_s2", "speed_m_s", "radius_m")))
@@ -102,21 +108,23 @@ def solve_held_batch(vehicle, ays, *, options, radius_m: float | None = None,
     with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
         X, norm, _, _, _, recs = newton_stacked(
             stack, [asm], A, V, X[None], options, max_iterations=max_iterations,
-            give_up_descent=MIN_DESCENT, broyden=False, records=True)
+            give_up_descent=MIN_DESCENT, broyden=False, records=True, AX=AX)
     X, recs = X[0], recs[0]
     share = (time.perf_counter() - t0) / m
     conv = np.nonzero(norm[0] < tol)[0]
     if conv.size == 0:
         return out
     try:  # the blocks' outputs at every converged state, in one call
-        Rc, dc = asm.evaluate(X[conv], ArrayPoint(A[conv], V[conv]), full=True)
+        Rc, dc = asm.evaluate(X[conv], ArrayPoint(A[conv], V[conv],
+                                                  0.0 if AX is None else AX[conv]), full=True)
     except KinematicsError:  # pragma: no cover - each state was just evaluated in the batch
         return out
     # the checks ``diagnose`` makes of a converged point, for all at once; any other point
     # is diagnosed on its own
     keys = ("Fz", "fy", "alpha", "gamma", "steer", "travel")
-    clear = clearly_held(asm, {k: dc[k] for k in keys} | {"kappa": dc.get("kappa")}, X[conv],
-                         A[conv])
+    clear = clearly_held(asm, {k: dc[k] for k in keys} | {"kappa": dc.get("kappa"),
+                                                       "longitudinal": dc.get("longitudinal")},
+                         X[conv], A[conv])
     order = range(conv.size - 1, -1, -1) if highest_only else range(conv.size)
     for c in order:
         j = conv[c]

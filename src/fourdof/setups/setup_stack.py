@@ -130,6 +130,8 @@ class SetupStack(Assembly):
         n = len(members)
         self._common(m0, n)
         self.members = members
+        self.h_u = _stack([a.h_u for a in members], True)
+        self.shares_longitudinal_data = all(_same_longitudinal(members[0], a) for a in members)
         tyres = []
         for g in tyre_groups:
             rep = members[int(g[0])]
@@ -175,7 +177,8 @@ class SetupStack(Assembly):
         self.rigid = m0.rigid
         self.steered = m0.steered
         self.linkage_steer, self.parametric_steer = m0.linkage_steer, m0.parametric_steer
-        self._lon = None  # the longitudinal plane: single points only (``Assembly``)
+        self._lon = None  # the longitudinal plane's constants, built on first use
+        self._corner_tyres = m0._corner_tyres
         if m0.options.aero != "constant":
             raise InputError("aero = 'map' is solved one setup at a time, not as a stack",
                              key="aero")
@@ -193,6 +196,8 @@ class SetupStack(Assembly):
         self = cls.__new__(cls)
         self._common(asm, n)
         self.members = None
+        b = asm.vehicle.brakes
+        self.shares_longitudinal_data = b is None or np.ndim(b.front_share) == 0
         every = np.arange(n)
         self._build(asm, n, [[(asm.kin[i], every)] for i in range(2)],
                     [(every, asm.tire_groups)])
@@ -241,6 +246,15 @@ _PER_SETUP = ("L", "W", "m", "h_s", "cg_height", "ackermann", "k_ch")
 _PER_SIDE_OR_CORNER = ("x", "y0", "Fz_static", "m_u", "compliance", "Q_static", "_unsprung_coef",
                        "m_half", "y_cg_half", "track", "scale")
 _AERO = ("downforce_area_m2", "front_share", "drag_area_m2", "air_density_kg_per_m3")
+
+
+def _same_longitudinal(a: Assembly, b: Assembly) -> bool:
+    """The two setups share what the longitudinal plane reads once for a stack: brakes, drive,
+    kinematics and tyres (the same objects or equal values)."""
+    va, vb = a.vehicle, b.vehicle
+    return (va.brakes == vb.brakes and (va.drive is vb.drive or repr(va.drive) == repr(vb.drive))
+            and all(a.kin[i] is b.kin[i] for i in range(2))
+            and all(x[0] is y[0] for x, y in zip(a._corner_tyres, b._corner_tyres, strict=True)))
 
 
 class NotStackableError(Exception):

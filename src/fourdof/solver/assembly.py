@@ -309,7 +309,8 @@ class Assembly:
             # the path acceleration's vehicle-frame components replace the cornering ones
             ax_v, ay_v = balance.vehicle_frame_acceleration(a, lon["a_t"], beta)
             ay_rows[:] = np.broadcast_to(ay_v, lead).reshape(nr)
-            R2[:, STATE.lateral_force] = balance.lateral_balance_residual_N(fy_v, self.m, ay_rows)
+            m_rows = np.broadcast_to(self.m, lead).reshape(nr)  # a stack: (N, 1) per setup
+            R2[:, STATE.lateral_force] = balance.lateral_balance_residual_N(fy_v, m_rows, ay_rows)
             lon["ax_vehicle"] = np.broadcast_to(ax_v, lead)
             # the inertia that pitches the body: the path acceleration's x part, a_t cos β
             # (the centripetal acceleration's x part, -a_n sin β, stays out of the pitch
@@ -371,7 +372,7 @@ class Assembly:
             rr = rr.reshape(lead + (2,))
             if lon is not None:  # the sprung mass's longitudinal inertia in the pitch balance
                 R[..., STATE.pitch_moment] += roll.pitch_inertia_moment_N_m(
-                    self.ms, lon["ax_pitch"], self.h_s)
+                    np.sum(self.m_half, axis=-1), lon["ax_pitch"], self.h_s)
             R[..., STATE.roll_moment_front], R[..., STATE.roll_moment_rear] = \
                 chassis.roll_residuals(rr[..., 0], rr[..., 1], phi[..., 0], phi[..., 1],
                                        self.rigid, moment_scale)
@@ -412,9 +413,11 @@ class Assembly:
         if self._lon is not None:
             return self._lon
         v = self.vehicle
-        if np.ndim(self.m):
+        L, h = (np.unique(np.asarray(q, float)) for q in (self.L, self.cg_height))
+        if L.size != 1 or h.size != 1 or not getattr(self, "shares_longitudinal_data", True):
             raise InputError("a longitudinal acceleration (or drive = 'combined') is solved for "
-                             "one setup at a time, not a stack of setups", key="ax")
+                             "setups that share the wheelbase, CG height, brakes, drive and "
+                             "kinematics; this stack does not", key="ax")
         driven = tuple(a.name for a in self.axles if a.driven)
         if self.options.drive == "combined" and not driven:
             raise InputError("drive = 'combined' needs a driven axle ([rear] driven = true)",
@@ -428,7 +431,7 @@ class Assembly:
                                               0.5 if len(pt.driven_axles) == 2 else 0.0)
         try:
             tables = tuple(anti.corner_reaction_tables(
-                a.kinematics, a.name, wheelbase_m=float(self.L), cg_height_m=float(self.cg_height),
+                a.kinematics, a.name, wheelbase_m=float(L[0]), cg_height_m=float(h[0]),
                 brake_front_share=brake_share, drive_front_share=drive_front)
                 for a in self.axles)
         except ValueError as exc:
@@ -533,7 +536,9 @@ class Assembly:
                 "demand_N": demand, "target_N": target, "braking": braking,
                 "saturated": saturated, "power_limited": power_limited,
                 "brake_limited": brake_limited, "drag_N": drag, "tractive_limit_N": f_max,
-                "brake_shares": lp["brake_shares"], "drive_shares": drive_shares}
+                "brake_shares": (None if lp["brake_shares"] is None else
+                                 np.broadcast_to(lp["brake_shares"], np.shape(target))),
+                "drive_shares": drive_shares}
 
     def lateral_forces(self, alpha, gamma, fz, kappa=None):
         """Fy (..., 4) of the four tyres; with ``kappa`` the driven wheels' combined-slip Fy."""

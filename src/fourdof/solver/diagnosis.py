@@ -147,6 +147,10 @@ def clearly_held(asm, d, X=None, ay=None) -> np.ndarray:
     checks ``diagnose`` makes of a converged point; every other point must be diagnosed on its
     own (all of them where ``X``, ``ay`` or the travel are not given)."""
     loaded = np.all(d["Fz"] > 0.0, axis=-1)
+    lon = d.get("longitudinal")
+    if lon is not None:  # a wheel, the drive or a brake that cannot give its share
+        loaded = loaded & ~(np.any(lon["saturated"], axis=-1) | lon["power_limited"]
+                            | np.any(lon["brake_limited"], axis=-1))
     if X is None or ay is None or d.get("travel") is None:
         return np.zeros(np.shape(loaded), bool)
     if not loaded.any():

@@ -102,8 +102,10 @@ class SetupsProblem:
     """The (N, M) problems of a stack of setups at M points, for ``newton_problems``: the
     unknowns are the whole state (STATE layout), the residuals the stack's, scaled."""
 
-    def __init__(self, stack, members, A, V) -> None:
+    def __init__(self, stack, members, A, V, AX=None) -> None:
         self.stack, self.members, self.A, self.V = stack, members, A, V
+        #: the points' longitudinal accelerations [m/s^2] (None: all 0, steady cornering)
+        self.AX = AX
         n = stack.n
         ns = STATE.size
         hs = np.broadcast_to(np.full(ns, 1e-7), (n, ns)).copy()
@@ -119,7 +121,9 @@ class SetupsProblem:
         points ``cols`` (each repeated k times); KinematicsError where one leaves its tables."""
         n = Us.shape[0]
         op = ArrayPoint(np.repeat(self.A[cols], k)[None, :].repeat(n, 0),
-                        np.repeat(self.V[cols], k)[None, :].repeat(n, 0))
+                        np.repeat(self.V[cols], k)[None, :].repeat(n, 0),
+                        0.0 if self.AX is None else
+                        np.repeat(self.AX[cols], k)[None, :].repeat(n, 0))
         R = self.stack.evaluate(Us, op)
         return np.divide(R, self.scale, out=R)
 
@@ -127,7 +131,9 @@ class SetupsProblem:
         """Problem (i, j)'s scaled residuals at u alone (its member's own evaluation)."""
         a = self.members[i]
         A, V = self.A, self.V
-        opj = OperatingPoint(float(A[j]), float(V[j]), float(V[j] ** 2 / A[j]))
+        ax = 0.0 if self.AX is None else float(self.AX[j])
+        opj = OperatingPoint(float(A[j]), float(V[j]),
+                             float(V[j] ** 2 / A[j]) if A[j] != 0 else math.inf, ax)
         return a.evaluate(u, opj) / a.scale
 
     def static_start(self, i, j, u) -> None:
@@ -138,15 +144,16 @@ class SetupsProblem:
 
 def newton_stacked(stack, members, A, V, X0, options, *, max_iterations: int | None = None,
                    give_up_descent: float | None = None, broyden: bool = True,
-                   records: bool = False):
+                   records: bool = False, AX=None):
     """Newton over (N, M) problems of a stack of setups, each following the one Newton's steps.
 
     ``stack`` is a ``fourdof.setups.SetupStack`` (states (N, B, STATE.size)), ``members``
     the setups' own assemblies, ``A``/``V`` the M points' lateral accelerations [m/s^2] and
-    speeds [m/s], ``X0`` (N, M, STATE.size) the starts: ``newton_problems`` of their
-    ``SetupsProblem`` (see there for the options and what it returns).
+    speeds [m/s], ``AX`` (optional) their longitudinal accelerations [m/s^2], ``X0`` (N, M,
+    STATE.size) the starts: ``newton_problems`` of their ``SetupsProblem`` (see there for the
+    options and what it returns).
     """
-    return newton_problems(SetupsProblem(stack, members, A, V), X0, options,
+    return newton_problems(SetupsProblem(stack, members, A, V, AX), X0, options,
                            max_iterations=max_iterations, give_up_descent=give_up_descent,
                            broyden=broyden, records=records)
 
