@@ -47,6 +47,8 @@ DEMAND_TOLERANCE = 1e-12
 """The demand's passes stop when it moves by less than this share of its scale [-]."""
 MAX_DEMAND_PASSES = 6
 """Most passes of the demand and the slip ratios."""
+PEAK_BRACKET = 1e-5
+"""Slip-ratio width [-] at which a wheel past its curve's peak stops (``slip_ratios``)."""
 KAPPA_STEP = 1e-5
 """The finite-difference step in κ for the tyre's dFx/dκ [-]."""
 
@@ -83,22 +85,38 @@ def slip_ratios(fx_of_kappa, target_N, load_N, start=None):
     until every |Fx − target| < ``FORCE_TOLERANCE`` × load (``load_N``, [N]) or
     ``MAX_NEWTON_STEPS``; ``saturated`` where the target is still missed by more than
     ``SATURATION_TOLERANCE`` × load (and 1 N): the tyre cannot give it. A zero target keeps
-    κ = 0 (a free-rolling wheel). ``start``: slip ratios to start from instead of 0."""
+    κ = 0 (a free-rolling wheel). ``start``: slip ratios to start from instead of 0.
+
+    Safeguards: a slip ratio past the curve's peak (no slope toward the target) is halved
+    back toward the last one short of the target, and a wheel whose bracket has closed to
+    ``PEAK_BRACKET`` there, or that sits at ±``KAPPA_LIMIT`` still short, stops (saturated):
+    the other wheels go on without it."""
     target = np.asarray(target_N, float)
     kappa = np.zeros_like(target) if start is None else np.where(target != 0.0, start, 0.0)
     scale = np.maximum(np.asarray(load_N, float), 1.0)
     active = target != 0.0
+    sign = np.where(target < 0.0, -1.0, 1.0)
+    short_of = np.zeros_like(kappa)  # a slip ratio whose force falls short of the target
+    stopped = np.zeros(target.shape, bool)
     f0 = fx_of_kappa(kappa)
     for _ in range(MAX_NEWTON_STEPS):
         miss = np.where(active, target - f0, 0.0)
-        if not np.any(np.abs(miss) > FORCE_TOLERANCE * scale):
+        open_ = active & ~stopped & (np.abs(miss) > FORCE_TOLERANCE * scale)
+        if not np.any(open_):
             break
-        f1 = fx_of_kappa(kappa + np.where(target < 0, -KAPPA_STEP, KAPPA_STEP))
-        slope = (f1 - f0) / np.where(target < 0, -KAPPA_STEP, KAPPA_STEP)
-        # past the peak (no slope toward the target): step to the limit's side, held below
-        step = np.where(slope > 1e-9 * scale, miss / np.where(
-            slope == 0.0, 1.0, slope), 0.0)
-        kappa = np.clip(kappa + step, -KAPPA_LIMIT, KAPPA_LIMIT)
+        short = sign * miss > 0.0
+        short_of = np.where(open_ & short, kappa, short_of)
+        f1 = fx_of_kappa(kappa + sign * KAPPA_STEP)
+        slope = (f1 - f0) / (sign * KAPPA_STEP)
+        rising = slope > 1e-9 * scale
+        newton = kappa + miss / np.where(rising, slope, 1.0)
+        # past the peak: back toward the last slip short of the target, or stop there
+        closed = np.abs(kappa - short_of) <= PEAK_BRACKET
+        stopped |= open_ & ~rising & closed
+        nxt = np.where(rising, newton, 0.5 * (short_of + kappa))
+        new = np.where(open_ & ~stopped, np.clip(nxt, -KAPPA_LIMIT, KAPPA_LIMIT), kappa)
+        stopped |= open_ & short & (new == kappa)  # at the limit and still short
+        kappa = new
         f0 = fx_of_kappa(kappa)
     saturated = active & (np.abs(target - f0) > np.maximum(SATURATION_TOLERANCE * scale, 1.0))
     return kappa, f0, saturated
