@@ -1,7 +1,8 @@
 """The longitudinal plane's vehicle-file sections ([aero.map], [brakes], [drive]): loaded into
 the blocks, refused in one sentence when wrong, shown by ``check``, and without effect on a
-lateral point (a_x = 0, the drive force reported): every example solves it bit for bit as
-without them. Their use at a_x != 0 is tested in ``tests/solver/test_longitudinal_plane.py``."""
+lateral point (a_x = 0, the drive force reported, the constant aero coefficients): every
+example solves it bit for bit as without them. Their use at a_x != 0 (and the map's with
+aero = "map") is tested in ``tests/solver/test_longitudinal_plane.py``."""
 
 from __future__ import annotations
 
@@ -88,7 +89,7 @@ def test_check_prints_the_new_sections(capsys):
     assert f"40 m/s {670e3 * 0.92 / 40 / 1e3:.2f} kN" in out
     assert "aero map (inline table): front 20-40 mm x rear 35-55 mm, 9 points" in out
     assert "(brakes and drive: used by the solve at a_x ≠ 0 (solve --ax)" in out
-    assert "(aero map: loaded and checked; the solve does not use it yet" in out
+    assert "(aero map: used by the solve with --aero map; by default it takes the constant" in out
     assert main(["check", "--json", str(EX / "imsa_gts" / "vehicle.toml")]) == 0
     lo = json.loads(capsys.readouterr().out)["longitudinal"]
     v = load_vehicle(EX / "imsa_gts" / "vehicle.toml")

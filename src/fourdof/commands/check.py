@@ -81,8 +81,8 @@ def _tire_text(d: dict[str, Any]) -> str:
 
 def _longitudinal_lines(lo: dict[str, Any]) -> list[str]:
     """The ``[brakes]``, ``[drive]`` and ``[aero.map]`` lines (the brakes and the drive are
-    used by the solve at a_x != 0 and with drive = "combined"; the aero map is loaded and
-    checked, not used by the solve yet)."""
+    used by the solve at a_x != 0 and with drive = "combined"; the aero map with aero = "map",
+    the constant coefficients otherwise)."""
     out = []
     br = lo.get("brakes")
     if br:
@@ -123,8 +123,8 @@ def _longitudinal_lines(lo: dict[str, Any]) -> list[str]:
         out.append("  (brakes and drive: used by the solve at a_x ≠ 0 (solve --ax); the drive "
                    "also with --drive combined)")
     if am:
-        out.append("  (aero map: loaded and checked; the solve does not use it yet, it takes "
-                   "the constant [aero] coefficients)")
+        out.append("  (aero map: used by the solve with --aero map; by default it takes the "
+                   "constant [aero] coefficients)")
     return out
 
 

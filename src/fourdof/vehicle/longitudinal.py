@@ -4,8 +4,8 @@
 
 The solver's longitudinal plane uses the brakes and the drive at a_x != 0 and with
 drive = "combined" (``fourdof.solver.assembly``); at a_x = 0 without drive = "combined" a car
-with them solves exactly as without them. The aero map is loaded and checked but not used by
-the solver yet (the constant ``[aero]`` coefficients are). The format is in
+with them solves exactly as without them. The aero map is used with aero = "map" only (single
+points); by default the constant ``[aero]`` coefficients are. The format is in
 ``docs/vehicle_file.md``.
 """
 

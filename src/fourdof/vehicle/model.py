@@ -169,7 +169,7 @@ class Vehicle:
     steering: Steering = field(default_factory=Steering)
     #: the longitudinal plane's data (``[aero.map]``, ``[brakes]``, ``[drive]``); None where
     #: the file has no such section. The solver uses the brakes and the drive at a_x != 0 and
-    #: with drive = "combined"; the aero map is loaded and checked, not used yet (constant
+    #: with drive = "combined"; the aero map with aero = "map" only (by default the constant
     #: ``aero`` coefficients)
     aero_map: Any = field(default=None, compare=False)
     brakes: Any = field(default=None, compare=False)
