@@ -295,3 +295,12 @@ def test_the_held_batch_solves_combined_points_as_the_single_solves_do():
     # a point past the front's lock is not held by the batch either
     past = solve_held_batch(v, [0.0], options=o, speed_m_s=30.0, axs=[-30.0])
     assert past == [None]
+
+
+def test_an_ax_solve_leaves_later_steady_cornering_solves_of_the_same_car_untouched():
+    v = fourdof.load_vehicle(REPO / "examples" / "formula_ford_a" / "vehicle.toml")
+    a = fourdof.solve(v, ay=9.0, radius=60.0)
+    fourdof.solve(v, ay=9.0, speed=30.0, ax=-3.0)  # builds the longitudinal plane's constants
+    b = fourdof.solve(v, ay=9.0, radius=60.0)
+    assert np.array_equal(a.state, b.state)
+    assert b.corners["RL"]["longitudinal_force_N"] == 0.0

@@ -288,8 +288,10 @@ def limits_section(point: SolveResult, sw) -> str:
     items.append("vehicle data in shipped examples are representative, not measured")
     html = "<ul class=\"limits\">" + "".join(f"<li>{esc(t)}</li>" for t in items) + "</ul>"
     html += para("A question that needs any of the above (damper tuning, transient turn-in, "
-                 "braking or traction, pitch, attitude-sensitive aero, compliance steer) needs a "
-                 "larger model; this report does not answer it.", "note")
+                 "compliance steer) needs a larger model; this report does not answer it. "
+                 "Quasi-steady braking and drive (a_x, with pitch and anti-geometry) and the "
+                 "ride-height aero map are solved by fourdof solve --ax and --aero map, not in "
+                 "this report's points.", "note")
     return section("limits", "What this model does not claim", html)
 
 

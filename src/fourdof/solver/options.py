@@ -38,9 +38,11 @@ class SolveOptions:
     freeze_motion_ratio : hold every installation ratio at its static value
     aligning_moment : include tyre aligning moments in the yaw balance
     drive : "reported" (default: the drive force that holds speed is reported, the
-            tyres run free-rolling) or "combined" (the driven wheels carry it, split
-            equally as by an open differential, and their lateral force is the
-            tyre model's combined-slip value at the longitudinal slip that gives it)
+            tyres run free-rolling) or "combined" (the driven wheels carry it, split by
+            the file's differential, open unless its [drive] says otherwise, and their
+            lateral force is the tyre model's combined-slip value at the longitudinal
+            slip that gives it); any a_x != 0 carries the longitudinal forces whatever
+            this option
     aero : "constant" (default: the [aero] coefficients) or "map" (the vehicle file's
            [aero.map]: downforce front and rear and drag at the solved front and rear ride
            heights, static ride height + heave, so the platform feeds back into the loads)

@@ -34,6 +34,9 @@ MODEL_SCOPE = (
     "front/rear downforce split",
     "constant aero coefficients: no ride-height or attitude sensitivity",
 )
+CONSTANT_AERO = MODEL_SCOPE[-1]
+MAPPED_AERO = ("aero from the ride-height map at the solved front and rear ride heights "
+               "(static + heave); no roll or yaw sensitivity")
 
 
 _VIEWS = ("body", "corners", "axles", "balance", "notes")
@@ -97,6 +100,8 @@ class SolveResult:
         rec.residuals = STATE.residuals_as_dict(R)
         rec.max_scaled_residual = float(np.abs(R / asm.scale).max())
         limits = list(MODEL_SCOPE)
+        if asm.options.aero == "map":
+            limits[limits.index(CONSTANT_AERO)] = MAPPED_AERO
         if not asm.options.aligning_moment:
             limits.append("tyre aligning moments are not in the yaw balance")
         o = asm.options
