@@ -7,6 +7,7 @@ import pytest
 from an_cars import load_sensitive, minimal
 
 from fourdof.analyses import sweep
+from fourdof.analyses import ymd as ymd_module
 from fourdof.analyses.ymd import ymd
 from fourdof.errors import InputError
 
@@ -54,6 +55,32 @@ def test_failed_points_are_flagged_not_dropped():
     assert d["failed_points"] == diag.n_failed
     assert any(x is None for row in d["yaw_moment_coefficient"] for x in row)
 
+
+
+def test_points_balanced_with_a_lifted_wheel_are_not_restarted(monkeypatch):
+    """Past the limit (linear tyres on the minimal car at 40 m/s) Newton converges onto a state
+    with a wheel load at or below zero: such a point is flagged (wheel lift) without a restart
+    from the force-balance start or a neighbour, and restarting it anyway rescues no point."""
+    kw = dict(slip_range_deg=(-8, 8), steer_range_deg=(-10, 10), n=13)
+    calls = []
+    real_start = ymd_module.force_balance_start
+
+    def counting_start(vehicle, V, delta, beta, options=None):
+        calls.append(np.size(delta))
+        return real_start(vehicle, V, delta, beta, options)
+
+    monkeypatch.setattr(ymd_module, "force_balance_start", counting_start)
+    diag = ymd(minimal(), 40.0, **kw)
+    assert diag.n_failed > 0
+    assert set(diag.cause_counts()) == {ymd_module.CAUSE_WHEEL_LIFT}
+    assert sum(calls) == 0  # every failed point balanced with a lifted wheel: none restarted
+    # the same diagram with every failed point restarted (force-balance start, neighbours)
+    monkeypatch.setattr(ymd_module, "_lifted", lambda r: np.zeros(np.shape(r.converged), bool))
+    forced = ymd(minimal(), 40.0, **kw)
+    assert sum(calls) > 0
+    assert np.array_equal(forced.converged, diag.converged)
+    ok = diag.converged
+    assert np.allclose(forced.C_N[ok], diag.C_N[ok], rtol=0, atol=1e-9)
 
 def test_normalisation_and_symmetry():
     v = minimal()

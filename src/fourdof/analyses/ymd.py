@@ -23,7 +23,9 @@ roots (a fold) are not trim points. Points that fail restart from the
 *force-balance start*: the lateral acceleration that closes ΣFy = m ay cos β
 with the yaw-rate term included, at static loads (a bracketed regula falsi in
 ay, vectorised), then the roll block's closed-form loads and attitude at that
-ay. Points that still fail are retried from a converged neighbour's state.
+ay. A point whose Newton converged onto a state with a wheel load at or below
+zero is not restarted: it balances with a wheel lifted (past the limit), and a
+restart only finds that again. Points that still fail are retried from a converged neighbour's state.
 A point that fails all of these is kept as NaN with ``converged`` False (never
 dropped or filled), with its physical cause in ``failure_causes`` (a wheel
 load reaching zero: the car cannot hold that slip and steer; or no lateral
@@ -77,6 +79,8 @@ BRACKET_DOUBLINGS = 5
 #: the force-balance start's regula falsi: iterations and tolerance on |ΣFy - m ay cos β| / W
 START_ITERATIONS = 40
 START_TOLERANCE = 1e-6
+#: the trim refinement's secant ends a crossing whose slip moved less than this [rad] (1e-7 deg)
+TRIM_SLIP_STEP_RAD = 1e-7 * DEG
 #: two neighbouring grid points whose solutions differ by more than this [g] when one is
 #: continued from the other lie on different roots of the force balance (a fold)
 FOLD_JUMP_G = 0.01
@@ -340,13 +344,15 @@ def _iterate(vehicle, V, delta, beta, options, initial=None, initial_ay=None,
              budget: int = 40):
     """Newton (``solve_batch``) on moment-method points in chunks: FIRST_CHUNK iterations, then
     CHUNK at a time for the points whose scaled residual at least halved over the last chunk;
-    a point that stalls is stopped (not converged) instead of spending the whole ``budget``.
+    a point that stalls is stopped (not converged) instead of spending the whole ``budget``,
+    and so is one that balances with a wheel lifted (:func:`_lifted`: converged as far as
+    Newton goes, flagged not converged by ``solve_batch``).
     The iterates are those of one uninterrupted run (a chunk starts from the last one's state)."""
     d, b = (np.array(x, float) for x in np.broadcast_arrays(delta, beta))
     r = _solve(vehicle, V, d, b, options, initial, initial_ay,
                max_iterations=min(FIRST_CHUNK, budget))
     used = FIRST_CHUNK
-    active = ~r.converged
+    active = ~r.converged & ~_lifted(r)  # (a lifted wheel's balance is not improved on)
     last = r.max_scaled_residual.copy()
     while used < budget and active.any():
         init = SimpleNamespace(states=r.states[active],
@@ -358,20 +364,32 @@ def _iterate(vehicle, V, delta, beta, options, initial=None, initial_ay=None,
             getattr(r, name)[active] = getattr(r2, name)
         r.iterations[active] += r2.iterations
         r.converged[active] = r2.converged
-        going = ~r2.converged & (r2.max_scaled_residual < 0.5 * last[active])
+        going = ~r2.converged & ~_lifted(r2) & (r2.max_scaled_residual < 0.5 * last[active])
         last[active] = r2.max_scaled_residual
         active[active] = going
     return r
 
 
+def _lifted(r) -> np.ndarray:
+    """The points of batch ``r`` whose Newton converged (scaled residual below the tolerance)
+    onto a state with a wheel load at or below zero: the equations balance there with a wheel
+    lifted, so the car cannot hold that slip and steer (the cause :data:`CAUSE_WHEEL_LIFT`).
+    A restart is spent on them for nothing: on the example cars at 16.7 and 40 m/s none of
+    these converges from the force-balance start (518 of them on the minimal car at 40 m/s)."""
+    with np.errstate(invalid="ignore"):
+        return ((r.max_scaled_residual < r.tolerance)
+                & (np.min(r.states[..., STATE.loads], -1) <= 0.0))
+
+
 def _solve_points(vehicle, V, delta, beta, options, initial=None):
     """Solve moment-method points (any shape): Newton from ``initial`` (a converged nearby
     batch result of the same shape: continuation) or else the bicycle estimate, then the points
-    that failed from :func:`force_balance_start`. Returns (the batch result, the bracket flags:
-    False where no ay closes the lateral force balance)."""
+    that failed from :func:`force_balance_start`, except those that balance with a wheel
+    lifted (:func:`_lifted`: past the limit, a restart cannot help). Returns (the batch result,
+    the bracket flags: False where no ay closes the lateral force balance)."""
     r = _iterate(vehicle, V, delta, beta, options, initial, budget=FIRST_PASS_ITERATIONS)
     bracketed = np.ones(r.converged.shape, bool)
-    bad = ~r.converged
+    bad = ~r.converged & ~_lifted(r)
     if bad.any():
         d = np.broadcast_to(np.asarray(delta, float), bad.shape)[bad]
         b = np.broadcast_to(np.asarray(beta, float), bad.shape)[bad]
@@ -414,10 +432,11 @@ def _failure_causes(res, bracketed) -> dict[tuple[int, int], str]:
 
 
 def _continue_from_neighbours(vehicle, V, D, B, res, options, max_passes: int = 6) -> None:
-    """Retry failed grid points from a converged neighbour's state (in place on ``res`` arrays)."""
+    """Retry failed grid points from a converged neighbour's state (in place on ``res`` arrays);
+    not those that balance with a wheel lifted (:func:`_lifted`)."""
     conv = res.converged
     for _ in range(max_passes):
-        bad = np.argwhere(~conv)
+        bad = np.argwhere(~conv & ~_lifted(res))
         if bad.size == 0:
             return
         pts, src = [], []
@@ -445,7 +464,10 @@ def _refine_trim(vehicle, V, delta, b0, b1, c0, c1, options, W, L, n_iter: int =
                  initial=None):
     """Secant in beta on C_N(beta; delta) = 0 for many bracketed crossings at once (a step that
     would leave the bracket is replaced by bisection). Each step solves only the crossings
-    still open (not yet |C_N| < 1e-12 and not failed: a failed point ends its crossing), from
+    still open (not yet |C_N| < 1e-12, not failed: a failed point ends its crossing, and not
+    settled: a secant step below TRIM_SLIP_STEP_RAD ends it too, since continued from the
+    last solution C_N is only as exact as the Newton tolerance, about 1e-11 on the example
+    cars, and the steps after that chase that noise), from
     the crossing's last solution (the first step from ``initial``: the states and ay of a
     converged bracket end, when given). Returns (beta [rad], the final batch of every
     crossing: ``converged``, ``lateral_acceleration_m_s2``, ``yaw_moment_N_m``)."""
@@ -462,6 +484,7 @@ def _refine_trim(vehicle, V, delta, b0, b1, c0, c1, options, W, L, n_iter: int =
                              lateral_acceleration_m_s2=np.array(initial.lateral_acceleration_m_s2,
                                                                 float)))
     open_ = np.ones(m, bool)
+    b_last = np.full(m, np.nan)  # each crossing's slip at its last solve
     for _ in range(n_iter):
         if not open_.any():
             break
@@ -481,7 +504,10 @@ def _refine_trim(vehicle, V, delta, b0, b1, c0, c1, options, W, L, n_iter: int =
         c = np.full(m, np.nan)
         c[k] = _cn(r, W, L)
         ok = np.isfinite(c)
-        open_ &= ok & (np.abs(np.nan_to_num(c, nan=0.0)) >= 1e-12)
+        with np.errstate(invalid="ignore"):
+            settled = np.abs(b - b_last) < TRIM_SLIP_STEP_RAD  # (NaN before a first step)
+        b_last = np.where(open_, b, b_last)
+        open_ &= ok & (np.abs(np.nan_to_num(c, nan=0.0)) >= 1e-12) & ~settled
         left = ok & (np.sign(c) == np.sign(cl))
         right = ok & ~left
         bl, cl = np.where(left, b, bl), np.where(left, c, cl)
