@@ -9,15 +9,18 @@ the summary, ``check`` and the report must carry each of them, in the element's 
 from __future__ import annotations
 
 import json
+import tomllib
 from pathlib import Path
+from typing import ClassVar
 
 import pytest
 
 from fourdof.commands.check import _clean, format_summary
+from fourdof.errors import InputError
 from fourdof.io import dumps_json
 from fourdof.report.html import car_section
 from fourdof.springs import elements as el
-from fourdof.vehicle.loader import load_vehicle
+from fourdof.vehicle.loader import load_vehicle, load_vehicle_data
 from fourdof.vehicle.summary import vehicle_summary
 
 CAR = Path(__file__).resolve().parents[2] / "examples" / "minimal" / "vehicle.toml"
@@ -33,9 +36,21 @@ class Packer(el.AxleElement):
     check_rows = (("packer thickness [mm]", "packer_thickness_m", 1e3, ".1f"),)
     report_rows = (("packer [mm]", "packer_thickness_m", 1e3, ".2f"),)
 
+    #: the thicknesses [m] its tables gave the loader, per axle (for the test)
+    read: ClassVar[dict] = {}
+
     @classmethod
     def from_section(cls, sec):
         raise NotImplementedError
+
+    @classmethod
+    def read_table(cls, axle_section, *, ir_required):
+        """An optional ``[<axle>.packer_test]`` with ``thickness_m``; nothing for the axle."""
+        sec = axle_section.section(cls.key, None)
+        if sec is not None:
+            cls.read[axle_section.path] = sec.number("thickness_m", min=0.0)
+            sec.finish()
+        return el.LinkageTable(axle={})
 
     @classmethod
     def from_axle(cls, axle, preload_N=None, static_generalised_N=None):
@@ -73,6 +88,7 @@ class Packer(el.AxleElement):
 @pytest.fixture
 def with_packer(monkeypatch):
     monkeypatch.setitem(el.LINKAGE_ELEMENTS, Packer.key, Packer)
+    monkeypatch.setattr(Packer, "read", {})
     return Packer
 
 
@@ -107,6 +123,26 @@ def test_a_new_linkage_element_shows_in_the_summary_check_and_report(with_packer
     html = car_section(v)
     cells = "".join(f'<td class="n">{x}</td>' for x in ("1.00", "2.00", "1.00", "2.00"))
     assert f"<tr><td>packer [mm]</td>{cells}</tr>" in html
+
+
+def test_the_loader_reads_a_new_linkage_elements_table_through_it(with_packer):
+    """The loader names no linkage element: it calls each registered one's ``read_table``
+    (the springs, the bar, the stops and the stand-in alike), and the axle table accepts the
+    new element's key; an unknown key inside it is refused with the file and key."""
+    data = tomllib.loads(CAR.read_text())
+    data["front"]["packer_test"] = {"thickness_m": 0.003}
+    v = load_vehicle_data(data, source=str(CAR), base_dir=CAR.parent)
+    assert with_packer.read == {"front": 0.003}
+    assert v.front.springs == load_vehicle(CAR).front.springs
+    data["rear"]["packer_test"] = {"thickness_m": 0.002, "thickness_mm": 2.0}
+    with pytest.raises(InputError) as exc:
+        load_vehicle_data(data, source=str(CAR), base_dir=CAR.parent)
+    msg = str(exc.value)
+    assert str(CAR) in msg and "rear.packer_test.thickness_mm" in msg and "unknown key" in msg
+    # without the stand-in registered, its table is an unknown key of the axle
+    el.LINKAGE_ELEMENTS.pop(Packer.key)
+    with pytest.raises(InputError, match=r"front\.packer_test"):
+        load_vehicle_data(data, source=str(CAR), base_dir=CAR.parent)
 
 
 def test_without_it_nothing_of_it_is_printed():

@@ -50,6 +50,7 @@ from .elements import LINKAGE_ELEMENTS as LINKAGE_ELEMENTS
 from .elements import REGISTERED as REGISTERED
 from .elements import AxleElement as AxleElement
 from .elements import axle_elements, linkage_elements, square_jacobian, transposed_times
+from .elements import in_read_order as in_read_order
 from .kernels import elastic_rows
 
 BUMP_STOP_SMOOTHING_M = _bump_stop.SMOOTHING_M

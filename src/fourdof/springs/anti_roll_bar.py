@@ -27,10 +27,15 @@ from numba import njit
 
 from ..kinematics.base import CH
 from ..per_setup import number_or_per_setup as _number
-from .elements import LinkageElement, matvec, register
+from ..units import unit_of_key
+from ..vehicle.model import AntiRollBar
+from ..vehicle.tables import installation_ratio
+from .elements import LinkageElement, LinkageTable, matvec, register
 
 _LR = np.array([1.0, -1.0])
 _DEG = math.pi / 180.0
+STEEL_SHEAR_MODULUS_PA = 79.3e9
+"""Default anti-roll bar shear modulus G [Pa] (steel)."""
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -66,6 +71,20 @@ class AntiRollBarElement(LinkageElement):
         "installation_ratio": (0.05, 5.0, "installation ratio, element travel per wheel travel"),
         "motion_ratio_wheel_per_arm": (0.2, 20.0, "motion ratio, wheel travel per element travel"),
     }
+
+    @classmethod
+    def read_table(cls, axle_section, *, ir_required: bool) -> LinkageTable:
+        """``[<axle>.bar]`` (optional): its rate (``_read_bar``) and installation ratio (or
+        motion ratio, wheel per arm; required where the kinematics type does not give it)."""
+        sec = axle_section.section("bar", None)
+        if sec is None:
+            return LinkageTable(axle={"bar": None},
+                                context={"bar_installation_ratio": None, "has_bar": False})
+        bar, ratio = _read_bar(sec, ir_required=ir_required)
+        return LinkageTable(axle={"bar": bar},
+                            context={"bar_installation_ratio": ratio, "has_bar": True},
+                            ratio_from_kinematics=("bar installation ratio" if ratio is None
+                                                   else None))
 
     @classmethod
     def from_axle(cls, axle, preload_N=None, static_generalised_N=None):
@@ -138,3 +157,69 @@ class AntiRollBarElement(LinkageElement):
                     f"{b['active_length_m'] * 1000:.0f} mm, "
                     f"G {b['shear_modulus_Pa'] / 1e9:.1f} GPa)")
         return [txt]
+
+
+def _read_bar(sec, *, ir_required: bool) -> tuple[AntiRollBar, float | None]:
+    """Anti-roll bar from a bench rate, a torsional rate + arm, or its dimensions.
+
+    ``bench = K_t / arm^2``; ``K_t = G * pi * (d^4 - d_i^4) / (32 * L)``.
+    """
+    forms = ("bench_rate_N_per_m", "torsional_rate_N_m_per_deg", "torsional_rate_N_m_per_rad",
+             "diameter_m")
+    present = [f for f in forms if sec.has(f)]
+    for k in (*forms, "arm_length_m", "active_length_m", "inner_diameter_m", "shear_modulus_GPa"):
+        sec.raw(k, None)
+    if len(present) > 1:
+        raise sec.error(present[1], "give only one of bench_rate_N_per_m, "
+                        "torsional_rate_N_m_per_deg (with arm_length_m) or diameter_m (with "
+                        "active_length_m and arm_length_m)")
+    if not present:
+        raise sec.error("bench_rate_N_per_m", "missing; give bench_rate_N_per_m, or "
+                        "torsional_rate_N_m_per_deg with arm_length_m, or diameter_m with "
+                        "active_length_m and arm_length_m")
+    form = present[0]
+    kt = arm = None
+    dims: dict[str, float] = {}
+    if form == "bench_rate_N_per_m":
+        for k in ("arm_length_m", "active_length_m", "inner_diameter_m", "shear_modulus_GPa"):
+            if sec.has(k):
+                raise sec.error(k, "not used with bench_rate_N_per_m (the bench rate is already "
+                                "at the arm end); remove it")
+        bench = sec.number(form, min=0.0)
+    else:
+        arm = sec.number("arm_length_m", positive=True)
+        if form == "diameter_m":
+            d = sec.number("diameter_m", positive=True)
+            di = sec.number("inner_diameter_m", 0.0, min=0.0)
+            if di >= d:
+                raise sec.error("inner_diameter_m", f"found {sec.data['inner_diameter_m']!r}, "
+                                "expected less than diameter_m")
+            length = sec.number("active_length_m", positive=True)
+            g = sec.number("shear_modulus_GPa", STEEL_SHEAR_MODULUS_PA / 1e9, positive=True)
+            kt = g * math.pi * (d**4 - di**4) / (32.0 * length)
+            dims = {"diameter_m": d, "inner_diameter_m": di, "active_length_m": length,
+                    "shear_modulus_Pa": g}
+        else:
+            for k in ("active_length_m", "inner_diameter_m", "shear_modulus_GPa"):
+                if sec.has(k):
+                    raise sec.error(k, f"only used with diameter_m, not with {form}; remove it")
+            kt = sec.number(form, min=0.0)
+        bench = kt / arm**2
+        _check_derived(sec, form, "bench_rate_N_per_m", bench,
+                       f"the bar's rate at its arm end, K_t / arm^2, works out at {bench:.4g} N/m")
+    ir = installation_ratio(sec, "motion_ratio_wheel_per_arm", required=ir_required)
+    sec.finish()
+    return AntiRollBar(bench_rate_N_per_m=bench, torsional_rate_N_m_per_rad=kt,
+                       arm_length_m=arm, **dims), ir
+
+
+def _check_derived(sec, given: str, as_key: str, value: float, what: str) -> None:
+    """Refuse a value worked out from ``given`` that is outside the range of key ``as_key``."""
+    if sec.bounds is None:
+        return
+    b, _ = sec.bounds.lookup(sec.key(as_key), unit_of_key(as_key) or "1")
+    if not b.lo <= value <= b.hi:
+        inputs = ("diameter_m, active_length_m and arm_length_m" if given == "diameter_m"
+                  else f"{given} and arm_length_m")
+        raise sec.error(given, f"{what}, expected a value from {b.lo:g} to {b.hi:g} N/m "
+                        f"({b.what}); check {inputs}")

@@ -22,7 +22,10 @@ import numpy as np
 from numba import njit, types
 
 from ..per_setup import side_by_side
-from .elements import LinkageElement, register
+from ..vehicle.model import BumpStop
+from ..vehicle.reuse import section_once
+from ..vehicle.tables import side_tables
+from .elements import LinkageElement, LinkageTable, register
 
 SMOOTHING_M = 5e-4
 """The hinge's smoothing ``eps`` [m] (``fourdof.springs.BUMP_STOP_SMOOTHING_M``)."""
@@ -81,6 +84,20 @@ class BumpStops(LinkageElement):
     }
 
     @classmethod
+    def read_table(cls, axle_section, *, ir_required: bool) -> LinkageTable:
+        """``[<axle>.bump_stop]`` (both sides) or ``.left`` + ``.right`` (optional): each
+        side's gap and rate at the wheel (no ratio: a stop acts on the wheel's own travel)."""
+        sec = axle_section
+
+        def bump_stops() -> tuple[BumpStop | None, BumpStop | None]:
+            stops = side_tables(sec, "bump_stop", required=False)
+            return (None, None) if stops is None else (_read_stop(stops[0]),
+                                                      _read_stop(stops[1]))
+
+        return LinkageTable(axle={"bump_stops": section_once(
+            sec.data.get("bump_stop"), ("bump_stop", sec.file, sec.path), bump_stops)})
+
+    @classmethod
     def from_axle(cls, axle, preload_N=None, static_generalised_N=None):
         """The axle's stops, or None where no corner has one."""
         stops = axle.bump_stops
@@ -124,6 +141,14 @@ class BumpStops(LinkageElement):
             return []
         return [f"  bump stop {corner}: gap {st['gap_m'] * 1000:.1f} mm, "
                 f"rate {st['rate_N_per_m'] / 1000:.1f} N/mm (at the wheel)"]
+
+
+def _read_stop(sec) -> BumpStop:
+    """One side's stop from its table: gap [m] and rate at the wheel [N/m]."""
+    gap = sec.number("gap_m", min=0.0)
+    rate = sec.number("rate_N_per_m", min=0.0)
+    sec.finish()
+    return BumpStop(gap_m=gap, rate_N_per_m=rate)
 
 
 @njit(types.void(types.float64[::1], types.float64, types.float64[::1]), cache=True,

@@ -29,7 +29,9 @@ from numba import njit
 from ..kinematics.base import CH
 from ..per_setup import number_or_per_setup as _number
 from ..per_setup import side_by_side
-from .elements import LinkageElement, matvec, register, square_jacobian, virtual_work
+from ..vehicle.model import Spring
+from ..vehicle.tables import installation_ratio, side_tables
+from .elements import LinkageElement, LinkageTable, matvec, register, square_jacobian, virtual_work
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -61,6 +63,31 @@ class CornerSprings(LinkageElement):
         "motion_ratio_wheel_per_spring": (0.2, 20.0,
                                           "motion ratio, wheel travel per element travel"),
     }
+
+    @classmethod
+    def read_table(cls, axle_section, *, ir_required: bool) -> LinkageTable:
+        """``[<axle>.spring]`` (both sides) or ``.left`` + ``.right`` (required): each side's
+        rate and installation ratio (or motion ratio, wheel per spring: IR = 1/MR; required
+        where the kinematics type does not give it). No preload: it is whatever carries the
+        static corner load."""
+        sides = side_tables(axle_section, "spring", required=True)
+        assert sides is not None
+        springs, ratios = [], []
+        for sec in sides:
+            if sec.has("preload_N"):
+                raise sec.error("preload_N", "the spring preload is not an input: wheel travel "
+                                "is measured from static ride and the preload is whatever "
+                                "carries the static corner load")
+            rate = sec.number("rate_N_per_m", positive=True)
+            ratios.append(installation_ratio(sec, "motion_ratio_wheel_per_spring",
+                                             required=ir_required))
+            sec.finish()
+            springs.append(Spring(rate_N_per_m=rate))
+        return LinkageTable(
+            axle={"springs": (springs[0], springs[1])},
+            context={"spring_installation_ratio": (ratios[0], ratios[1])},
+            ratio_from_kinematics=("spring installation ratio"
+                                   if any(r is None for r in ratios) else None))
 
     @classmethod
     def from_axle(cls, axle, preload_N=None, static_generalised_N=None) -> CornerSprings:

@@ -12,7 +12,10 @@ An element class gives:
 
 * ``key`` (its table under ``[front]``/``[rear]``), ``label``, ``setup_group`` (the
   workbench's group), ``bounds`` (its file keys' physical ranges, SI);
-* ``from_section(sec)``: the element read from its table (``fourdof.config.Section``);
+* ``from_section(sec)``: the element read from its table (``fourdof.config.Section``), or,
+  for a linkage element, ``read_table(axle_section, ir_required=...)``: its table(s) read
+  under the axle's, giving the loader a ``LinkageTable`` (the axle's fields and the
+  kinematics context, its installation ratios, it fills);
 * ``wheel_forces(travel_left_m, travel_right_m, channels)``: its generalised wheel forces'
   change from static [N] (left, right), positive pushing the wheel down and the body up,
   from the wheel travels [m] and the axle's kinematic channels (``AxleChannels``, read by
@@ -27,8 +30,9 @@ equations broadcast over that axis, and ``over``/``stacked`` lay a batch out gen
 
 The corner springs (``corner_spring``), the anti-roll bar (``anti_roll_bar``) and the bump
 stops (``bump_stop``) are elements of this interface too, registered with
-``through_linkage``: they are read with the axle (their ratios feed its kinematics), built
-from it by ``from_axle`` (``LINKAGE_ELEMENTS``), and their forces are computed by the
+``through_linkage``: each reads its own table(s) with the axle (``read_table``, in
+``in_read_order``; their ratios feed its kinematics build), is built from the axle by
+``from_axle`` (``LINKAGE_ELEMENTS``), and their forces are computed by the
 springs block's compiled row loop (``fourdof.springs.kernels.elastic_rows``), which inlines
 their modules' equations; their ``wheel_forces`` is the same equation on arrays (checked
 against the loop on every example car). The other elements (``ELEMENTS``) act on the
@@ -162,17 +166,42 @@ class AxleElement(ABC):
             for f in dataclasses.fields(members[0])})
 
 
+@dataclasses.dataclass(frozen=True)
+class LinkageTable:
+    """What a linkage element's table(s) give the loader (``LinkageElement.read_table``).
+
+    axle : the ``fourdof.vehicle.Axle`` fields it fills (``springs``, ``bar``, ``bump_stops``)
+    context : the ``fourdof.kinematics.base.AxleContext`` fields it fills, read before the
+        kinematics are built (the installation ratios, whether there is a bar)
+    ratio_from_kinematics : what the kinematics must supply because the file left it out
+        (``"spring installation ratio"``), for the loader's note; None if nothing
+    """
+
+    axle: dict[str, Any]
+    context: dict[str, Any] = dataclasses.field(default_factory=dict)
+    ratio_from_kinematics: str | None = None
+
+
 class LinkageElement(AxleElement):
-    """An element read with its axle (its ratios feed the axle's kinematics; built by
-    ``from_axle``) and evaluated by the compiled row loop
-    ``fourdof.springs.kernels.elastic_rows``, which inlines its equations: the corner
-    springs, the bar, the bump stops."""
+    """An element read with its axle (``read_table``: its ratios feed the axle's kinematics
+    build, before any element exists; built by ``from_axle``) and evaluated by the compiled
+    row loop ``fourdof.springs.kernels.elastic_rows``, which inlines its equations: the
+    corner springs, the bar, the bump stops."""
 
     through_linkage: ClassVar[bool] = True
 
     @classmethod
+    @abstractmethod
+    def read_table(cls, axle_section, *, ir_required: bool) -> LinkageTable:
+        """Read the element's table(s) under the axle's table ``axle_section``
+        (``fourdof.config.Section``; unknown keys refused, every error one sentence naming
+        the file and key): the axle's fields and the kinematics context it fills.
+        ``ir_required``: the axle's kinematics type needs the installation ratios from the
+        file (its registry trait ``ir_from_file``)."""
+
+    @classmethod
     def from_section(cls, sec):
-        raise NotImplementedError(f"{cls.label}: read with the axle (fourdof.vehicle.loader), "
+        raise NotImplementedError(f"{cls.label}: read with the axle (read_table), "
                                   "their ratios feeding its kinematics")
 
 
@@ -209,6 +238,13 @@ def in_summary_order() -> list[type[AxleElement]]:
     """The linkage element classes in the order their rows are printed (``summary_order``,
     then registration): the corner springs, the bar, the bump stops, then any new one."""
     return sorted(LINKAGE_ELEMENTS.values(), key=lambda cls: cls.summary_order)
+
+
+def in_read_order() -> list[type[AxleElement]]:
+    """The linkage element classes in the order the loader reads their tables (that of their
+    rows, ``in_summary_order``: the corner springs, the bar, the bump stops, then any new
+    one), which is the order their errors are found in."""
+    return in_summary_order()
 
 
 def matvec(J, y) -> np.ndarray:

@@ -32,35 +32,40 @@ from ..io import check_path_names
 from ..kinematics import builders as _kinematics_builders  # noqa: F401  (registers them)
 from ..kinematics.base import AxleContext, AxleKinematics, alignment_offsets, static_state
 from ..registry import KINEMATICS_TYPES, TIRE_TYPES, Registry
-from ..springs import ELEMENTS
+from ..springs import ELEMENTS, in_read_order
+from ..springs.anti_roll_bar import STEEL_SHEAR_MODULUS_PA
 from ..tire import builders as _tire_builders  # noqa: F401  (registers them)
 from ..tire.base import TireModel
 from ..units import unit_of_key
 from .bounds import VEHICLE_BOUNDS
 from .longitudinal import read_aero_map, read_brakes, read_drive
 from .mass import read_mass
-from .model import Aero, AntiRollBar, Axle, BumpStop, Spring, Steering, Vehicle
+from .model import Aero, Axle, Steering, Vehicle
 from .overrides import apply_overrides, parse_set_options
 from .reuse import recording_sections, reusing_builds, section_once
 from .stability import roll_stability
+from .tables import SIDES, one_of, side_tables
 
 __all__ = ["DEFAULT_LOADED_RADIUS_M", "STEEL_SHEAR_MODULUS_PA", "load_vehicle",
            "load_vehicle_data", "parse_set_options", "reusing_builds", "with_overrides"]
 
 DEFAULT_LOADED_RADIUS_M = 0.30
 """Loaded radius [m] used when neither the file nor the tyre gives one (noted)."""
-STEEL_SHEAR_MODULUS_PA = 79.3e9
-"""Default anti-roll bar shear modulus G [Pa] (steel)."""
 MAX_FILE_BYTES = 10_000_000
 """Largest vehicle file read [bytes]; a larger one is refused before it is parsed."""
 
-_SIDES = ("left", "right")
 _TOP_KEYS = ("name", "description", "mass", "geometry", "chassis", "front", "rear", "aero",
              "steering", "brakes", "drive")
 _AXLE_KEYS = ("track_m", "loaded_radius_m", "static_camber_deg", "static_toe_in_deg",
               "tire_vertical_rate_N_per_m", "tire_pressure_kPa", "ride_height_m", "steered",
-              "driven", "mirror_right_tire", "tire", "kinematics", "spring", "bar", "bump_stop",
-              *ELEMENTS)
+              "driven", "mirror_right_tire", "tire", "kinematics")
+"""An axle table's own keys; its elements' tables (``_axle_keys``) follow them."""
+
+
+def _axle_keys() -> tuple[str, ...]:
+    """Every key of an axle table: its own, then the registered elements' tables (the linkage
+    elements': spring, bar, bump_stop, in their reading order; then the others')."""
+    return (*_AXLE_KEYS, *(cls.key for cls in in_read_order()), *ELEMENTS)
 
 
 # -- entry points -------------------------------------------------------------------------------
@@ -160,10 +165,6 @@ def _known(sec: Section, keys: tuple[str, ...]) -> None:
     sec.finish()
 
 
-def _is_side_dict(v: Any) -> bool:
-    return isinstance(v, dict) and bool(v) and set(v) <= set(_SIDES)
-
-
 def per_side(sec: Section, name: str, default: Any = None, **kw: Any
              ) -> tuple[Any, Any]:
     """A per-side number: ``name = x`` (both sides) or ``name = {left = a, right = b}``.
@@ -182,73 +183,6 @@ def per_side(sec: Section, name: str, default: Any = None, **kw: Any
         return left, right
     v = sec.number(name, **kw)
     return v, v
-
-
-def _resolve_side(data: dict[str, Any], side: str, sec: Section, name: str) -> dict[str, Any]:
-    out = {}
-    for k, v in data.items():
-        if _is_side_dict(v):
-            if len(v) != 2:
-                missing = "right" if "left" in v else "left"
-                raise InputError(f"missing '{missing}': a per-side value needs both left and "
-                                 "right", file=sec.file, key=f"{sec.key(name)}.{k}")
-            v = v[side]
-        out[k] = v
-    return out
-
-
-def side_tables(sec: Section, name: str, *, required: bool
-                ) -> tuple[Section, Section] | None:
-    """A per-side table: ``[x.name]`` for both sides, or ``[x.name.left]`` + ``[x.name.right]``.
-
-    Inside a both-sides table, a value ``{left = a, right = b}`` is split per side.
-    """
-    raw = sec.raw(name, None)
-    key = sec.key(name)
-    if raw is None:
-        if required:
-            raise sec.error(name, f"missing; give [{key}] for both sides, or [{key}.left] "
-                            f"and [{key}.right]")
-        return None
-    if not isinstance(raw, dict):
-        raise sec.error(name, f"found {raw!r}, expected a table [{key}]")
-    sided = [s for s in _SIDES if s in raw]
-    if sided and any(isinstance(raw[s], dict) for s in sided):
-        others = [k for k in raw if k not in _SIDES]
-        if others:
-            raise InputError(f"give either [{key}] for both sides or [{key}.left] and "
-                             f"[{key}.right], not both (found '{others[0]}' beside "
-                             f"[{key}.{sided[0]}])", file=sec.file, key=f"{key}.{others[0]}")
-        if len(sided) < 2:
-            missing = "right" if sided[0] == "left" else "left"
-            raise InputError(f"missing; [{key}.{sided[0]}] is given, so [{key}.{missing}] is "
-                             "required too (nothing is mirrored)", file=sec.file,
-                             key=f"{key}.{missing}")
-        return (sec.child(raw["left"], f"{key}.left"), sec.child(raw["right"], f"{key}.right"))
-    return (sec.child(_resolve_side(raw, "left", sec, name), key),
-            sec.child(_resolve_side(raw, "right", sec, name), key))
-
-
-def _one_of(sec: Section, names: tuple[str, ...], *, required: bool, **kw: Any) -> float | None:
-    """The value of exactly one of ``names`` (error if several; if none and required)."""
-    present = [n for n in names if sec.has(n)]
-    for n in names:
-        sec.raw(n, None)
-    if len(present) > 1:
-        raise sec.error(present[1], f"give only one of {', '.join(names)}")
-    if not present:
-        if required:
-            raise sec.error(names[0], f"missing; give one of {', '.join(names)}")
-        return None
-    return sec.number(present[0], **kw)
-
-
-def _installation_ratio(sec: Section, inverse: str, *, required: bool) -> float | None:
-    """``installation_ratio`` (element travel / wheel travel) or its inverse (IR = 1/MR)."""
-    v = _one_of(sec, ("installation_ratio", inverse), required=required, positive=True)
-    if v is not None and sec.has(inverse):
-        v = 1.0 / v
-    return v
 
 
 def _builder(registry: Registry, sec: Section) -> tuple[str, Callable[..., Any]]:
@@ -280,90 +214,6 @@ def _call(fn: Callable[..., Any], sec: Section, **kw: Any) -> Any:
 
 
 # -- the axle -----------------------------------------------------------------------------------
-def _spring(sec: Section, *, ir_required: bool) -> tuple[Spring, float | None]:
-    if sec.has("preload_N"):
-        raise sec.error("preload_N", "the spring preload is not an input: wheel travel is "
-                        "measured from static ride and the preload is whatever carries the "
-                        "static corner load")
-    rate = sec.number("rate_N_per_m", positive=True)
-    ir = _installation_ratio(sec, "motion_ratio_wheel_per_spring", required=ir_required)
-    sec.finish()
-    return Spring(rate_N_per_m=rate), ir
-
-
-def _bar(sec: Section, *, ir_required: bool) -> tuple[AntiRollBar, float | None]:
-    """Anti-roll bar from a bench rate, a torsional rate + arm, or its dimensions.
-
-    ``bench = K_t / arm^2``; ``K_t = G * pi * (d^4 - d_i^4) / (32 * L)``.
-    """
-    forms = ("bench_rate_N_per_m", "torsional_rate_N_m_per_deg", "torsional_rate_N_m_per_rad",
-             "diameter_m")
-    present = [f for f in forms if sec.has(f)]
-    for k in (*forms, "arm_length_m", "active_length_m", "inner_diameter_m", "shear_modulus_GPa"):
-        sec.raw(k, None)
-    if len(present) > 1:
-        raise sec.error(present[1], "give only one of bench_rate_N_per_m, "
-                        "torsional_rate_N_m_per_deg (with arm_length_m) or diameter_m (with "
-                        "active_length_m and arm_length_m)")
-    if not present:
-        raise sec.error("bench_rate_N_per_m", "missing; give bench_rate_N_per_m, or "
-                        "torsional_rate_N_m_per_deg with arm_length_m, or diameter_m with "
-                        "active_length_m and arm_length_m")
-    form = present[0]
-    kt = arm = None
-    dims: dict[str, float] = {}
-    if form == "bench_rate_N_per_m":
-        for k in ("arm_length_m", "active_length_m", "inner_diameter_m", "shear_modulus_GPa"):
-            if sec.has(k):
-                raise sec.error(k, "not used with bench_rate_N_per_m (the bench rate is already "
-                                "at the arm end); remove it")
-        bench = sec.number(form, min=0.0)
-    else:
-        arm = sec.number("arm_length_m", positive=True)
-        if form == "diameter_m":
-            d = sec.number("diameter_m", positive=True)
-            di = sec.number("inner_diameter_m", 0.0, min=0.0)
-            if di >= d:
-                raise sec.error("inner_diameter_m", f"found {sec.data['inner_diameter_m']!r}, "
-                                "expected less than diameter_m")
-            length = sec.number("active_length_m", positive=True)
-            g = sec.number("shear_modulus_GPa", STEEL_SHEAR_MODULUS_PA / 1e9, positive=True)
-            kt = g * math.pi * (d**4 - di**4) / (32.0 * length)
-            dims = {"diameter_m": d, "inner_diameter_m": di, "active_length_m": length,
-                    "shear_modulus_Pa": g}
-        else:
-            for k in ("active_length_m", "inner_diameter_m", "shear_modulus_GPa"):
-                if sec.has(k):
-                    raise sec.error(k, f"only used with diameter_m, not with {form}; remove it")
-            kt = sec.number(form, min=0.0)
-        bench = kt / arm**2
-        _check_derived(sec, form, "bench_rate_N_per_m", bench,
-                       f"the bar's rate at its arm end, K_t / arm^2, works out at {bench:.4g} N/m")
-    ir = _installation_ratio(sec, "motion_ratio_wheel_per_arm", required=ir_required)
-    sec.finish()
-    return AntiRollBar(bench_rate_N_per_m=bench, torsional_rate_N_m_per_rad=kt,
-                       arm_length_m=arm, **dims), ir
-
-
-def _check_derived(sec: Section, given: str, as_key: str, value: float, what: str) -> None:
-    """Refuse a value worked out from ``given`` that is outside the range of key ``as_key``."""
-    if sec.bounds is None:
-        return
-    b, _ = sec.bounds.lookup(sec.key(as_key), unit_of_key(as_key) or "1")
-    if not b.lo <= value <= b.hi:
-        inputs = ("diameter_m, active_length_m and arm_length_m" if given == "diameter_m"
-                  else f"{given} and arm_length_m")
-        raise sec.error(given, f"{what}, expected a value from {b.lo:g} to {b.hi:g} N/m "
-                        f"({b.what}); check {inputs}")
-
-
-def _bump_stop(sec: Section) -> BumpStop:
-    gap = sec.number("gap_m", min=0.0)
-    rate = sec.number("rate_N_per_m", min=0.0)
-    sec.finish()
-    return BumpStop(gap_m=gap, rate_N_per_m=rate)
-
-
 def _tires(sec: Section, *, mirror: bool) -> tuple[TireModel, TireModel]:
     tl_sec, tr_sec = side_tables(sec, "tire", required=True)  # type: ignore[misc]
     _, fl = _builder(TIRE_TYPES, tl_sec)
@@ -400,7 +250,7 @@ def _check_from_tire(sec: Section, key: str, value: float, tire: TireModel, side
 def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> Axle:
     sec = root.section(name)
     assert sec is not None
-    _known(sec, _AXLE_KEYS)
+    _known(sec, _axle_keys())
     front = name == "front"
     track = sec.number("track_m", min=0.5, max=3.0)
     steered = sec.boolean("steered", front)
@@ -417,7 +267,7 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
         if r is None:
             r, w = tires[i].unloaded_radius_m, "taken as the tyre's unloaded radius"
             if r is not None:
-                _check_from_tire(sec, "loaded_radius_m", float(r), tires[i], _SIDES[i])
+                _check_from_tire(sec, "loaded_radius_m", float(r), tires[i], SIDES[i])
         if r is None:
             r, w = DEFAULT_LOADED_RADIUS_M, "the tyre has none either, so assumed"
         radius.append(float(r))
@@ -438,7 +288,7 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
     else:
         kz_file = per_side(sec, "tire_vertical_rate_N_per_m", None, positive=True, allow_inf=True)
     kz = []
-    for i, side in enumerate(_SIDES):
+    for i, side in enumerate(SIDES):
         k = kz_file[i]
         if k is None and from_tire:
             k = tires[i].vertical_stiffness_N_per_m
@@ -462,18 +312,11 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
     # the type's registry entry says whether the file must give the installation ratios
     ir_required = bool(KINEMATICS_TYPES.trait(ktype, "ir_from_file", False))
 
-    sl, sr = side_tables(sec, "spring", required=True)  # type: ignore[misc]
-    spring_l, ir_l = _spring(sl, ir_required=ir_required)
-    spring_r, ir_r = _spring(sr, ir_required=ir_required)
-
-    bsec = sec.section("bar", None)
-    bar, bar_ir = (None, None) if bsec is None else _bar(bsec, ir_required=ir_required)
-
-    def bump_stops() -> tuple[BumpStop | None, BumpStop | None]:
-        stops = side_tables(sec, "bump_stop", required=False)
-        return (None, None) if stops is None else (_bump_stop(stops[0]), _bump_stop(stops[1]))
-
-    bump = section_once(sec.data.get("bump_stop"), ("bump_stop", sec.file, sec.path), bump_stops)
+    # the linkage elements (corner springs, bar, bump stops), each reading its own table(s):
+    # their installation ratios feed the kinematics build below, their data the axle
+    linkage = [cls.read_table(sec, ir_required=ir_required) for cls in in_read_order()]
+    linkage_axle = {k: v for t in linkage for k, v in t.axle.items()}
+    linkage_context = {k: v for t in linkage for k, v in t.context.items()}
 
     # a side's alignment given one value per setup (``fourdof.setups``): the kinematics are
     # built without it and the setups' values become offsets on their channels
@@ -486,8 +329,7 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
     ctx = AxleContext(
         axle=name, track_m=track, x_m=0.0 if front else -wheelbase_m,
         loaded_radius_m=(radius[0], radius[1]), static_camber_rad=shared(camber),
-        static_toe_in_rad=shared(toe), spring_installation_ratio=(ir_l, ir_r),
-        bar_installation_ratio=bar_ir, steered=steered, has_bar=bsec is not None)
+        static_toe_in_rad=shared(toe), steered=steered, **linkage_context)
     def kinematics() -> AxleKinematics:
         k = _call(kbuild, ksec, context=ctx)
         _check_static_kinematics(k, ksec)
@@ -496,13 +338,11 @@ def _axle(root: Section, name: str, *, wheelbase_m: float, notes: list[str]) -> 
     kin: AxleKinematics = section_once(ksec.data, ("kinematics", ksec.file, ksec.path, ctx),
                                        kinematics)
     if not ir_required:
-        if ir_l is None or ir_r is None:
-            notes.append(f"{name} spring installation ratio from the {ktype} kinematics")
-        if bar is not None and bar_ir is None:
-            notes.append(f"{name} bar installation ratio from the {ktype} kinematics")
+        notes.extend(f"{name} {t.ratio_from_kinematics} from the {ktype} kinematics"
+                     for t in linkage if t.ratio_from_kinematics)
     return Axle(
         name=name, track_m=track, x_m=ctx.x_m, kinematics=kin, tires=tires,
-        springs=(spring_l, spring_r), bar=bar, bump_stops=bump,
+        **linkage_axle,
         tire_vertical_rate_N_per_m=(kz[0], kz[1]), loaded_radius_m=(radius[0], radius[1]),
         steered=steered, driven=driven,
         solid=bool(KINEMATICS_TYPES.trait(ktype, "solid", False)) or kin.solid,
@@ -563,7 +403,7 @@ def _build_car(data: dict[str, Any], file: str) -> Vehicle:
     def chassis() -> float:
         ch = root.section("chassis")
         assert ch is not None
-        k = _one_of(ch, ("torsional_stiffness_N_m_per_deg", "torsional_stiffness_N_m_per_rad"),
+        k = one_of(ch, ("torsional_stiffness_N_m_per_deg", "torsional_stiffness_N_m_per_rad"),
                     required=True, positive=True, allow_inf=True)
         ch.finish()
         return k
