@@ -357,7 +357,15 @@ class IndependentAxle(AxleKinematics):
         if self._pair is not None:  # tables on one travel grid: one compiled pass
             out = self._pair_fn(self.left, self.right, travel_left, travel_right,
                                 self._pair, self._shims)
-        if out is None:
+        if out is None and getattr(self.left, "raw_into", False) and getattr(
+                self.right, "raw_into", False) and np.shape(travel_left) == np.shape(travel_right):
+            # both corners write their channels straight into the pair's array
+            v = np.empty(np.shape(travel_left) + (2, 8))
+            self.left.raw(travel_left, out=v[..., 0, :])
+            self.right.raw(travel_right, out=v[..., 1, :])
+            h, y = np.empty(v.shape[:-2]), np.empty(v.shape[:-2])
+            finish_axle(self._shims, v.reshape(-1, 2, 8), h.reshape(-1), y.reshape(-1))
+        elif out is None:
             v = np.stack(np.broadcast_arrays(self.left.raw(travel_left),
                                              self.right.raw(travel_right)), -2)
             h, y = np.empty(v.shape[:-2]), np.empty(v.shape[:-2])

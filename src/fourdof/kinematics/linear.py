@@ -95,8 +95,18 @@ class LinearCorner(CornerKinematics):
             ic_z_m=self.h * one,
         )
 
-    def raw(self, travel_m) -> np.ndarray:
-        """The solver's channels (``RAW_CHANNELS``), shape (..., 8)."""
+    @property
+    def raw_into(self) -> bool:
+        """Whether ``raw`` can write into a given array of the travel's shape + (8,): this
+        corner's own curves with one value per coefficient (not one per setup)."""
+        return type(self).evaluate is LinearCorner.evaluate and all(
+            type(c) is float for c in (self.tan, self.spring_ir0, self.bar_ir0, self.y_cp,
+                                       self.camber0, self.camber_gain, self.toe0,
+                                       self.bump_steer))
+
+    def raw(self, travel_m, out=None) -> np.ndarray:
+        """The solver's channels (``RAW_CHANNELS``), shape (..., 8); written into ``out``
+        (the travel's shape + (8,)) where given (``raw_into``)."""
         if type(self).evaluate is not LinearCorner.evaluate:  # a subclass with its own curves
             return super().raw(travel_m)
         s = np.asarray(travel_m, dtype=float)
@@ -105,7 +115,8 @@ class LinearCorner(CornerKinematics):
         per = (self.tan, self.spring_ir0, self.bar_ir0, self.y_cp)
         shape = (s.shape if all(type(c) is float for c in per)
                  else np.broadcast_shapes(s.shape, *(np.shape(c) for c in per)))
-        out = np.empty(shape + (8,))
+        if out is None:
+            out = np.empty(shape + (8,))
         out[..., 0] = self.camber0 + self.camber_gain * s
         out[..., 1] = -self.side * (self.toe0 + self.bump_steer * s)
         out[..., 2] = self.y_cp
