@@ -160,8 +160,11 @@ def _failed(vehicle, options, res, message: str) -> PointFailedError:
 
 
 def solve_held(vehicle, ay_m_s2: float, initial=None, *, options=None,
-               radius_m: float | None = None, speed_m_s: float | None = None):
-    """Solve at ``ay_m_s2`` [m/s^2] on ``radius_m`` [m] or at ``speed_m_s`` [m/s].
+               radius_m: float | None = None, speed_m_s: float | None = None,
+               ax_m_s2: float | None = None):
+    """Solve at ``ay_m_s2`` [m/s^2] on ``radius_m`` [m] or at ``speed_m_s`` [m/s], with the
+    longitudinal acceleration ``ax_m_s2`` [m/s^2] along the path (None: 0, steady cornering;
+    given, ``ay_m_s2`` = 0 at a speed is a straight).
 
     Returns the converged SolveResult; raises :class:`PointFailedError` with its causes when
     the point cannot be held. Bad input (``InputError``) propagates.
@@ -169,7 +172,7 @@ def solve_held(vehicle, ay_m_s2: float, initial=None, *, options=None,
     options = search_options(options)
     try:
         res = solve(vehicle, ay=ay_m_s2, radius=radius_m, speed=speed_m_s, options=options,
-                    initial=initial)
+                    initial=initial, ax=ax_m_s2)
     except ConvergenceError as exc:
         raise _failed(vehicle, options, exc.result, str(exc)) from None
     except KinematicsError as exc:

@@ -133,9 +133,10 @@ def print_warnings(vehicle) -> None:
         sys.stderr.write(f"warning: {vehicle.source_file}: {w}\n")
 
 
-#: argument names (``dest``) that hold an output file path; ``--json`` without a file ("-")
-#: and the boolean ``--json`` of some commands are not paths
-OUTPUT_ARGS = ("json", "csv", "plot", "output")
+#: argument names (``dest``) that hold an output file path (``polar``: ggv's polar data);
+#: ``--json`` without a file ("-") and the boolean ``--json`` or ``--csv`` of some commands
+#: are not paths
+OUTPUT_ARGS = ("json", "csv", "plot", "output", "polar")
 
 
 def check_outputs(args: argparse.Namespace) -> None:

@@ -1,0 +1,110 @@
+"""Benchmark of the g-g envelope (``fourdof.analyses.envelope``): a g-g at one speed with 72
+directions and a g-g-V of 17 speeds (10:90:5 m/s), on Formula Ford A and CART Indy.
+
+Each run is timed once (the machine is shared; these runs are long), as a ratio to the
+overhead unit (``calibration.py``, timed in this process just before) with the absolute time
+beside it, and with where the time goes: how many solves, how many of them held and how
+many failed (a point past the limit), and the time of each kind (the search's one-point
+solver, ``limits.solve_held``, wrapped for the count).
+
+Run ``.venv/bin/python benchmarks/bench_envelope.py`` for the issue's sizes (slow today: the
+points with a_x != 0 are solved one at a time), or smaller ones, e.g.
+``benchmarks/bench_envelope.py --directions 12 --speeds 20,40,60 --cars formula_ford_a``
+(the g-g-V's directions are a multiple of 4).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+from calibration import calibrate
+
+REPO = Path(__file__).resolve().parents[1]
+CARS = ("formula_ford_a", "cart_indy")
+SPEED_M_S = 40.0
+SPEEDS = "10:90:5"
+DIRECTIONS = 72
+
+
+class _Counter:
+    """Counts and times the search's solves, held and failed."""
+
+    def __init__(self, module) -> None:
+        from fourdof.analyses.limits import PointFailedError
+
+        self.module, self.inner, self.failed_type = module, module.solve_held, PointFailedError
+        self.reset()
+        module.solve_held = self
+
+    def reset(self) -> None:
+        self.held = self.failed = 0
+        self.held_s = self.failed_s = 0.0
+
+    def __call__(self, *args, **kw):
+        t0 = time.perf_counter()
+        try:
+            res = self.inner(*args, **kw)
+        except self.failed_type:
+            self.failed += 1
+            self.failed_s += time.perf_counter() - t0
+            raise
+        self.held += 1
+        self.held_s += time.perf_counter() - t0
+        return res
+
+    def where(self, cal) -> str:
+        n = self.held + self.failed
+        return (f"{n} solves: {self.held} held ({cal.figure(self.held_s / max(self.held, 1))} "
+                f"each), {self.failed} failed ({cal.figure(self.failed_s / max(self.failed, 1))} "
+                "each)")
+
+    def close(self) -> None:
+        self.module.solve_held = self.inner
+
+
+def main(argv: list[str] | None = None) -> dict:
+    from fourdof.analyses import envelope
+    from fourdof.envelope_ranges import parse_speeds
+    from fourdof.vehicle.loader import load_vehicle
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--directions", type=int, default=DIRECTIONS)
+    ap.add_argument("--speed", type=float, default=SPEED_M_S)
+    ap.add_argument("--speeds", default=SPEEDS)
+    ap.add_argument("--cars", default=",".join(CARS))
+    ap.add_argument("--skip-ggv", action="store_true")
+    args = ap.parse_args(argv)
+    speeds = parse_speeds(args.speeds)
+    cal = calibrate(refresh=True)
+    print(cal.describe())
+    count = _Counter(envelope)
+    out = {}
+    try:
+        for name in args.cars.split(","):
+            v = load_vehicle(REPO / "examples" / name / "vehicle.toml")
+            envelope.direction_limit(v, args.speed, 0.0)  # warm-up: builds the assembly
+            count.reset()
+            env = envelope.gg_envelope(v, args.speed, args.directions)
+            t_gg = env.wall_time_s
+            row = {"gg_s": t_gg, "gg_units": cal.ratio(t_gg), "gg_solves": env.solves}
+            print(f"{name}: g-g at {args.speed:g} m/s, {args.directions} directions: "
+                  f"{cal.figure(t_gg)}; {count.where(cal)}; causes {env.cause_counts()}")
+            print(f"  ax_max {env.at(90.0).ax_g:.3f} g, ax_min {env.at(-90.0).ax_g:.3f} g, "
+                  f"ay_max {env.at(0.0).ay_g:.3f} g" if args.directions % 4 == 0 else "")
+            if not args.skip_ggv:
+                count.reset()
+                ggv = envelope.ggv_envelope(v, speeds, args.directions)
+                row.update(ggv_s=ggv.wall_time_s, ggv_units=cal.ratio(ggv.wall_time_s),
+                           ggv_solves=ggv.solves)
+                print(f"  g-g-V, {len(speeds)} speeds x {args.directions} directions: "
+                      f"{cal.figure(ggv.wall_time_s)}; {count.where(cal)}")
+            out[name] = row
+    finally:
+        count.close()
+    return out
+
+
+if __name__ == "__main__":
+    main()
