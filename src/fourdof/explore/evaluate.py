@@ -310,6 +310,38 @@ def _gradients(task: dict[str, Any]) -> pd.DataFrame:
     return _sweep_rows(task, gradients_only=True)
 
 
+@_register("envelope")
+def _envelope(task: dict[str, Any]) -> pd.DataFrame:
+    """Each setup's g-g at the analysis's speed (``fourdof.analyses.envelope``) and its figures
+    of merit (``fourdof.analyses.envelope_metrics``); ``limit_cause`` is pure braking's."""
+    from ..analyses.envelope import gg_envelope
+    from ..analyses.envelope_metrics import envelope_metrics
+    from ..solver import SolveOptions
+
+    a = task["analysis"]
+    data, path = _read(task["vehicle_path"])
+    opts = SolveOptions(**task["solver"])
+    metrics = METRICS["envelope"]
+    keys = [c for c in task["setups"].columns if c != "setup_id"]
+    rows = []
+    for _, s in task["setups"].iterrows():
+        sid, params = int(s["setup_id"]), _params(s, keys)
+        try:
+            car = _car(data, path, task["base_overrides"], params)
+            env = gg_envelope(car, a["speed_m_s"], a["directions"], options=opts)
+        except FourDofError as exc:
+            rows.append(_blank(sid, "envelope", params, metrics, str(exc)))
+            continue
+        braking = env.at(-90.0)
+        rows.append({"setup_id": sid, "point": "envelope", "converged": True,
+                     "iterations": max(d.iterations for d in env.limits),
+                     "max_scaled_residual": max(d.max_scaled_residual for d in env.limits),
+                     "limit_cause": braking.cause.kind, "error": "", **params,
+                     **envelope_metrics(env, a["braking_g"]),
+                     "envelope_solves": int(env.solves)})
+    return pd.DataFrame(rows)
+
+
 def evaluate_chunk(task: dict[str, Any]) -> pd.DataFrame:
     """Evaluate one chunk (the unit of work Dask ships): rows with fixed columns and dtypes.
 

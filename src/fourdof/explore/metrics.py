@@ -7,6 +7,7 @@ listed here follow. A plan's ``metrics = [...]`` keeps a subset (default: all).
 
 from __future__ import annotations
 
+from ..analyses.envelope_metrics import ENVELOPE_METRICS
 from ..conventions import AXLES, CORNERS
 
 #: columns every row has, whatever the analysis and the metrics kept
@@ -34,12 +35,14 @@ GRADIENT_METRICS = tuple(m for m in SWEEP_METRICS if m not in ("limit_speed_m_s"
                                                                "limit_steer_deg"))
 
 METRICS: dict[str, tuple[str, ...]] = {"points": POINT_METRICS, "sweep": SWEEP_METRICS,
-                                       "gradients": GRADIENT_METRICS}
+                                       "gradients": GRADIENT_METRICS,
+                                       "envelope": (*ENVELOPE_METRICS, "envelope_solves")}
 """analysis type -> the metric columns it gives"""
 
 #: what "better" means by default for the metrics a race engineer ranks setups by
-DEFAULT_SENSE = {"limit_ay_g": "max", "understeer_gradient_deg_per_g": "min"}
+DEFAULT_SENSE = {"limit_ay_g": "max", "understeer_gradient_deg_per_g": "min",
+                 **dict.fromkeys(ENVELOPE_METRICS, "max")}
 
 #: the metric a summary ranks by when none is named (when the plan keeps it)
 DEFAULT_BY = {"points": "understeer_angle_deg", "sweep": "limit_ay_g",
-              "gradients": "understeer_gradient_deg_per_g"}
+              "gradients": "understeer_gradient_deg_per_g", "envelope": "gg_area_g2"}

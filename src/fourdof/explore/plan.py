@@ -31,12 +31,12 @@ from ..units import from_si, to_si, unit_of_key
 #: designs of experiments (built in ``fourdof.explore.design``)
 DESIGNS = ("full_factorial", "latin_hypercube", "sobol", "halton", "morris", "sobol_sa")
 #: analyses run on each setup (evaluated in ``fourdof.explore.execute``)
-ANALYSES = ("points", "sweep", "gradients")
+ANALYSES = ("points", "sweep", "gradients", "envelope")
 
 _TOP = ("design", "analysis", "parameter", "solver", "metrics", "optimise")
 _DESIGN_KEYS = ("type", "samples", "seed", "levels", "morris_levels", "scramble")
 _ANALYSIS_KEYS = ("type", "point", "radius_m", "speed_m_s", "steer_deg", "step_m_s2", "cap_g",
-                  "up_to_g", "chunk_size")
+                  "up_to_g", "chunk_size", "directions", "braking_g")
 _POINT_KEYS = ("name", "ay_g", "radius_m", "speed_m_s")
 #: the [analysis] keys each analysis reads (a key of another analysis would be ignored)
 _KIND_KEYS = {
@@ -44,7 +44,12 @@ _KIND_KEYS = {
     "sweep": ("type", "radius_m", "speed_m_s", "steer_deg", "step_m_s2", "cap_g", "chunk_size"),
     "gradients": ("type", "radius_m", "speed_m_s", "steer_deg", "step_m_s2", "up_to_g",
                   "chunk_size"),
+    "envelope": ("type", "speed_m_s", "directions", "braking_g", "chunk_size"),
 }
+#: the envelope analysis's defaults: directions of the g-g (a multiple of 4, so that pure
+#: braking, drive and cornering are among them) and the braking [g] of lateral_at_braking_g
+ENVELOPE_DIRECTIONS = 24
+ENVELOPE_BRAKING_G = 0.5
 _PARAM_KEYS = ("key", "levels", "range", "inventory", "name")
 _SOLVER_KEYS = ("method", "tolerance", "max_iterations", "relaxation", "freeze_motion_ratio",
                 "aligning_moment", "drive")
@@ -453,6 +458,8 @@ def _analysis(plan: Plan, a: Any) -> tuple[dict[str, Any], tuple[Point, ...]]:
                 raise plan.error(f"point name '{name}' is used twice", key="name", **la)
             points.append(Point(name, ay, vals.get("speed_m_s"), vals.get("radius_m")))
         return out, tuple(points)
+    if kind == "envelope":
+        return _envelope_analysis(plan, a, out), ()
     tests = [k for k in ("radius_m", "speed_m_s", "steer_deg") if k in a]
     if len(tests) > 1:
         raise plan.error(f"the {kind} analysis takes one of radius_m, speed_m_s, steer_deg "
@@ -479,6 +486,33 @@ def _analysis(plan: Plan, a: Any) -> tuple[dict[str, Any], tuple[Point, ...]]:
             raise plan.error(f"[analysis] up_to_g: found {out['up_to_g']:g}, expected 0.05 to 3 g",
                              table="analysis", key="up_to_g")
     return out, ()
+
+
+def _envelope_analysis(plan: Plan, a: dict[str, Any], out: dict[str, Any]) -> dict[str, Any]:
+    """The envelope analysis's keys: ``speed_m_s`` (required) [m/s], ``directions`` (a
+    multiple of 4, 8 to 360) and ``braking_g`` [g] (0 to 5)."""
+    from ..envelope_ranges import check_speed
+
+    if "speed_m_s" not in a:
+        raise plan.error("the envelope analysis needs speed_m_s, the speed of its g-g [m/s]",
+                         table="analysis", key="speed_m_s")
+    out["speed_m_s"] = _number(plan, a["speed_m_s"], "speed_m_s", "[analysis] speed_m_s",
+                               {"table": "analysis", "key": "speed_m_s"})
+    try:
+        check_speed(out["speed_m_s"], "speed_m_s")
+    except InputError as exc:
+        raise plan.error(f"[analysis] {exc.detail}", table="analysis", key="speed_m_s") from None
+    out["directions"] = _int(plan, a, "directions", ENVELOPE_DIRECTIONS, 8, "analysis")
+    if out["directions"] % 4 or out["directions"] > 360:
+        raise plan.error(f"[analysis] directions: found {out['directions']}, expected a multiple "
+                         "of 4 from 8 to 360 (so that pure braking, drive and cornering are "
+                         "among them)", table="analysis", key="directions")
+    out["braking_g"] = _number(plan, a.get("braking_g", ENVELOPE_BRAKING_G), "braking_g",
+                               "[analysis] braking_g", {"table": "analysis", "key": "braking_g"})
+    if not 0.0 < out["braking_g"] <= 5.0:
+        raise plan.error(f"[analysis] braking_g: found {out['braking_g']:g}, expected more than 0 "
+                         "and at most 5 g", table="analysis", key="braking_g")
+    return out
 
 
 # -- validation against the car ---------------------------------------------------------------
