@@ -30,6 +30,12 @@ def register(sub) -> None:
     p.add_argument("--ay", type=float, default=None, metavar="G",
                    help="reference lateral acceleration [g] (default 1.0, or 80 %% of the lower "
                         "limit when that is lower)")
+    p.add_argument("--gg", type=float, default=None, metavar="SPEED",
+                   help="compare the two cars' g-g envelopes at this speed [m/s] instead of the "
+                        "sweep: each direction's limit and cause, the area, braking, lateral and "
+                        "drive limits, and a verdict")
+    p.add_argument("--directions", type=int, default=None, metavar="N",
+                   help="directions of the --gg envelopes (default 24, a multiple of 4)")
     from .cli_args import add_sweep_args
 
     add_sweep_args(p)
@@ -43,6 +49,17 @@ def check(args: argparse.Namespace) -> None:
         raise InputError("give a CHANGED file or at least one --set override to compare against")
     check_positive_ay(args)
     check_sweep_args(args)
+    if args.directions is not None and args.gg is None:
+        raise InputError("--directions: only read with --gg SPEED")
+    if args.gg is not None:
+        from ..envelope_ranges import check_directions, check_speed
+
+        check_speed(args.gg, "--gg")
+        check_directions(24 if args.directions is None else args.directions,
+                         name="--directions", quadrants=True)
+        if len(args.changed) > 1:
+            raise InputError("--gg compares one CHANGED car with BASE; found "
+                             f"{len(args.changed)} CHANGED files")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -70,6 +87,12 @@ def run(args: argparse.Namespace) -> int:
         return _common.emit_result(args, many)
     changed = load_vehicle((args.changed or [args.vehicle])[0],
                            overrides={**both, **changes} or None)
+    if args.gg is not None:
+        from ..analyses.envelope_compare import compare_envelopes
+
+        return _common.emit_result(args, compare_envelopes(
+            base, changed, args.gg, 24 if args.directions is None else args.directions,
+            options=options, changes=changes, progress=True))
     res = compare(base, changed, spec, ay_ref_g=args.ay, changes=changes, options=options,
                   progress=True, **kw)
     return _common.emit_result(args, res)
