@@ -29,6 +29,11 @@ def register(sub) -> None:
                    metavar="KEY=VALUE",
                    help="add the balance audit of a change: override a key of the changed car "
                         "(VEHICLE, or --compare's file, with --set and these; repeatable)")
+    p.add_argument("--gg", nargs="?", const=0.0, type=float, default=None, metavar="SPEED",
+                   help="add the g-g envelope at SPEED [m/s] (without a value: at the force-path "
+                        "point's speed), for both cars with --compare/--compare-set")
+    p.add_argument("--gg-directions", type=int, default=24, metavar="N",
+                   help="directions of the g-g envelope (default 24, a multiple of 4)")
     from .cli_args import add_sweep_args
 
     add_sweep_args(p)
@@ -39,6 +44,12 @@ def check(args: argparse.Namespace) -> None:
     """The arguments, without the engine (``fourdof.cli.main`` calls it before :func:`run`)."""
     check_positive_ay(args)
     check_sweep_args(args)
+    if args.gg is not None:
+        from ..envelope_ranges import check_directions, check_speed
+
+        if args.gg != 0.0:
+            check_speed(args.gg, "--gg")
+        check_directions(args.gg_directions, name="--gg-directions", quadrants=True)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -57,7 +68,8 @@ def run(args: argparse.Namespace) -> int:
         both = parse_set_options(args.overrides) if args.overrides else {}
         changed = load_vehicle(args.compare or args.vehicle, overrides={**both, **changes} or None)
     rep = build_report(vehicle, ay_g=args.ay, spec=spec, options=options, progress=True,
-                       changed=changed, changes=changes, **kw)
+                       changed=changed, changes=changes, gg_speed_m_s=args.gg,
+                       gg_directions=args.gg_directions, **kw)
     rep.write(args.output)
     if rep.note:
         print(rep.note)

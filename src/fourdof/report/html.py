@@ -26,6 +26,7 @@ from ..springs.elements import in_summary_order
 from . import templates as tpl
 from .comparison import comparison_section
 from .elements import cards, esc, figure_html, fmt, para, section, table
+from .envelope_section import envelope_section
 
 RAD2DEG = 180.0 / math.pi
 
@@ -305,6 +306,7 @@ class Report:
     point: SolveResult
     note: str
     comparison: Any = None
+    envelope: Any = None  # the g-g section's Envelope or EnvelopeComparison, where asked
 
     def write(self, path) -> None:
         from ..io import write_atomic
@@ -314,6 +316,7 @@ class Report:
 
 def build_report(vehicle, *, ay_g: float | None = None, spec=None, options=None,
                  progress=False, changed=None, changes: dict | None = None,
+                 gg_speed_m_s: float | None = None, gg_directions: int = 24,
                  **sweep_kw) -> Report:
     """Run the sweep and the chosen point and build the HTML (see the module docstring).
 
@@ -322,7 +325,9 @@ def build_report(vehicle, *, ay_g: float | None = None, spec=None, options=None,
     radius 50 m). ``changed`` a changed car (``changes`` the overrides that made it, for
     the text): the report then carries the balance audit of the change
     (``fourdof.analyses.compare.compare`` of ``vehicle`` against ``changed`` on the same test,
-    reference point ``ay_g``), and its base sweep is the report's sweep.
+    reference point ``ay_g``), and its base sweep is the report's sweep. ``gg_speed_m_s``
+    [m/s]: add the g-g envelope at that speed (0: at the chosen point's speed, the test speed),
+    with ``gg_directions`` directions, for the car and, with ``changed``, for both cars.
     """
     from ..analyses.compare import _options
     from ..analyses.sweep import SweepSpec, solve_point, sweep
@@ -369,6 +374,20 @@ def build_report(vehicle, *, ay_g: float | None = None, spec=None, options=None,
     ]
     if cmp is not None:
         body.append(comparison_section(cmp))
+    envelope = None
+    if gg_speed_m_s is not None:
+        from ..analyses.envelope import gg_envelope
+        from ..analyses.envelope_compare import compare_envelopes
+
+        v_gg = gg_speed_m_s or float(point.operating_point["speed_m_s"])
+        if changed is not None:
+            envelope = compare_envelopes(vehicle, changed, v_gg, gg_directions, options=options,
+                                         changes=changes, progress=progress)
+            body.append(envelope_section(envelope.base, envelope))
+        else:
+            envelope = gg_envelope(vehicle, v_gg, gg_directions, options=options,
+                                   progress=progress)
+            body.append(envelope_section(envelope))
     body += [
         convergence_section(sw, point),
         limits_section(point, sw),
@@ -379,4 +398,4 @@ def build_report(vehicle, *, ay_g: float | None = None, spec=None, options=None,
               f"{esc(_dt.datetime.now().strftime('%Y-%m-%d %H:%M'))}. ISO 8855 axes: left turn "
               "positive; SI inside, degrees and millimetres in this report.")
     html = tpl.PAGE.format(title=esc(title), subtitle=esc(sub), body="\n".join(body), footer=footer)
-    return Report(html=html, sweep=sw, point=point, note=note, comparison=cmp)
+    return Report(html=html, sweep=sw, point=point, note=note, comparison=cmp, envelope=envelope)
