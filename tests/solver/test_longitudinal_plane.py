@@ -304,3 +304,16 @@ def test_an_ax_solve_leaves_later_steady_cornering_solves_of_the_same_car_untouc
     b = fourdof.solve(v, ay=9.0, radius=60.0)
     assert np.array_equal(a.state, b.state)
     assert b.corners["RL"]["longitudinal_force_N"] == 0.0
+
+
+def test_an_ax_zero_point_in_a_batch_with_braking_points_rolls_free_as_alone():
+    from fourdof.analyses.held_batch import solve_held_batch
+    from fourdof.analyses.limits import search_options
+
+    v = fourdof.load_vehicle(REPO / "examples" / "formula_ford_a" / "vehicle.toml")
+    o = search_options(None)
+    out = solve_held_batch(v, [9.0, 9.0], options=o, speed_m_s=30.0, axs=[0.0, -3.0])
+    alone = fourdof.solve(v, ay=9.0, speed=30.0, options=o)
+    assert out[0].corners["RL"]["longitudinal_force_N"] == 0.0
+    assert np.max(np.abs(out[0].state - alone.state)
+                  / np.maximum(np.abs(alone.state), 1.0)) < 1e-9

@@ -9,8 +9,9 @@ Dynamics*, 1995, ch. 17 "anti" features and ch. 18 load transfer):
 * the sprung mass m_s at its CG height h_s has the inertia force ``−m_s a_x`` (a_x the
   vehicle-frame longitudinal acceleration), whose moment adds ``m_s a_x h_s`` to the pitch
   balance (braking, a_x < 0, loads the front and unloads the rear);
-* each corner's longitudinal tyre force less what accelerates its unsprung mass,
-  ``F_link,x = Fx_vehicle − m_u a_x``, reaches the body through the links along the corner's
+* each corner's longitudinal tyre force (its vehicle-x part ``Fx cos δ``; the lateral force's
+  x part, ``−Fy sin δ``, stays out as it does in the lateral plane) less what accelerates its
+  unsprung mass, ``F_link,x = Fx cos δ − m_u a_x``, reaches the body through the links along the corner's
   side-view reaction line (slope ``tan`` = dz/dx, ``fourdof.kinematics.anti``); its vertical
   part ``J_x = tan F_link,x`` goes into the body at that corner, bypassing the springs (the
   anti-dive, anti-squat and anti-lift share of the load transfer);

@@ -328,10 +328,12 @@ class Assembly:
                               NO_MATRICES if jm[0] is None and jm[1] is None else pair_matrices(jm, nr),
                               coupled_j, kc.unsprung_coef, f_link, jack, unspr)
         if lon is not None:
-            # the longitudinal forces through each corner's side-view reaction line
+            # the tyres' longitudinal forces (their vehicle-x part, Fx cos δ: the lateral
+            # forces' x part stays out, as in the lateral plane) through each corner's
+            # side-view reaction line
             tan_x = self._reaction_tan(travel_k, fx)
             _, jack_x, unspr_x = roll.longitudinal_suspension_loads(
-                fx_v.reshape(shape4), lon["ax_pitch"], self.m_u, tan_x,
+                fx * np.cos(steer), lon["ax_pitch"], self.m_u, tan_x,
                 self._lon["unsprung_coefficient"])
             lon["jacking_N"], lon["unsprung_N"], lon["reaction_tan"] = jack_x, unspr_x, tan_x
             jack += jack_x.reshape(nr, 4)
@@ -443,14 +445,15 @@ class Assembly:
                 self.m_u, self.h_u, self.L)}
         return self._lon
 
-    def _wheel_shares(self, lp, braking, fz, yaw_rate, demand):
+    def _wheel_shares(self, lp, braking, fz, yaw_rate, demand, carried):
         """(each wheel's share of the demand, its share of a drive force) (..., 4): the brakes'
-        where the demand brakes, the differential's where it drives."""
+        where the demand brakes, the differential's where it drives (``carried``: the rows
+        whose tyres carry it)."""
         pt = lp["powertrain"]
         if np.any(braking) and lp["brake_shares"] is None:
             raise InputError("a braking point needs the brakes' balance: add a [brakes] section "
                              "with front_share", file=self.vehicle.source_file, key="brakes")
-        if np.any(~braking) and pt is None:
+        if np.any(carried & ~braking) and pt is None:
             raise InputError("a point under drive needs a driven axle ([rear] driven = true, or "
                              "a [drive] section)", file=self.vehicle.source_file, key="driven")
         drive_shares = np.zeros(np.shape(fz))
@@ -492,11 +495,16 @@ class Assembly:
             drag = self.aero.drag_N(V)
         pt = lp["powertrain"]
         fy_free, kappa, scale = fy, None, self.W
+        # the rows whose tyres carry the demand: a_x != 0, or every row with drive =
+        # "combined"; the others (a_x = 0 in a batch with other points) roll free, as alone
+        carried = (np.ones(np.shape(a_t), bool) if self.options.drive == "combined"
+                   else np.asarray(a_t != 0.0))
         for _ in range(drive.MAX_DEMAND_PASSES):
             demand = drive.longitudinal_force_demand_N(self.m, a_n, a_t, beta, drag, fy, steer)
-            braking = np.asarray(demand < 0.0)
-            shares, drive_shares = self._wheel_shares(lp, braking, fz, r, demand)
-            target = drive.wheel_force_targets_N(demand, shares, steer)
+            braking = np.asarray(demand < 0.0) & carried
+            shares, drive_shares = self._wheel_shares(lp, braking, fz, r, demand, carried)
+            target = np.where(carried[..., None],
+                              drive.wheel_force_targets_N(demand, shares, steer), 0.0)
             # the wheels that carry a share somewhere (the tyre calls are made for these only)
             idx = np.nonzero(np.any(target != 0.0, axis=tuple(range(target.ndim - 1))))[0]
             if kappa is None:
@@ -527,7 +535,7 @@ class Assembly:
             driven_r = [lp["loaded_radius_m"][i] for i, a in enumerate(("front", "rear"))
                         if a in pt.driven_axles]
             f_max = powertrain.max_tractive_force_N(pt, V, sum(driven_r) / len(driven_r)).force_N
-            power_limited = ~braking & (demand > f_max)
+            power_limited = carried & ~braking & (demand > f_max)
         brake_limited = np.zeros(np.shape(demand) + (2,), bool)
         if lp["brakes"] is not None:
             brake_limited = braking[..., None] & brakes.axle_torque_limited(
