@@ -5,8 +5,9 @@ steps ``STEP_M_S2`` of the sweep, each point continued from the last held one, t
 to ``TOLERANCE_G``): a steady state need not be unique past an axle's peak, and a longer step
 can land on another branch beyond the limit the continuation meets (so at θ = 0 the envelope
 is the lateral search's limit). Each round solves the trial point of every direction still
-open together, as one stack of points through the one Newton (``fourdof.analyses.held_batch.solve_held_batch``, which takes
-the points' longitudinal accelerations), each continued from its direction's highest held
+open together, as one stack of points through the one Newton
+(``fourdof.analyses.held_batch.solve_held_batch``, which takes the points' longitudinal
+accelerations), each continued from its direction's highest held
 point. A point the batch does not hold (it did not converge in the batch's iteration budget,
 or converged where the diagnosis finds the car cannot keep it) is a failure of the round.
 
