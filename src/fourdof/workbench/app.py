@@ -48,13 +48,15 @@ from starlette.routing import Route
 
 from ..config import show_value
 from ..errors import FourDofError, InputError
-from .evaluate import Workbench
+from .evaluate import GG_DIRECTIONS, GG_MAX_DIRECTIONS, Workbench
 from .save import save_setup
 
 MAX_BODY = 64 * 1024
 EVALUATE_KEYS = ("fields", "test", "baseline")
 #: what the page sends for the yaw moment diagram
 YMD_KEYS = ("fields", "speed_m_s")
+#: what the page sends for the g-g envelopes of the baseline and the active variant
+GG_KEYS = ("fields", "speed_m_s", "directions", "baseline")
 """The keys of an evaluate request (what the page sends)."""
 SAVE_KEYS = ("name", "fields", "overwrite")
 """The keys of a save request."""
@@ -178,6 +180,28 @@ def ymd_shape_error(data: dict[str, Any]) -> str | None:
     fields = data.get("fields", {})
     if not isinstance(fields, dict) or not all(isinstance(v, str) for v in fields.values()):
         return "fields: expected an object of dotted key -> text (a string)"
+    return None
+
+
+def gg_shape_error(data: dict[str, Any]) -> str | None:
+    """One sentence if a g-g request is not shaped as the page sends it (a key it does not
+    send, ``fields`` not an object of strings, ``directions`` not a whole number from the
+    page's selector, ``baseline`` not null or an object), else None. A speed the user typed
+    wrong is an answer (422 with ok false), as the yaw moment diagram's."""
+    unknown = _unknown_key(data, GG_KEYS)
+    if unknown is not None:
+        return unknown
+    fields = data.get("fields", {})
+    if not isinstance(fields, dict) or not all(isinstance(v, str) for v in fields.values()):
+        return "fields: expected an object of dotted key -> text (a string)"
+    n = data.get("directions", GG_DIRECTIONS)
+    if (isinstance(n, bool) or not isinstance(n, int) or not 4 <= n <= GG_MAX_DIRECTIONS
+            or n % 4):
+        return (f"directions: found {show_value(n, 40)}, expected a multiple of 4 from 4 to "
+                f"{GG_MAX_DIRECTIONS} (the page offers 8, 24 and 72)")
+    if not isinstance(data.get("baseline"), dict | None):
+        return ("baseline: expected null (the base file), {file: NAME} or "
+                "{fields: {key: text}}")
     return None
 
 
@@ -342,11 +366,24 @@ def create_app(vehicle_path: str | Path, *,
                                       data.get("speed_m_s"))
         return _json(out, 200 if out["ok"] else 422)
 
+    async def gg(request: Request) -> Response:
+        data = await _body(request)
+        if isinstance(data, Response):
+            return data
+        shape = gg_shape_error(data)
+        if shape is not None:
+            return _json({"ok": False, "message": shape}, 400)
+        out = await run_in_threadpool(wb.gg, data.get("fields", {}), data.get("speed_m_s"),
+                                      data.get("directions", GG_DIRECTIONS),
+                                      data.get("baseline"))
+        return _json(out, 200 if out["ok"] else 422)
+
     routes = [Route("/", index), Route("/static/{name}", static), Route("/api/setup", setup),
               Route("/api/evaluate", evaluate, methods=["POST"]),
               Route("/api/save", save, methods=["POST"]),
               Route("/api/report", report, methods=["POST"]),
-              Route("/api/ymd", yaw_moment, methods=["POST"])]
+              Route("/api/ymd", yaw_moment, methods=["POST"]),
+              Route("/api/gg", gg, methods=["POST"])]
     app = Starlette(routes=routes,
                     middleware=[Middleware(HostCheck, allowed=host_names(allowed_hosts, port))])
     app.state.workbench = wb

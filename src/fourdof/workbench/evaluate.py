@@ -28,10 +28,13 @@ from pathlib import Path
 from typing import Any
 
 from ..analyses.compare import CompareResult, compare, understeer_angle_deg
+from ..analyses.envelope import Envelope, gg_envelope
+from ..analyses.envelope_compare import EnvelopeComparison
 from ..analyses.sweep import PointFailedError, SweepResult, SweepSpec
 from ..analyses.ymd import ymd
 from ..config import show_value
 from ..conventions import AXLES, CORNERS
+from ..envelope_ranges import SPEED_RANGE_M_S
 from ..errors import FourDofError, InputError
 from ..report import build_report
 from ..vehicle.loader import load_vehicle, load_vehicle_data
@@ -46,6 +49,11 @@ from .setup_keys import SetupKey, grouped, setup_keys
 #: the yaw moment diagram the page offers: slip x steer points, and the speed bounds [m/s]
 YMD_POINTS = 15
 YMD_SPEED_M_S = (1.0, 120.0)
+#: the g-g envelope the page offers: directions by default, the largest count (a multiple of
+#: 4 from 4 up to it: the page's selector offers 8, 24 and 72) and how many envelopes are kept
+GG_DIRECTIONS = 24
+GG_MAX_DIRECTIONS = 72
+GG_CACHE_SIZE = 8
 #: the tests the page offers and the held quantity of each
 TESTS = {"constant_radius": "radius [m]", "constant_speed": "speed [m/s]"}
 TEST_KEYS = ("mode", "value", "ay_g")
@@ -154,6 +162,10 @@ class Workbench:
         self.folder = self.path.parent
         self._lock = threading.Lock()
         self._cache: OrderedDict[Any, dict[str, Any]] = OrderedDict()
+        # the g-g envelopes computed (by car, speed and directions): one computation at a time
+        # (each takes seconds), apart from the evaluation's lock, so edits are not held up
+        self._gg_lock = threading.Lock()
+        self._gg_cache: OrderedDict[Any, Envelope] = OrderedDict()
         self.reload()
 
     def reload(self) -> None:
@@ -166,6 +178,8 @@ class Workbench:
             self._by_key = {k.key: k for k in self.keys}
             self.inventory = load_inventory(self.folder, self.keys)
             self._cache.clear()
+        with self._gg_lock:
+            self._gg_cache.clear()
 
     def setup_files(self) -> list[str]:
         """The other setup files in the car's folder (each may be taken as the baseline)."""
@@ -431,3 +445,82 @@ class Workbench:
         except FourDofError as exc:
             return {"ok": False, "message": str(exc)}
         return clean({"ok": True, **res.to_dict()})
+
+    def _envelope(self, key: Any, car: Vehicle, speed_m_s: float, directions: int
+                  ) -> tuple[Envelope, bool]:
+        """(the g-g envelope of ``car`` [cache key ``key``], whether it was cached); call with
+        ``self._gg_lock`` held."""
+        k = (key, speed_m_s, directions)
+        if k in self._gg_cache:
+            self._gg_cache.move_to_end(k)
+            return self._gg_cache[k], True
+        env = gg_envelope(car, speed_m_s, directions)
+        self._gg_cache[k] = env
+        if len(self._gg_cache) > GG_CACHE_SIZE:
+            self._gg_cache.popitem(last=False)
+        return env, False
+
+    def gg(self, fields: Any, speed: Any, directions: Any = GG_DIRECTIONS,
+           baseline: Any = None) -> dict[str, Any]:
+        """The g-g envelopes at ``speed`` [m/s] of the baseline and of the variant ``fields``
+        over the same ``directions`` (``fourdof compare BASELINE --gg SPEED``'s comparison:
+        both envelopes, each direction's limit and cause, the figures of merit and the
+        verdict); ``{"ok": False, "message"}`` for a refused input or a failed computation.
+        An envelope already computed for the same car, speed and directions is reused (the
+        baseline's, when only the variant changed)."""
+        t0 = time.perf_counter()
+        lo, hi = SPEED_RANGE_M_S
+        if (isinstance(speed, bool) or not isinstance(speed, int | float)
+                or not math.isfinite(speed) or not lo <= speed <= hi):
+            return {"ok": False, "message": f"g-g speed: found {show_value(speed, 40)}, "
+                                            f"expected a number of m/s in [{lo:g}, {hi:g}]"}
+        if (isinstance(directions, bool) or not isinstance(directions, int)
+                or not 4 <= directions <= GG_MAX_DIRECTIONS or directions % 4):
+            return {"ok": False, "message": f"g-g directions: found {show_value(directions, 40)}"
+                                            f", expected a multiple of 4 from 4 to "
+                                            f"{GG_MAX_DIRECTIONS}"}
+        try:
+            overrides, errors = self.overrides(fields)
+        except InputError as exc:
+            return {"ok": False, "message": str(exc)}
+        if errors:
+            return {"ok": False, "message": "; ".join(errors.values())}
+        car, errors, message = self.validate(overrides)
+        if car is None:
+            return {"ok": False, "message": message or "; ".join(errors.values())}
+        base, refused, base_key = self.baseline(baseline)
+        if base is None:
+            return {"ok": False, "message": refused or "baseline refused"}
+        car_key = (("fields", tuple(sorted((k, repr(v)) for k, v in overrides.items())))
+                   if overrides else None)
+        speed = float(speed)
+        try:
+            with self._gg_lock:
+                eb, hit_b = self._envelope(base_key, base, speed, directions)
+                ec, hit_c = self._envelope(car_key, car, speed, directions)
+        except FourDofError as exc:
+            return {"ok": False, "message": f"g-g at {speed:g} m/s not computed: {exc}"}
+        except Exception as exc:  # a bug, but the page must keep its other results
+            return {"ok": False, "message": f"g-g at {speed:g} m/s not computed: internal "
+                                            f"error {exc!r}"}
+        cmp = EnvelopeComparison(eb, ec, changes={k: str(v) for k, v in overrides.items()})
+        d = cmp.to_dict()
+        out = {"ok": True, "speed_m_s": speed, "directions": directions,
+               "base_name": base.name, "edited_name": car.name,
+               "overrides": {k: str(v) for k, v in overrides.items()},
+               "verdict": d["verdict"], "metrics": d["metrics"], "rows": d["directions"],
+               "base": _gg_points(eb), "edited": _gg_points(ec),
+               "solves": (0 if hit_b else eb.solves) + (0 if hit_c else ec.solves),
+               "cached": hit_b and hit_c, "compute_s": time.perf_counter() - t0}
+        return clean(out)
+
+
+def _gg_points(env: Envelope) -> dict[str, Any]:
+    """What the page draws of one envelope: per direction θ [deg], a_y and a_x [g] and the
+    cause (kind and sentence), with the solves and the time it took [s]."""
+    return {"theta_deg": [d.theta_deg for d in env.limits],
+            "ay_g": [d.ay_g for d in env.limits], "ax_g": [d.ax_g for d in env.limits],
+            "rho_g": [d.rho_g for d in env.limits],
+            "cause": [d.cause.kind for d in env.limits],
+            "cause_text": [d.cause.text for d in env.limits],
+            "solves": env.solves, "wall_time_s": env.wall_time_s}

@@ -592,6 +592,8 @@ function render() {
   table(ref, all);
   derived(act);
   if (act.res) { forcePath(act.res.edited_point, act.res.base_point); convergence(act.res); }
+  ggSpeedFollowTest();
+  ggMarkStale();
 }
 
 function metricRows() {
@@ -847,6 +849,7 @@ function interp(xs, ys, x) {
 
 function drawPlots() {
   if (typeof Plotly === "undefined") return;
+  drawGG();
   const cs = curves();
   if (!cs.length) return;
   plot("plot-understeer", lineTraces(cs, "understeer_angle_deg", ""), "Understeer angle vs a_y (grey: reference)",
@@ -930,6 +933,147 @@ async function yawMomentDiagram() {
     margin: { l: 55, r: 8, t: 26, b: 34 }, xaxis: { title: { text: "a_y [g]" } },
     yaxis: { title: { text: "C_N = ΣMz / (W L)" } }, legend: { font: { size: 9 } },
   }, { displayModeBar: false, responsive: true });
+}
+
+// ---------------------------------------------------------------- g-g envelope
+// the cause kinds of fourdof.solver.diagnosis, one colour each (others grey)
+const CAUSE_COLORS = {
+  "front axle saturation": "#1f77b4", "rear axle saturation": "#ff7f0e", "inside-wheel lift": "#d62728",
+  "travel limit": "#8c564b", "solver failure": "#000000", "cap": "#7f7f7f", "no steady state": "#bcbd22",
+  "speed cap": "#17becf", "non-physical solution": "#e377c2", "front lock": "#2ca02c", "rear lock": "#9467bd",
+  "driven-wheel spin": "#b8860b", "power limit": "#c71585", "brake torque limit": "#008b8b",
+};
+// the figures of the g-g table: label, metric key, digits
+const GG_ROWS = [["braking limit [g]", "max_braking_g", 3], ["lateral limit, left [g]", "max_lateral_g", 3],
+                 ["lateral limit, right [g]", "max_lateral_right_g", 3], ["drive limit [g]", "max_drive_g", 3],
+                 ["lateral at 0.5 g braking [g]", "lateral_at_braking_g", 3], ["g-g area [g²]", "gg_area_g2", 3]];
+
+// the page's test speed [m/s]: a constant-speed test's value; on a constant radius the
+// baseline's speed at the reference point of the active variant's last answer
+function testSpeed() {
+  if ($("test-mode").value === "constant_speed") {
+    const v = Number($("test-value").value);
+    return Number.isFinite(v) ? { v, how: "the constant-speed test's" } : null;
+  }
+  const r = state.results[variant().name];
+  const p = r && r.res && r.res.base_point;
+  const v = p && p.operating_point ? p.operating_point.speed_m_s : null;
+  return v ? { v: Number(v.toFixed(2)), how: "the baseline's at the reference point" } : null;
+}
+
+function ggSpeedFollowTest() {
+  const input = $("gg-speed");
+  const t = testSpeed();
+  if (t) input.title = `the test's speed: ${t.v} m/s (${t.how}); type another to override`;
+  if (input.dataset.user === "1" || !t) return;
+  input.value = String(t.v);
+}
+
+function ggRequest() {
+  return { fields: fieldsOf(variant()), speed_m_s: Number($("gg-speed").value),
+           directions: Number($("gg-directions").value), baseline: baselineSpec() };
+}
+
+function ggMarkStale() {
+  const g = state.gg;
+  if (!g) return;
+  const stale = JSON.stringify(ggRequest()) !== g.sig;
+  for (const id of ["gg-table", "plot-gg", "gg-verdict"]) $(id).classList.toggle("stale", stale);
+  $("gg-status").textContent = g.status + (stale ? " — the setup, baseline or speed has changed since: compute again" : "");
+  $("gg-status").dataset.state = stale ? "stale" : "done";
+}
+
+async function computeGG() {
+  const st = $("gg-status"), btn = $("gg-button");
+  const req = ggRequest(), v = variant();
+  const against = state.baseline ? state.baseline.replace(":", " ") : "the base file";
+  st.textContent = `variant ${v.name} and ${against}: computing the g-g at ${req.speed_m_s} m/s, ${req.directions} directions…`;
+  st.dataset.state = "computing";
+  btn.disabled = true;
+  let res;
+  try { res = await post("/api/gg", req); } catch (e) { res = { ok: false, message: "no answer from the server: " + e }; }
+  btn.disabled = false;
+  if (!res.ok) { st.textContent = "g-g not computed: " + res.message; st.dataset.state = "refused"; return; }
+  state.gg = { res, sig: JSON.stringify(req), variant: v.name, against,
+               status: `variant ${v.name} against ${against} at ${res.speed_m_s} m/s, ${res.directions} directions: `
+                       + `computed in ${res.compute_s.toFixed(1)} s (${res.solves} solves${res.cached ? ", cached" : ""})` };
+  $("gg-csv").disabled = false;
+  $("gg-verdict").textContent = res.verdict;
+  ggTable(res, v.name);
+  ggMarkStale();
+  drawGG();
+}
+
+function ggTable(res, name) {
+  const t = $("gg-table");
+  t.textContent = "";
+  const h = el("tr");
+  for (const c of ["", "baseline", name, "change"]) h.appendChild(el("th", {}, c));
+  t.appendChild(h);
+  for (const [label, key, dg] of GG_ROWS) {
+    const m = res.metrics[key], tr = el("tr");
+    tr.appendChild(el("th", {}, label));
+    tr.appendChild(el("td", { "data-testid": `gg-base-${key}` }, fmt(m.base, dg)));
+    tr.appendChild(el("td", { "data-testid": `gg-edited-${key}` }, fmt(m.changed, dg)));
+    const d = el("td", { "data-testid": `gg-change-${key}` }, signed(m.change, dg));
+    if (m.change !== null && Math.abs(m.change) >= 0.5 * Math.pow(10, -dg)) d.classList.add(m.change > 0 ? "up" : "down");
+    tr.appendChild(d);
+    t.appendChild(tr);
+  }
+  const moved = res.rows.filter(r => r.cause_changed).length;
+  const tr = el("tr");
+  tr.appendChild(el("th", {}, "directions whose cause changed"));
+  tr.appendChild(el("td", { colspan: "3", "data-testid": "gg-moved" }, `${moved} of ${res.rows.length}`));
+  t.appendChild(tr);
+}
+
+function drawGG() {
+  const g = state.gg;
+  if (!g || typeof Plotly === "undefined") return;
+  const res = g.res, traces = [];
+  const act = state.variants.findIndex(x => x.name === g.variant);
+  const color = COLORS[(act < 0 ? 0 : act) % COLORS.length];
+  const seen = new Set();
+  for (const [env, label, line, symbol] of [[res.base, `baseline (${g.against})`, { color: BASE_COLOR, dash: "dash", width: 1.6 }, "circle-open"],
+                                            [res.edited, `variant ${g.variant}`, { color, width: 2.2 }, "circle"]]) {
+    // the polygon through the directions in order, closed
+    traces.push({ x: [...env.ay_g, env.ay_g[0]], y: [...env.ax_g, env.ax_g[0]], mode: "lines", name: label, line, hoverinfo: "skip" });
+    const kinds = [...new Set(env.cause)];
+    for (const k of kinds) {
+      const idx = env.cause.map((c, i) => (c === k ? i : -1)).filter(i => i >= 0);
+      traces.push({ x: idx.map(i => env.ay_g[i]), y: idx.map(i => env.ax_g[i]), mode: "markers", type: "scatter",
+                    name: k, legendgroup: k, showlegend: !seen.has(k),
+                    marker: { color: CAUSE_COLORS[k] || "#999999", size: symbol === "circle" ? 8 : 9, symbol, line: { width: 1.5, color: CAUSE_COLORS[k] || "#999999" } },
+                    text: idx.map(i => `${label}, θ ${env.theta_deg[i]}°: ${fmt(env.rho_g[i], 3)} g — ${env.cause_text[i]}`),
+                    hoverinfo: "text" });
+      seen.add(k);
+    }
+  }
+  Plotly.react("plot-gg", traces, {
+    title: { text: `g-g at ${res.speed_m_s} m/s: baseline dashed, variant ${g.variant} solid; points by cause`, font: { size: 12 } },
+    margin: { l: 55, r: 8, t: 28, b: 40 },
+    xaxis: { title: { text: "a_y [g] (left turn > 0)" }, zeroline: true },
+    yaxis: { title: { text: "a_x [g] (drive > 0, braking < 0)" }, zeroline: true, scaleanchor: "x", scaleratio: 1 },
+    legend: { font: { size: 9 } },
+  }, { displayModeBar: false, responsive: true });
+}
+
+function exportGGCsv() {
+  const g = state.gg;
+  if (!g) return;
+  const lines = [["theta_deg", "baseline_ay_g", "baseline_ax_g", "baseline_rho_g", "baseline_cause",
+                  `${g.variant}_ay_g`, `${g.variant}_ax_g`, `${g.variant}_rho_g`, `${g.variant}_cause`, "change_g"].join(",")];
+  const b = g.res.base, e = g.res.edited;
+  b.theta_deg.forEach((t, i) => lines.push([t, b.ay_g[i], b.ax_g[i], b.rho_g[i], csvCell(b.cause[i]),
+                                            e.ay_g[i], e.ax_g[i], e.rho_g[i], csvCell(e.cause[i]), e.rho_g[i] - b.rho_g[i]].join(",")));
+  lines.push("");
+  lines.push(["figure", "baseline", g.variant, "change"].join(","));
+  for (const [label, key] of GG_ROWS) {
+    const m = g.res.metrics[key];
+    lines.push([csvCell(label), m.base, m.changed, m.change].join(","));
+  }
+  lines.push(csvCell("verdict") + "," + csvCell(g.res.verdict));
+  download(`${state.setup.name}_${g.variant}_gg_${g.res.speed_m_s}mps.csv`, new Blob([lines.join("\n") + "\n"], { type: "text/csv" }));
 }
 
 // ---------------------------------------------------------------- export
@@ -1029,6 +1173,10 @@ async function start() {
   $("history").addEventListener("change", () => { const v = $("history").value; if (v !== "") fromHistory(Number(v)); $("history").value = ""; });
   $("csv").addEventListener("click", exportCsv);
   $("ymd-button").addEventListener("click", yawMomentDiagram);
+  $("gg-button").addEventListener("click", computeGG);
+  $("gg-csv").addEventListener("click", exportGGCsv);
+  $("gg-speed").addEventListener("input", () => { $("gg-speed").dataset.user = $("gg-speed").value.trim() ? "1" : ""; ggMarkStale(); });
+  $("gg-directions").addEventListener("change", ggMarkStale);
   $("report").addEventListener("click", exportReport);
   for (const b of document.querySelectorAll("button.png")) b.addEventListener("click", () => exportPng(b.dataset.plot));
   document.addEventListener("keydown", ev => {
