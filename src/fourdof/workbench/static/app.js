@@ -1008,7 +1008,7 @@ function ggTable(res, name) {
   const t = $("gg-table");
   t.textContent = "";
   const h = el("tr");
-  for (const c of ["", "baseline", name, "change"]) h.appendChild(el("th", {}, c));
+  for (const c of ["", "baseline", "variant " + name, "change"]) h.appendChild(el("th", {}, c));
   t.appendChild(h);
   for (const [label, key, dg] of GG_ROWS) {
     const m = res.metrics[key], tr = el("tr");
@@ -1034,8 +1034,9 @@ function drawGG() {
   const act = state.variants.findIndex(x => x.name === g.variant);
   const color = COLORS[(act < 0 ? 0 : act) % COLORS.length];
   const seen = new Set();
-  for (const [env, label, line, symbol] of [[res.base, `baseline (${g.against})`, { color: BASE_COLOR, dash: "dash", width: 1.6 }, "circle-open"],
-                                            [res.edited, `variant ${g.variant}`, { color, width: 2.2 }, "circle"]]) {
+  // the variant first, so that the legend's cause markers are its (filled) ones
+  for (const [env, label, line, symbol] of [[res.edited, `variant ${g.variant}`, { color, width: 2.2 }, "circle"],
+                                            [res.base, `baseline (${g.against})`, { color: BASE_COLOR, dash: "dash", width: 1.6 }, "circle-open"]]) {
     // the polygon through the directions in order, closed
     traces.push({ x: [...env.ay_g, env.ay_g[0]], y: [...env.ax_g, env.ax_g[0]], mode: "lines", name: label, line, hoverinfo: "skip" });
     const kinds = [...new Set(env.cause)];
