@@ -6,7 +6,8 @@ costs a few seconds). The g-g speed follows the page's test (on the default 50 m
 offer as a field, is added as a key and moved forward; *compute g-g* with 8 directions draws
 both polygons with their points by cause, the verdict and the table, which show the numbers
 ``POST /api/gg`` answers for the same request; an edit afterwards marks the g-g as stale; the
-g-g CSV downloads.
+g-g CSV downloads; with *all variants* a second variant is drawn and tabled beside the
+first.
 
 Skipped only when no Chromium executable is found.
 """
@@ -98,6 +99,20 @@ def test_gg_panel_draws_both_envelopes_with_verdict_and_table(tmp_path):
             table = [r.split(",") for r in rows[1:9]]
             assert [float(r[0]) for r in table] == [-135, -90, -45, 0, 45, 90, 135, 180]
             assert table[1][4] == table[1][8] == "front lock"  # pure braking, both cars
+            # -- every variant: B, a copy of A (its envelope is A's, kept by the server)
+            page.locator('[data-testid="add-variant"]').click()
+            _status(page, "B: updated")
+            page.locator('[data-testid="gg-all"]').check()
+            _status(page, "has changed since", "gg-status")  # A's g-g only, B not in it
+            page.locator('[data-testid="gg-button"]').click()
+            _status(page, "variant A, variant B against the base file", "gg-status")
+            for name in ("A", "B"):
+                assert page.locator(f'[data-testid="gg-verdict-{name}"]').text_content() == (
+                    f"{name}: {answer['verdict']}")
+                assert page.locator(f'[data-testid="gg-edited-max_braking_g-{name}"]'
+                                    ).text_content() == f"{m['max_braking_g']['changed']:.3f}"
+            kinds += len(set(answer["edited"]["cause"]))
+            assert page.locator("#plot-gg .scatterlayer .trace").count() == 3 + kinds
             # -- another edit: the g-g shown is marked as not this setup's
             field.fill("0.66")
             field.press("Enter")

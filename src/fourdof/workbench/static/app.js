@@ -969,15 +969,18 @@ function ggSpeedFollowTest() {
   input.value = String(t.v);
 }
 
-function ggRequest() {
-  return { fields: fieldsOf(variant()), speed_m_s: Number($("gg-speed").value),
+// the variants the g-g is asked for: the active one, or every variant
+function ggVariants() { return $("gg-all").checked ? state.variants.slice() : [variant()]; }
+function ggRequest(v) {
+  return { fields: fieldsOf(v), speed_m_s: Number($("gg-speed").value),
            directions: Number($("gg-directions").value), baseline: baselineSpec() };
 }
+function ggSig() { return JSON.stringify(ggVariants().map(v => [v.name, ggRequest(v)])); }
 
 function ggMarkStale() {
   const g = state.gg;
   if (!g) return;
-  const stale = JSON.stringify(ggRequest()) !== g.sig;
+  const stale = ggSig() !== g.sig;
   for (const id of ["gg-table", "plot-gg", "gg-verdict"]) $(id).classList.toggle("stale", stale);
   $("gg-status").textContent = g.status + (stale ? " — the setup, baseline or speed has changed since: compute again" : "");
   $("gg-status").dataset.state = stale ? "stale" : "done";
@@ -985,73 +988,100 @@ function ggMarkStale() {
 
 async function computeGG() {
   const st = $("gg-status"), btn = $("gg-button");
-  const req = ggRequest(), v = variant();
+  const vs = ggVariants(), sig = ggSig();
   const against = state.baseline ? state.baseline.replace(":", " ") : "the base file";
-  st.textContent = `variant ${v.name} and ${against}: computing the g-g at ${req.speed_m_s} m/s, ${req.directions} directions…`;
-  st.dataset.state = "computing";
   btn.disabled = true;
-  let res;
-  try { res = await post("/api/gg", req); } catch (e) { res = { ok: false, message: "no answer from the server: " + e }; }
+  const done = [];
+  let total = 0, solves = 0;
+  for (const v of vs) {  // one at a time: the server computes one g-g at a time anyway
+    const req = ggRequest(v);
+    st.textContent = `variant ${v.name} and ${against}: computing the g-g at ${req.speed_m_s} m/s, ${req.directions} directions…`;
+    st.dataset.state = "computing";
+    let res;
+    try { res = await post("/api/gg", req); } catch (e) { res = { ok: false, message: "no answer from the server: " + e }; }
+    if (!res.ok) {
+      btn.disabled = false;
+      st.textContent = `g-g of variant ${v.name} not computed: ` + res.message;
+      st.dataset.state = "refused";
+      return;
+    }
+    const i = state.variants.findIndex(x => x.name === v.name);
+    done.push({ name: v.name, color: COLORS[(i < 0 ? 0 : i) % COLORS.length], res });
+    total += res.compute_s; solves += res.solves;
+  }
   btn.disabled = false;
-  if (!res.ok) { st.textContent = "g-g not computed: " + res.message; st.dataset.state = "refused"; return; }
-  state.gg = { res, sig: JSON.stringify(req), variant: v.name, against,
-               status: `variant ${v.name} against ${against} at ${res.speed_m_s} m/s, ${res.directions} directions: `
-                       + `computed in ${res.compute_s.toFixed(1)} s (${res.solves} solves${res.cached ? ", cached" : ""})` };
+  const r0 = done[0].res;
+  state.gg = { sig, against, variants: done, base: r0.base, speed: r0.speed_m_s, directions: r0.directions,
+               status: `${done.map(d => "variant " + d.name).join(", ")} against ${against} at ${r0.speed_m_s} m/s, `
+                       + `${r0.directions} directions: computed in ${total.toFixed(1)} s (${solves} solves)` };
   $("gg-csv").disabled = false;
-  $("gg-verdict").textContent = res.verdict;
-  ggTable(res, v.name);
+  const verdict = $("gg-verdict");
+  verdict.textContent = "";
+  for (const d of done) {
+    verdict.appendChild(el("div", { "data-testid": `gg-verdict-${d.name}` },
+                           (done.length > 1 ? `${d.name}: ` : "") + d.res.verdict));
+  }
+  ggTable(done);
   ggMarkStale();
   drawGG();
 }
 
-function ggTable(res, name) {
+function ggTable(done) {
   const t = $("gg-table");
   t.textContent = "";
   const h = el("tr");
-  for (const c of ["", "baseline", "variant " + name, "change"]) h.appendChild(el("th", {}, c));
+  h.appendChild(el("th", {}, ""));
+  h.appendChild(el("th", {}, "baseline"));
+  for (const d of done) { h.appendChild(el("th", {}, "variant " + d.name)); h.appendChild(el("th", {}, "change")); }
   t.appendChild(h);
+  const one = done.length === 1;
   for (const [label, key, dg] of GG_ROWS) {
-    const m = res.metrics[key], tr = el("tr");
+    const tr = el("tr");
     tr.appendChild(el("th", {}, label));
-    tr.appendChild(el("td", { "data-testid": `gg-base-${key}` }, fmt(m.base, dg)));
-    tr.appendChild(el("td", { "data-testid": `gg-edited-${key}` }, fmt(m.changed, dg)));
-    const d = el("td", { "data-testid": `gg-change-${key}` }, signed(m.change, dg));
-    if (m.change !== null && Math.abs(m.change) >= 0.5 * Math.pow(10, -dg)) d.classList.add(m.change > 0 ? "up" : "down");
-    tr.appendChild(d);
+    tr.appendChild(el("td", { "data-testid": `gg-base-${key}` }, fmt(done[0].res.metrics[key].base, dg)));
+    for (const d of done) {
+      const m = d.res.metrics[key], tail = one ? "" : "-" + d.name;
+      tr.appendChild(el("td", { "data-testid": `gg-edited-${key}${tail}` }, fmt(m.changed, dg)));
+      const c = el("td", { "data-testid": `gg-change-${key}${tail}` }, signed(m.change, dg));
+      if (m.change !== null && Math.abs(m.change) >= 0.5 * Math.pow(10, -dg)) c.className = m.change > 0 ? "up" : "down";
+      tr.appendChild(c);
+    }
     t.appendChild(tr);
   }
-  const moved = res.rows.filter(r => r.cause_changed).length;
   const tr = el("tr");
   tr.appendChild(el("th", {}, "directions whose cause changed"));
-  tr.appendChild(el("td", { colspan: "3", "data-testid": "gg-moved" }, `${moved} of ${res.rows.length}`));
+  tr.appendChild(el("td", {}, ""));
+  for (const d of done) {
+    const moved = d.res.rows.filter(r => r.cause_changed).length;
+    tr.appendChild(el("td", { colspan: "2", "data-testid": `gg-moved${one ? "" : "-" + d.name}` }, `${moved} of ${d.res.rows.length}`));
+  }
   t.appendChild(tr);
 }
 
 function drawGG() {
   const g = state.gg;
   if (!g || typeof Plotly === "undefined") return;
-  const res = g.res, traces = [];
-  const act = state.variants.findIndex(x => x.name === g.variant);
-  const color = COLORS[(act < 0 ? 0 : act) % COLORS.length];
-  const seen = new Set();
-  // the variant first, so that the legend's cause markers are its (filled) ones
-  for (const [env, label, line, symbol] of [[res.edited, `variant ${g.variant}`, { color, width: 2.2 }, "circle"],
-                                            [res.base, `baseline (${g.against})`, { color: BASE_COLOR, dash: "dash", width: 1.6 }, "circle-open"]]) {
+  const traces = [], seen = new Set();
+  // the variants first, so that the legend's cause markers are their (filled) ones
+  const cars = g.variants.map(d => [d.res.edited, `variant ${d.name}`, { color: d.color, width: 2.2 }, "circle"]);
+  cars.push([g.base, `baseline (${g.against})`, { color: BASE_COLOR, dash: "dash", width: 1.6 }, "circle-open"]);
+  for (const [env, label, line, symbol] of cars) {
     // the polygon through the directions in order, closed
     traces.push({ x: [...env.ay_g, env.ay_g[0]], y: [...env.ax_g, env.ax_g[0]], mode: "lines", name: label, line, hoverinfo: "skip" });
-    const kinds = [...new Set(env.cause)];
-    for (const k of kinds) {
+    for (const k of [...new Set(env.cause)]) {
       const idx = env.cause.map((c, i) => (c === k ? i : -1)).filter(i => i >= 0);
+      const col = CAUSE_COLORS[k] || "#999999";
       traces.push({ x: idx.map(i => env.ay_g[i]), y: idx.map(i => env.ax_g[i]), mode: "markers", type: "scatter",
                     name: k, legendgroup: k, showlegend: !seen.has(k),
-                    marker: { color: CAUSE_COLORS[k] || "#999999", size: symbol === "circle" ? 8 : 9, symbol, line: { width: 1.5, color: CAUSE_COLORS[k] || "#999999" } },
+                    marker: { color: col, size: symbol === "circle" ? 8 : 9, symbol, line: { width: 1.5, color: col } },
                     text: idx.map(i => `${label}, θ ${env.theta_deg[i]}°: ${fmt(env.rho_g[i], 3)} g — ${env.cause_text[i]}`),
                     hoverinfo: "text" });
       seen.add(k);
     }
   }
+  const names = g.variants.map(d => d.name).join(", ");
   Plotly.react("plot-gg", traces, {
-    title: { text: `g-g at ${res.speed_m_s} m/s: baseline dashed, variant ${g.variant} solid; points by cause`, font: { size: 12 } },
+    title: { text: `g-g at ${g.speed} m/s: baseline dashed, variant ${names} solid; points by cause`, font: { size: 12 } },
     margin: { l: 55, r: 8, t: 28, b: 40 },
     xaxis: { title: { text: "a_y [g] (left turn > 0)" }, zeroline: true },
     yaxis: { title: { text: "a_x [g] (drive > 0, braking < 0)" }, zeroline: true, scaleanchor: "x", scaleratio: 1 },
@@ -1062,19 +1092,26 @@ function drawGG() {
 function exportGGCsv() {
   const g = state.gg;
   if (!g) return;
-  const lines = [["theta_deg", "baseline_ay_g", "baseline_ax_g", "baseline_rho_g", "baseline_cause",
-                  `${g.variant}_ay_g`, `${g.variant}_ax_g`, `${g.variant}_rho_g`, `${g.variant}_cause`, "change_g"].join(",")];
-  const b = g.res.base, e = g.res.edited;
-  b.theta_deg.forEach((t, i) => lines.push([t, b.ay_g[i], b.ax_g[i], b.rho_g[i], csvCell(b.cause[i]),
-                                            e.ay_g[i], e.ax_g[i], e.rho_g[i], csvCell(e.cause[i]), e.rho_g[i] - b.rho_g[i]].join(",")));
+  const head = ["theta_deg", "baseline_ay_g", "baseline_ax_g", "baseline_rho_g", "baseline_cause"];
+  for (const d of g.variants) head.push(`${d.name}_ay_g`, `${d.name}_ax_g`, `${d.name}_rho_g`, `${d.name}_cause`, `${d.name}_change_g`);
+  const lines = [head.map(csvCell).join(",")];
+  const b = g.base;
+  b.theta_deg.forEach((t, i) => {
+    const row = [t, b.ay_g[i], b.ax_g[i], b.rho_g[i], csvCell(b.cause[i])];
+    for (const d of g.variants) {
+      const e = d.res.edited;
+      row.push(e.ay_g[i], e.ax_g[i], e.rho_g[i], csvCell(e.cause[i]), e.rho_g[i] - b.rho_g[i]);
+    }
+    lines.push(row.join(","));
+  });
   lines.push("");
-  lines.push(["figure", "baseline", g.variant, "change"].join(","));
+  lines.push(["figure", "baseline", ...g.variants.flatMap(d => [d.name, `${d.name}_change`])].map(csvCell).join(","));
   for (const [label, key] of GG_ROWS) {
-    const m = g.res.metrics[key];
-    lines.push([csvCell(label), m.base, m.changed, m.change].join(","));
+    lines.push([csvCell(label), g.variants[0].res.metrics[key].base,
+                ...g.variants.flatMap(d => [d.res.metrics[key].changed, d.res.metrics[key].change])].join(","));
   }
-  lines.push(csvCell("verdict") + "," + csvCell(g.res.verdict));
-  download(`${state.setup.name}_${g.variant}_gg_${g.res.speed_m_s}mps.csv`, new Blob([lines.join("\n") + "\n"], { type: "text/csv" }));
+  for (const d of g.variants) lines.push(csvCell(`verdict ${d.name}`) + "," + csvCell(d.res.verdict));
+  download(`${state.setup.name}_gg_${g.speed}mps.csv`, new Blob([lines.join("\n") + "\n"], { type: "text/csv" }));
 }
 
 // ---------------------------------------------------------------- export
@@ -1178,6 +1215,7 @@ async function start() {
   $("gg-csv").addEventListener("click", exportGGCsv);
   $("gg-speed").addEventListener("input", () => { $("gg-speed").dataset.user = $("gg-speed").value.trim() ? "1" : ""; ggMarkStale(); });
   $("gg-directions").addEventListener("change", ggMarkStale);
+  $("gg-all").addEventListener("change", ggMarkStale);
   $("report").addEventListener("click", exportReport);
   for (const b of document.querySelectorAll("button.png")) b.addEventListener("click", () => exportPng(b.dataset.plot));
   document.addEventListener("keydown", ev => {
