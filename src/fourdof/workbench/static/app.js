@@ -1065,9 +1065,11 @@ function drawGG() {
   // the variants first, so that the legend's cause markers are their (filled) ones
   const cars = g.variants.map(d => [d.res.edited, `variant ${d.name}`, { color: d.color, width: 2.2 }, "circle"]);
   cars.push([g.base, `baseline (${g.against})`, { color: BASE_COLOR, dash: "dash", width: 1.6 }, "circle-open"]);
-  for (const [env, label, line, symbol] of cars) {
-    // the polygon through the directions in order, closed
+  // the polygons through the directions in order, closed (first in the legend), then the points
+  for (const [env, label, line] of cars) {
     traces.push({ x: [...env.ay_g, env.ay_g[0]], y: [...env.ax_g, env.ax_g[0]], mode: "lines", name: label, line, hoverinfo: "skip" });
+  }
+  for (const [env, label, , symbol] of cars) {
     for (const k of [...new Set(env.cause)]) {
       const idx = env.cause.map((c, i) => (c === k ? i : -1)).filter(i => i >= 0);
       const col = CAUSE_COLORS[k] || "#999999";
