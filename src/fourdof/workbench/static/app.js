@@ -592,6 +592,8 @@ function render() {
   table(ref, all);
   derived(act);
   if (act.res) { forcePath(act.res.edited_point, act.res.base_point); convergence(act.res); }
+  ggSpeedFollowTest();
+  ggMarkStale();
 }
 
 function metricRows() {
@@ -847,6 +849,7 @@ function interp(xs, ys, x) {
 
 function drawPlots() {
   if (typeof Plotly === "undefined") return;
+  drawGG();
   const cs = curves();
   if (!cs.length) return;
   plot("plot-understeer", lineTraces(cs, "understeer_angle_deg", ""), "Understeer angle vs a_y (grey: reference)",
@@ -930,6 +933,187 @@ async function yawMomentDiagram() {
     margin: { l: 55, r: 8, t: 26, b: 34 }, xaxis: { title: { text: "a_y [g]" } },
     yaxis: { title: { text: "C_N = ΣMz / (W L)" } }, legend: { font: { size: 9 } },
   }, { displayModeBar: false, responsive: true });
+}
+
+// ---------------------------------------------------------------- g-g envelope
+// the cause kinds of fourdof.solver.diagnosis, one colour each (others grey)
+const CAUSE_COLORS = {
+  "front axle saturation": "#1f77b4", "rear axle saturation": "#ff7f0e", "inside-wheel lift": "#d62728",
+  "travel limit": "#8c564b", "solver failure": "#000000", "cap": "#7f7f7f", "no steady state": "#bcbd22",
+  "speed cap": "#17becf", "non-physical solution": "#e377c2", "front lock": "#2ca02c", "rear lock": "#9467bd",
+  "driven-wheel spin": "#b8860b", "power limit": "#c71585", "brake torque limit": "#008b8b",
+};
+// the figures of the g-g table: label, metric key, digits
+const GG_ROWS = [["braking limit [g]", "max_braking_g", 3], ["lateral limit, left [g]", "max_lateral_g", 3],
+                 ["lateral limit, right [g]", "max_lateral_right_g", 3], ["drive limit [g]", "max_drive_g", 3],
+                 ["lateral at 0.5 g braking [g]", "lateral_at_braking_g", 3], ["g-g area [g²]", "gg_area_g2", 3]];
+
+// the page's test speed [m/s]: a constant-speed test's value; on a constant radius the
+// baseline's speed at the reference point of the active variant's last answer
+function testSpeed() {
+  if ($("test-mode").value === "constant_speed") {
+    const v = Number($("test-value").value);
+    return Number.isFinite(v) ? { v, how: "the constant-speed test's" } : null;
+  }
+  const r = state.results[variant().name];
+  const p = r && r.res && r.res.base_point;
+  const v = p && p.operating_point ? p.operating_point.speed_m_s : null;
+  return v ? { v: Number(v.toFixed(2)), how: "the baseline's at the reference point" } : null;
+}
+
+function ggSpeedFollowTest() {
+  const input = $("gg-speed");
+  const t = testSpeed();
+  if (t) input.title = `the test's speed: ${t.v} m/s (${t.how}); type another to override`;
+  if (input.dataset.user === "1" || !t) return;
+  input.value = String(t.v);
+}
+
+// the variants the g-g is asked for: the active one, or every variant
+function ggVariants() { return $("gg-all").checked ? state.variants.slice() : [variant()]; }
+function ggRequest(v) {
+  return { fields: fieldsOf(v), speed_m_s: Number($("gg-speed").value),
+           directions: Number($("gg-directions").value), baseline: baselineSpec() };
+}
+function ggSig() { return JSON.stringify(ggVariants().map(v => [v.name, ggRequest(v)])); }
+
+function ggMarkStale() {
+  const g = state.gg;
+  if (!g) return;
+  const stale = ggSig() !== g.sig;
+  for (const id of ["gg-table", "plot-gg", "gg-verdict"]) $(id).classList.toggle("stale", stale);
+  $("gg-status").textContent = g.status + (stale ? " — the setup, baseline or speed has changed since: compute again" : "");
+  $("gg-status").dataset.state = stale ? "stale" : "done";
+}
+
+async function computeGG() {
+  const st = $("gg-status"), btn = $("gg-button");
+  const vs = ggVariants(), sig = ggSig();
+  const against = state.baseline ? state.baseline.replace(":", " ") : "the base file";
+  btn.disabled = true;
+  const done = [];
+  let total = 0, solves = 0;
+  for (const v of vs) {  // one at a time: the server computes one g-g at a time anyway
+    const req = ggRequest(v);
+    st.textContent = `variant ${v.name} and ${against}: computing the g-g at ${req.speed_m_s} m/s, ${req.directions} directions…`;
+    st.dataset.state = "computing";
+    let res;
+    try { res = await post("/api/gg", req); } catch (e) { res = { ok: false, message: "no answer from the server: " + e }; }
+    if (!res.ok) {
+      btn.disabled = false;
+      st.textContent = `g-g of variant ${v.name} not computed: ` + res.message;
+      st.dataset.state = "refused";
+      return;
+    }
+    const i = state.variants.findIndex(x => x.name === v.name);
+    done.push({ name: v.name, color: COLORS[(i < 0 ? 0 : i) % COLORS.length], res });
+    total += res.compute_s; solves += res.solves;
+  }
+  btn.disabled = false;
+  const r0 = done[0].res;
+  state.gg = { sig, against, variants: done, base: r0.base, speed: r0.speed_m_s, directions: r0.directions,
+               status: `${done.map(d => "variant " + d.name).join(", ")} against ${against} at ${r0.speed_m_s} m/s, `
+                       + `${r0.directions} directions: computed in ${total.toFixed(1)} s (${solves} solves)` };
+  $("gg-csv").disabled = false;
+  const verdict = $("gg-verdict");
+  verdict.textContent = "";
+  for (const d of done) {
+    verdict.appendChild(el("div", { "data-testid": `gg-verdict-${d.name}` },
+                           (done.length > 1 ? `${d.name}: ` : "") + d.res.verdict));
+  }
+  ggTable(done);
+  ggMarkStale();
+  drawGG();
+}
+
+function ggTable(done) {
+  const t = $("gg-table");
+  t.textContent = "";
+  const h = el("tr");
+  h.appendChild(el("th", {}, ""));
+  h.appendChild(el("th", {}, "baseline"));
+  for (const d of done) { h.appendChild(el("th", {}, "variant " + d.name)); h.appendChild(el("th", {}, "change")); }
+  t.appendChild(h);
+  const one = done.length === 1;
+  for (const [label, key, dg] of GG_ROWS) {
+    const tr = el("tr");
+    tr.appendChild(el("th", {}, label));
+    tr.appendChild(el("td", { "data-testid": `gg-base-${key}` }, fmt(done[0].res.metrics[key].base, dg)));
+    for (const d of done) {
+      const m = d.res.metrics[key], tail = one ? "" : "-" + d.name;
+      tr.appendChild(el("td", { "data-testid": `gg-edited-${key}${tail}` }, fmt(m.changed, dg)));
+      const c = el("td", { "data-testid": `gg-change-${key}${tail}` }, signed(m.change, dg));
+      if (m.change !== null && Math.abs(m.change) >= 0.5 * Math.pow(10, -dg)) c.className = m.change > 0 ? "up" : "down";
+      tr.appendChild(c);
+    }
+    t.appendChild(tr);
+  }
+  const tr = el("tr");
+  tr.appendChild(el("th", {}, "directions whose cause changed"));
+  tr.appendChild(el("td", {}, ""));
+  for (const d of done) {
+    const moved = d.res.rows.filter(r => r.cause_changed).length;
+    tr.appendChild(el("td", { colspan: "2", "data-testid": `gg-moved${one ? "" : "-" + d.name}` }, `${moved} of ${d.res.rows.length}`));
+  }
+  t.appendChild(tr);
+}
+
+function drawGG() {
+  const g = state.gg;
+  if (!g || typeof Plotly === "undefined") return;
+  const traces = [], seen = new Set();
+  // the variants first, so that the legend's cause markers are their (filled) ones
+  const cars = g.variants.map(d => [d.res.edited, `variant ${d.name}`, { color: d.color, width: 2.2 }, "circle"]);
+  cars.push([g.base, `baseline (${g.against})`, { color: BASE_COLOR, dash: "dash", width: 1.6 }, "circle-open"]);
+  // the polygons through the directions in order, closed (first in the legend), then the points
+  for (const [env, label, line] of cars) {
+    traces.push({ x: [...env.ay_g, env.ay_g[0]], y: [...env.ax_g, env.ax_g[0]], mode: "lines", name: label, line, hoverinfo: "skip" });
+  }
+  for (const [env, label, , symbol] of cars) {
+    for (const k of [...new Set(env.cause)]) {
+      const idx = env.cause.map((c, i) => (c === k ? i : -1)).filter(i => i >= 0);
+      const col = CAUSE_COLORS[k] || "#999999";
+      traces.push({ x: idx.map(i => env.ay_g[i]), y: idx.map(i => env.ax_g[i]), mode: "markers", type: "scatter",
+                    name: k, legendgroup: k, showlegend: !seen.has(k),
+                    marker: { color: col, size: symbol === "circle" ? 8 : 9, symbol, line: { width: 1.5, color: col } },
+                    text: idx.map(i => `${label}, θ ${env.theta_deg[i]}°: ${fmt(env.rho_g[i], 3)} g — ${env.cause_text[i]}`),
+                    hoverinfo: "text" });
+      seen.add(k);
+    }
+  }
+  const names = g.variants.map(d => d.name).join(", ");
+  Plotly.react("plot-gg", traces, {
+    title: { text: `g-g at ${g.speed} m/s: baseline dashed, variant ${names} solid; points by cause`, font: { size: 12 } },
+    margin: { l: 55, r: 8, t: 28, b: 40 },
+    xaxis: { title: { text: "a_y [g] (left turn > 0)" }, zeroline: true },
+    yaxis: { title: { text: "a_x [g] (drive > 0, braking < 0)" }, zeroline: true, scaleanchor: "x", scaleratio: 1 },
+    legend: { font: { size: 9 } },
+  }, { displayModeBar: false, responsive: true });
+}
+
+function exportGGCsv() {
+  const g = state.gg;
+  if (!g) return;
+  const head = ["theta_deg", "baseline_ay_g", "baseline_ax_g", "baseline_rho_g", "baseline_cause"];
+  for (const d of g.variants) head.push(`${d.name}_ay_g`, `${d.name}_ax_g`, `${d.name}_rho_g`, `${d.name}_cause`, `${d.name}_change_g`);
+  const lines = [head.map(csvCell).join(",")];
+  const b = g.base;
+  b.theta_deg.forEach((t, i) => {
+    const row = [t, b.ay_g[i], b.ax_g[i], b.rho_g[i], csvCell(b.cause[i])];
+    for (const d of g.variants) {
+      const e = d.res.edited;
+      row.push(e.ay_g[i], e.ax_g[i], e.rho_g[i], csvCell(e.cause[i]), e.rho_g[i] - b.rho_g[i]);
+    }
+    lines.push(row.join(","));
+  });
+  lines.push("");
+  lines.push(["figure", "baseline", ...g.variants.flatMap(d => [d.name, `${d.name}_change`])].map(csvCell).join(","));
+  for (const [label, key] of GG_ROWS) {
+    lines.push([csvCell(label), g.variants[0].res.metrics[key].base,
+                ...g.variants.flatMap(d => [d.res.metrics[key].changed, d.res.metrics[key].change])].join(","));
+  }
+  for (const d of g.variants) lines.push(csvCell(`verdict ${d.name}`) + "," + csvCell(d.res.verdict));
+  download(`${state.setup.name}_gg_${g.speed}mps.csv`, new Blob([lines.join("\n") + "\n"], { type: "text/csv" }));
 }
 
 // ---------------------------------------------------------------- export
@@ -1029,6 +1213,11 @@ async function start() {
   $("history").addEventListener("change", () => { const v = $("history").value; if (v !== "") fromHistory(Number(v)); $("history").value = ""; });
   $("csv").addEventListener("click", exportCsv);
   $("ymd-button").addEventListener("click", yawMomentDiagram);
+  $("gg-button").addEventListener("click", computeGG);
+  $("gg-csv").addEventListener("click", exportGGCsv);
+  $("gg-speed").addEventListener("input", () => { $("gg-speed").dataset.user = $("gg-speed").value.trim() ? "1" : ""; ggMarkStale(); });
+  $("gg-directions").addEventListener("change", ggMarkStale);
+  $("gg-all").addEventListener("change", ggMarkStale);
   $("report").addEventListener("click", exportReport);
   for (const b of document.querySelectorAll("button.png")) b.addEventListener("click", () => exportPng(b.dataset.plot));
   document.addEventListener("keydown", ev => {
