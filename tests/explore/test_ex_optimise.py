@@ -152,3 +152,23 @@ trials = 50
     d = json.loads(capsys.readouterr().out)
     assert d["optimise"]["chosen"]["front.bar.bench_rate_N_per_m"] == best
     assert d["optimise"]["targets_met"] is True
+
+
+def test_optimising_a_brake_balance_for_braking_explains_it_with_the_envelopes(tmp_path, capsys):
+    import json
+
+    plan = tmp_path / "plan.toml"
+    plan.write_text('[design]\ntype = "full_factorial"\n\n[analysis]\ntype = "envelope"\n'
+                    'speed_m_s = 30\ndirections = 8\n\n[[parameter]]\nkey = "brakes.front_share"\n'
+                    'range = [0.5, 0.8]\n\n[optimise]\nmaximise = ["max_braking_g"]\ntrials = 2\n'
+                    'seed = 1\n')
+    car = str(Path(__file__).resolve().parents[2] / "examples" / "formula_ford_b" / "vehicle.toml")
+    out = tmp_path / "o.json"
+    assert main(["optimise", car, "--plan", str(plan), "--json", str(out)]) == 0
+    d = json.loads(out.read_text())
+    audit = d["audit"]  # the envelopes' comparison, not the lateral audit
+    assert audit["speed_m_s"] == 30.0 and len(audit["directions"]) == 8
+    chosen = d["optimise"]["chosen"]
+    assert audit["metrics"]["max_braking_g"]["changed"] == pytest.approx(
+        chosen["max_braking_g"], rel=1e-12)
+    assert "g-g envelopes" in capsys.readouterr().out

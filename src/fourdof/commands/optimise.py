@@ -116,10 +116,19 @@ def run(args: argparse.Namespace) -> int:
 
         base_car = load_vehicle(args.vehicle, overrides=base or None)
         chosen_car = load_vehicle(args.vehicle, overrides={**base, **res.overrides})
-        audit = compare(base_car, chosen_car, changes=res.overrides, ay_ref_g=args.ay)
+        a = plan.analysis
+        if a["type"] == "envelope":  # the envelopes' audit: where the limits and causes moved
+            from ..analyses.envelope_compare import compare_envelopes
+
+            audit = compare_envelopes(base_car, chosen_car, a["speed_m_s"], a["directions"],
+                                      braking_g=a["braking_g"], changes=res.overrides)
+            why = "why (the g-g envelopes, chosen setup against the base car):"
+        else:
+            audit = compare(base_car, chosen_car, changes=res.overrides, ay_ref_g=args.ay)
+            why = "why (balance audit, chosen setup against the base car):"
         out["audit"] = audit.to_dict()
         if not quiet:
-            print("\nwhy (balance audit, chosen setup against the base car):")
+            print("\n" + why)
             print(audit.table())
     _common.emit_json(args.json, out)
     _common.emit_csv(args.csv, res.trials)
