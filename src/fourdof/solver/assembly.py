@@ -511,7 +511,7 @@ class Assembly:
                 self._check_longitudinal_tyres(idx)
                 kappa = np.zeros(np.shape(target))
             a_i, g_i, fz_i = alpha[..., idx], gamma[..., idx], fz[..., idx]
-            k_i, _, sat_i = drive.slip_ratios(
+            k_i, fx_i, sat_i = drive.slip_ratios(
                 lambda k, i=idx, a=a_i, g=g_i, f=fz_i: self._corner_fx(i, a, g, f, k),
                 target[..., idx], fz_i,
                 kappa[..., idx])
@@ -521,7 +521,7 @@ class Assembly:
             saturated[..., idx] = sat_i
             on = target != 0.0
             fx = np.zeros(np.shape(target))
-            fx[..., idx] = self._corner_fx(idx, a_i, g_i, fz_i, k_i)
+            fx[..., idx] = fx_i  # the tyres' Fx at the slip ratios found
             fx = np.where(on, fx, 0.0)
             fy = np.array(fy_free, float, copy=True)
             fy[..., idx] = np.where(on[..., idx], self._corner_fy(idx, a_i, g_i, fz_i, k_i),
