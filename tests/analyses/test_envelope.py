@@ -202,3 +202,15 @@ def test_the_envelope_outputs(env4):
         assert len(line.get_xdata()) == 5  # the closed polygon
     finally:
         plt.close(fig)
+
+
+@pytest.mark.slow
+def test_mirror_solves_the_left_half_and_mirrors_the_right(car, env4):
+    m = env_mod.gg_envelope(car, V, 4, tolerance_g=TOL_G, mirror=True)
+    right = m.at(180.0)
+    assert right.mirrored_from_deg == 0.0 and right.solves == 0 and right.point is None
+    assert right.ay_m_s2 == -m.at(0.0).ay_m_s2 and right.ax_m_s2 == 0.0
+    assert right.ay_m_s2 == pytest.approx(env4.at(180.0).ay_m_s2, abs=TOL_G * G0)
+    for theta in (0.0, 90.0, -90.0):  # solved as without --mirror
+        assert m.at(theta).rho_m_s2 == env4.at(theta).rho_m_s2
+    assert m.solves < env4.solves
