@@ -10,7 +10,8 @@ solver, ``limits.solve_held``, wrapped for the count).
 Run ``.venv/bin/python benchmarks/bench_envelope.py`` for the issue's sizes (slow today: the
 points with a_x != 0 are solved one at a time), or smaller ones, e.g.
 ``benchmarks/bench_envelope.py --directions 12 --speeds 20,40,60 --cars formula_ford_a``
-(the g-g-V's directions are a multiple of 4).
+(the g-g-V's directions are a multiple of 4). Not in ``make bench`` (``run.py``): at the
+issue's sizes it runs for hours while the a_x points are solved one at a time.
 """
 
 from __future__ import annotations

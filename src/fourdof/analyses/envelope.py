@@ -35,7 +35,7 @@ The directions are taken in two chains from θ = 0 (searched from scratch, the l
 counter-clockwise through pure drive to 180 and clockwise through pure braking, each
 direction guessed from the two before it in its chain and started from its neighbour's limit
 state (continuation) when that neighbour is at most ``MAX_GUESS_ANGLE_DEG`` (15 deg) away,
-else searched from 0.1 m/s^2; with 72 directions a direction costs about ten solves. With
+else searched from 0.1 m/s^2; with 72 directions a direction costs about twelve solves. With
 ``mirror`` (a left/right symmetric car only, ``fourdof.analyses.audit_chassis.asymmetries``)
 the directions with a_y < 0 are the mirror images (a_y -> -a_y, FL <-> FR, RL <-> RR) of
 those with a_y > 0.
