@@ -214,3 +214,29 @@ def test_mirror_solves_the_left_half_and_mirrors_the_right(car, env4):
     for theta in (0.0, 90.0, -90.0):  # solved as without --mirror
         assert m.at(theta).rho_m_s2 == env4.at(theta).rho_m_s2
     assert m.solves < env4.solves
+
+
+@pytest.mark.slow
+def test_above_the_top_speed_drive_is_flagged_and_braking_starts_past_the_drag():
+    # Formula Ford A's engine is at its rev limit at 60 m/s (top gear 7000 rpm at about 55
+    # m/s): its drive gives nothing, so no a_x > 0 is held, and braking gently (less than the
+    # drag decelerates) would need drive too
+    car = fourdof.load_vehicle(CAR)
+    ggv = env_mod.ggv_envelope(car, [60.0], 4, tolerance_g=0.02)
+    env = ggv.envelopes[0]
+    up, down = env.at(90.0), env.at(-90.0)
+    assert not up.held and up.cause.kind == POWER_LIMIT and up.point is None
+    assert math.isnan(up.rho_m_s2) and math.isnan(up.ax_m_s2)
+    twin = env_mod.longitudinal_twin(car)
+    with pytest.raises(PointFailedError) as exc:
+        solve_held(twin, 0.0, None, speed_m_s=60.0, ax_m_s2=-0.1)
+    assert exc.value.cause.kind == POWER_LIMIT
+    assert down.held and down.ax_m_s2 < -1.0 * G0 and down.point.converged
+    assert down.cause.kind in KINDS and down.cause.kind != POWER_LIMIT
+    (row,) = ggv.table_rows()
+    assert math.isnan(row["ax_max_mps2"]) and row["ax_max_cause"] == POWER_LIMIT
+    assert row["ax_min_mps2"] == down.ax_m_s2 and row["ay_max_mps2"] == env.at(0.0).ay_m_s2
+    out = json.loads(json.dumps(ggv.to_dict(), allow_nan=False))  # no NaN in the JSON
+    assert out["table"][0]["ax_max_mps2"] is None
+    assert out["envelopes"][0]["directions"][2]["held"] is False
+    assert "no point held" in env.table()

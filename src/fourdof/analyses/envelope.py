@@ -44,7 +44,12 @@ The cause of a limit is the failing neighbour's, read as the lateral search read
 (``limits.limit_cause``: a lifted wheel, front or rear lock under braking, driven-wheel spin or
 the power limit under drive, a brake torque limit, front or rear axle saturation judged by the
 cornering stiffness lost relative to the envelope's first point, a travel limit, a solver
-failure). A direction held up to the cap has the cause ``cap``.
+failure). A direction held up to the cap has the cause ``cap``. A direction where not even
+the first point (0.1 m/s^2) is held (pure drive above the car's top speed, where the drive
+gives less than the drag) is flagged: ``held`` False, ρ NaN, the cause that point's. There,
+braking gently needs drive too (the drag alone decelerates more): a braking direction whose
+first point fails for the power limit steps ρ out by ``STEP_M_S2`` until a point is held and
+searches on from there (the held ρ then start above 0; the limit is their top).
 
 The g-g-V envelope (:func:`ggv_envelope`) is one g-g per speed, with the table lap-time
 tools read: per speed ``ax_max_mps2`` (the largest a_x at a_y = 0, θ = 90), ``ax_min_mps2``
@@ -65,7 +70,7 @@ import numpy as np
 from ..conventions import G0
 from ..envelope_ranges import DEFAULT_DIRECTIONS, check_directions, check_speed, parse_speeds
 from ..errors import ConvergenceError, InputError
-from ..solver.diagnosis import CAP, KINDS, LimitCause, PointFailedError
+from ..solver.diagnosis import CAP, KINDS, POWER_LIMIT, LimitCause, PointFailedError
 from ..solver.options import RADIUS_RANGE_M
 from ..sweep_ranges import CAP_G, START_M_S2, STEP_M_S2, TOLERANCE_G
 from .audit_chassis import asymmetries
@@ -128,7 +133,9 @@ class DirectionLimit:
     (highest held, lowest failing) ρ [m/s^2]; iterations : Newton iterations of the limit
     point's solve; max_scaled_residual : its final scaled residual; solves : solver calls
     this direction made; point : the limit point's SolveResult (None when mirrored);
-    mirrored_from_deg : the direction this one mirrors (None when solved).
+    mirrored_from_deg : the direction this one mirrors (None when solved); held : False when
+    not even the search's first point (0.1 m/s^2) is held (e.g. pure drive above the car's
+    top speed): a flagged direction, its ρ and components NaN, ``cause`` why that point fails.
     """
 
     theta_deg: float
@@ -143,6 +150,7 @@ class DirectionLimit:
     solves: int
     point: Any = None
     mirrored_from_deg: float | None = None
+    held: bool = True
 
     @property
     def rho_g(self) -> float:
@@ -157,9 +165,11 @@ class DirectionLimit:
         return self.ax_m_s2 / G0
 
     def to_dict(self) -> dict[str, Any]:
-        return {"theta_deg": self.theta_deg, "rho_m_s2": self.rho_m_s2, "rho_g": self.rho_g,
-                "ax_m_s2": self.ax_m_s2, "ax_g": self.ax_g, "ay_m_s2": self.ay_m_s2,
-                "ay_g": self.ay_g, "cause": self.cause.to_dict(),
+        return {"theta_deg": self.theta_deg, "held": self.held,
+                "rho_m_s2": _finite(self.rho_m_s2), "rho_g": _finite(self.rho_g),
+                "ax_m_s2": _finite(self.ax_m_s2), "ax_g": _finite(self.ax_g),
+                "ay_m_s2": _finite(self.ay_m_s2), "ay_g": _finite(self.ay_g),
+                "cause": self.cause.to_dict(),
                 "failing_point_causes": [c.to_dict() for c in self.failing_point_causes],
                 "bracket_m_s2": list(self.bracket_m_s2),
                 "convergence": {"iterations": self.iterations,
@@ -254,7 +264,8 @@ class Envelope:
                  "ax_mps2": d.ax_m_s2, "ay_mps2": d.ay_m_s2, "ax_g": d.ax_g, "ay_g": d.ay_g,
                  "cause": d.cause.kind, "cause_axle": d.cause.axle,
                  "cause_corner": d.cause.corner, "iterations": d.iterations,
-                 "solves": d.solves, "mirrored": d.mirrored_from_deg is not None}
+                 "solves": d.solves, "mirrored": d.mirrored_from_deg is not None,
+                 "held": d.held}
                 for d in self.limits]
 
     def table(self) -> str:
@@ -266,6 +277,10 @@ class Envelope:
                  f"  {'θ [deg]':>8s}{'a_x [g]':>9s}{'a_y [g]':>9s}{'|a| [g]':>9s}  cause"]
         for d in self.limits:
             m = " (mirrored)" if d.mirrored_from_deg is not None else ""
+            if not d.held:
+                lines.append(f"  {d.theta_deg:8.1f}{'-':>9s}{'-':>9s}{'-':>9s}  no point held "
+                             f"(not even {START_M_S2:g} m/s^2): {d.cause.kind}{m}")
+                continue
             lines.append(f"  {d.theta_deg:8.1f}{d.ax_g:9.3f}{d.ay_g:9.3f}{d.rho_g:9.3f}  "
                          f"{d.cause.kind}{m}")
         lines.append("")
@@ -339,8 +354,8 @@ def direction_limit(vehicle, speed_m_s: float, theta_deg: float, *, options=None
     ``GUESS_BAND`` of the guess) from the seed's state. ``reference``: the point the axles'
     cornering stiffness is compared with for the cause (default: this search's first point).
     ``twin``: the :func:`longitudinal_twin` the points with a_x != 0 are solved on (default:
-    ``vehicle``). Raises ``ConvergenceError`` when even the first point (0.1 m/s^2) cannot be
-    held.
+    ``vehicle``). When even the first point (0.1 m/s^2) cannot be held, the direction is
+    flagged (``held`` False, ρ NaN, the cause that point's).
     """
     options = search_options(options)
     lateral = unit_direction(theta_deg)[1] == 0.0
@@ -373,11 +388,17 @@ def direction_limit(vehicle, speed_m_s: float, theta_deg: float, *, options=None
         try:
             lo_res = attempt(start, None)
         except PointFailedError as exc:
-            raise ConvergenceError(
-                f"the first point of the direction {theta_deg:g} deg ({start:g} m/s^2 at "
-                f"{speed_m_s:g} m/s) could not be held: {exc.cause.kind}: {exc.detail}",
-                result=exc.result) from None
+            if exc.cause.kind == POWER_LIMIT and unit_direction(theta_deg)[1] < 0.0:
+                # braking gently at a speed where the drag alone decelerates more than that
+                # needs drive the engine cannot give (above its top speed): the held ρ start
+                # further out, where the brakes take over from the drag
+                lo_res, start = _coast_down_start(attempt, start, cap)
+            if lo_res is None:
+                return _not_held(theta_deg, exc, start, solves), None
         lo, first, step = start, lo_res, STEP_M_S2
+        if hi is not None and hi <= lo:  # the guess's failure was not this direction's limit
+            hi = failure = hi_from = None
+
     while True:
         # 1. steps up from the highest held point until one fails (or the known top is near)
         while hi is None or lo + step < hi:
@@ -432,6 +453,31 @@ def direction_limit(vehicle, speed_m_s: float, theta_deg: float, *, options=None
     return out, first
 
 
+def _coast_down_start(attempt, start: float, cap: float):
+    """(the first held point, its ρ) stepping ρ out by ``STEP_M_S2`` from ``start`` [m/s^2],
+    each point from the start estimate, while the points fail for the drive's power limit;
+    (None, start) when none is held."""
+    r = start
+    while r < cap:
+        r = min(r + STEP_M_S2, cap)
+        try:
+            return attempt(r, None), r
+        except PointFailedError as exc:
+            if exc.cause.kind != POWER_LIMIT:
+                return None, start
+    return None, start
+
+
+def _not_held(theta_deg: float, exc: PointFailedError, start: float, solves: int
+              ) -> DirectionLimit:
+    """The flagged limit of a direction where no point is held (the first one's causes)."""
+    nan = math.nan
+    return DirectionLimit(theta_deg=float(theta_deg), rho_m_s2=nan, ay_m_s2=nan, ax_m_s2=nan,
+                          cause=exc.cause, failing_point_causes=exc.causes,
+                          bracket_m_s2=(0.0, start), iterations=0, max_scaled_residual=nan,
+                          solves=solves, held=False)
+
+
 def _key(theta_deg: float) -> float:
     return round(theta_deg, 9) + 0.0
 
@@ -439,7 +485,7 @@ def _key(theta_deg: float) -> float:
 def _guess(chain: list[DirectionLimit]) -> tuple[float, float]:
     """(guess, half-band) [m/s^2] of the next direction of a chain from its last two limits."""
     r1 = chain[-1].rho_m_s2
-    if len(chain) < 2:
+    if len(chain) < 2 or not chain[-2].held:
         return r1, GUESS_BAND * r1
     d = r1 - chain[-2].rho_m_s2
     g = min(max(r1 + d, 0.5 * r1), 1.5 * r1)
@@ -475,13 +521,18 @@ def gg_envelope(vehicle, speed_m_s: float, directions: int = DEFAULT_DIRECTIONS,
     try:
         zero, reference = direction_limit(vehicle, speed_m_s, 0.0, options=options,
                                           tolerance_g=tolerance_g)
+        if not zero.held:
+            raise ConvergenceError(f"the car cannot hold {START_M_S2:g} m/s^2 of lateral "
+                                   f"acceleration at {speed_m_s:g} m/s: {zero.cause.kind}: "
+                                   f"{zero.cause.text}")
         found[_key(0.0)] = zero
         bar.update(1, f"0 deg: {zero.rho_g:.3f} g")
         for sign in (1.0, -1.0):
             chain = [zero]
             for t in sorted((t for t in solved if t * sign > 0), key=abs):
                 g, w = _guess(chain)
-                near = abs(t - chain[-1].theta_deg) <= MAX_GUESS_ANGLE_DEG + 1e-9
+                near = (chain[-1].held and abs(t - chain[-1].theta_deg)
+                        <= MAX_GUESS_ANGLE_DEG + 1e-9)
                 d, _ = direction_limit(vehicle, speed_m_s, t, options=options,
                                        tolerance_g=tolerance_g, guess_m_s2=g if near else None,
                                        band_m_s2=w, seed=chain[-1].point, reference=reference,
@@ -525,7 +576,9 @@ class GGVEnvelope:
 
     def table_rows(self) -> list[dict[str, Any]]:
         """The lap-time table: per speed ``v_mps``, ``ax_max_mps2`` (θ = 90, drive),
-        ``ax_min_mps2`` (θ = -90, braking, negative), ``ay_max_mps2`` (θ = 0) and their causes."""
+        ``ax_min_mps2`` (θ = -90, braking, negative), ``ay_max_mps2`` (θ = 0) and their causes;
+        NaN where that direction holds no point (its cause says why: e.g. the power limit above
+        the car's top speed)."""
         out = []
         for e in self.envelopes:
             up, down, side = e.at(90.0), e.at(-90.0), e.at(0.0)
@@ -549,8 +602,10 @@ class GGVEnvelope:
     to_pandas = table_frame
 
     def to_dict(self) -> dict[str, Any]:
-        return {"vehicle": self.vehicle, "speeds_m_s": self.speeds_m_s,
-                "table": self.table_rows(), "envelopes": [e.to_dict() for e in self.envelopes],
+        table = [{k: _finite(v) if isinstance(v, float) else v for k, v in r.items()}
+                 for r in self.table_rows()]
+        return {"vehicle": self.vehicle, "speeds_m_s": self.speeds_m_s, "table": table,
+                "envelopes": [e.to_dict() for e in self.envelopes],
                 "solves": self.solves, "wall_time_s": self.wall_time_s}
 
     def table(self) -> str:
