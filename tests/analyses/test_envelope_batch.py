@@ -6,8 +6,7 @@ from pathlib import Path
 import pytest
 
 import fourdof
-from fourdof.analyses.envelope import components
-from fourdof.analyses.envelope_batch import gg_envelope_batched
+from fourdof.analyses.envelope import components, gg_envelope_batched
 from fourdof.analyses.limits import find_limit, solve_held
 from fourdof.solver.diagnosis import PointFailedError
 from fourdof.sweep_ranges import TOLERANCE_G
