@@ -526,6 +526,8 @@ class Assembly:
             fy = np.array(fy_free, float, copy=True)
             fy[..., idx] = np.where(on[..., idx], self._corner_fy(idx, a_i, g_i, fz_i, k_i),
                                     fy[..., idx])
+            if np.any(saturated):  # a wheel cannot give its share: this state is past the limit,
+                break              # and a closer demand would not change that
             moved = drive.longitudinal_force_demand_N(self.m, a_n, a_t, beta, drag, fy, steer)
             if np.all(np.abs(moved - demand) <= drive.DEMAND_TOLERANCE * scale):
                 break
