@@ -431,20 +431,28 @@ class Workbench:
                 or not math.isfinite(speed) or not lo <= speed <= hi):
             return {"ok": False, "message": f"yaw moment diagram speed: found {speed!r}, "
                                             f"expected a number of m/s in [{lo:g}, {hi:g}]"}
-        try:
-            overrides, errors = self.overrides(fields)
-        except InputError as exc:
-            return {"ok": False, "message": str(exc)}
-        if errors:
-            return {"ok": False, "message": "; ".join(errors.values())}
-        car, errors, message = self.validate(overrides)
+        car, _, message = self._variant(fields)
         if car is None:
-            return {"ok": False, "message": message or "; ".join(errors.values())}
+            return {"ok": False, "message": message}
         try:
             res = ymd(car, float(speed), n=YMD_POINTS)
         except FourDofError as exc:
             return {"ok": False, "message": str(exc)}
         return clean({"ok": True, **res.to_dict()})
+
+    def _variant(self, fields: Any) -> tuple[Vehicle | None, dict[str, Any], str]:
+        """(the variant's car, its overrides, "") for the page's ``fields``, or (None, {},
+        the one sentence that refuses them)."""
+        try:
+            overrides, errors = self.overrides(fields)
+        except InputError as exc:
+            return None, {}, str(exc)
+        if errors:
+            return None, {}, "; ".join(errors.values())
+        car, errors, message = self.validate(overrides)
+        if car is None:
+            return None, {}, message or "; ".join(errors.values())
+        return car, overrides, ""
 
     def _envelope(self, key: Any, car: Vehicle, speed_m_s: float, directions: int
                   ) -> tuple[Envelope, bool]:
@@ -479,15 +487,9 @@ class Workbench:
             return {"ok": False, "message": f"g-g directions: found {show_value(directions, 40)}"
                                             f", expected a multiple of 4 from 4 to "
                                             f"{GG_MAX_DIRECTIONS}"}
-        try:
-            overrides, errors = self.overrides(fields)
-        except InputError as exc:
-            return {"ok": False, "message": str(exc)}
-        if errors:
-            return {"ok": False, "message": "; ".join(errors.values())}
-        car, errors, message = self.validate(overrides)
+        car, overrides, message = self._variant(fields)
         if car is None:
-            return {"ok": False, "message": message or "; ".join(errors.values())}
+            return {"ok": False, "message": message}
         base, refused, base_key = self.baseline(baseline)
         if base is None:
             return {"ok": False, "message": refused or "baseline refused"}
