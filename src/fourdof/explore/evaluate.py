@@ -249,12 +249,26 @@ def _points(task: dict[str, Any]) -> dict[str, Any]:
                            task["points"], task["solver"])
 
 
+def _per_setup(task: dict[str, Any], name: str, metrics: Sequence[str], analyse) -> pd.DataFrame:
+    """One row per setup of the chunk: ``analyse(car, sid, params)`` on each setup's car, or
+    the setup's blank row with its error where the car or the analysis is refused."""
+    data, path = _read(task["vehicle_path"])
+    keys = [c for c in task["setups"].columns if c != "setup_id"]
+    rows = []
+    for _, s in task["setups"].iterrows():
+        sid, params = int(s["setup_id"]), _params(s, keys)
+        try:
+            rows.append(analyse(_car(data, path, task["base_overrides"], params), sid, params))
+        except FourDofError as exc:
+            rows.append(_blank(sid, name, params, metrics, str(exc)))
+    return pd.DataFrame(rows)
+
+
 def _sweep_rows(task: dict[str, Any], *, gradients_only: bool) -> pd.DataFrame:
     from ..analyses.sweep import SWEEP_MAX_ITERATIONS, SweepSpec, sweep
     from ..solver import SolveOptions
 
     a = task["analysis"]
-    data, path = _read(task["vehicle_path"])
     solver = {"max_iterations": SWEEP_MAX_ITERATIONS, **task["solver"]}
     opts = SolveOptions(**solver)
     value = math.radians(a["value"]) if a["test"] == "steer_deg" else a["value"]
@@ -266,16 +280,9 @@ def _sweep_rows(task: dict[str, Any], *, gradients_only: bool) -> pd.DataFrame:
           "linear_fraction": 1.0 if gradients_only else 0.4}
     metrics = METRICS["gradients" if gradients_only else "sweep"]
     name = "gradients" if gradients_only else "sweep"
-    keys = [c for c in task["setups"].columns if c != "setup_id"]
-    rows = []
-    for _, s in task["setups"].iterrows():
-        sid, params = int(s["setup_id"]), _params(s, keys)
-        try:
-            car = _car(data, path, task["base_overrides"], params)
-            sw = sweep(car, spec, options=opts, **kw)
-        except FourDofError as exc:
-            rows.append(_blank(sid, name, params, metrics, str(exc)))
-            continue
+
+    def analyse(car, sid, params):
+        sw = sweep(car, spec, options=opts, **kw)
         g, lim = sw.gradients, sw.limit
         cause = lim["cause"]
         row = {"setup_id": sid, "point": name, "converged": True,
@@ -296,8 +303,9 @@ def _sweep_rows(task: dict[str, Any], *, gradients_only: bool) -> pd.DataFrame:
                "characteristic_speed_m_s": g["characteristic_speed_m_s"] or math.nan,
                "critical_speed_m_s": g["critical_speed_m_s"] or math.nan,
                "sweep_points": len(sw.points), "sweep_solves": int(sw.solves)}
-        rows.append({k: v for k, v in row.items() if k in metrics or k not in METRICS["sweep"]})
-    return pd.DataFrame(rows)
+        return {k: v for k, v in row.items() if k in metrics or k not in METRICS["sweep"]}
+
+    return _per_setup(task, name, metrics, analyse)
 
 
 @_register("sweep")
@@ -319,27 +327,17 @@ def _envelope(task: dict[str, Any]) -> pd.DataFrame:
     from ..solver import SolveOptions
 
     a = task["analysis"]
-    data, path = _read(task["vehicle_path"])
     opts = SolveOptions(**task["solver"])
-    metrics = METRICS["envelope"]
-    keys = [c for c in task["setups"].columns if c != "setup_id"]
-    rows = []
-    for _, s in task["setups"].iterrows():
-        sid, params = int(s["setup_id"]), _params(s, keys)
-        try:
-            car = _car(data, path, task["base_overrides"], params)
-            env = gg_envelope(car, a["speed_m_s"], a["directions"], options=opts)
-        except FourDofError as exc:
-            rows.append(_blank(sid, "envelope", params, metrics, str(exc)))
-            continue
-        braking = env.at(-90.0)
-        rows.append({"setup_id": sid, "point": "envelope", "converged": True,
-                     "iterations": max(d.iterations for d in env.limits),
-                     "max_scaled_residual": max(d.max_scaled_residual for d in env.limits),
-                     "limit_cause": braking.cause.kind, "error": "", **params,
-                     **envelope_metrics(env, a["braking_g"]),
-                     "envelope_solves": int(env.solves)})
-    return pd.DataFrame(rows)
+
+    def analyse(car, sid, params):
+        env = gg_envelope(car, a["speed_m_s"], a["directions"], options=opts)
+        return {"setup_id": sid, "point": "envelope", "converged": True,
+                "iterations": max(d.iterations for d in env.limits),
+                "max_scaled_residual": max(d.max_scaled_residual for d in env.limits),
+                "limit_cause": env.at(-90.0).cause.kind, "error": "", **params,
+                **envelope_metrics(env, a["braking_g"]), "envelope_solves": int(env.solves)}
+
+    return _per_setup(task, "envelope", METRICS["envelope"], analyse)
 
 
 def evaluate_chunk(task: dict[str, Any]) -> pd.DataFrame:
