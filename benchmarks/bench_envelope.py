@@ -76,7 +76,12 @@ def main(argv: list[str] | None = None) -> dict:
     ap.add_argument("--speeds", default=SPEEDS)
     ap.add_argument("--cars", default=",".join(CARS))
     ap.add_argument("--skip-ggv", action="store_true")
+    ap.add_argument("--setups", type=int, default=0, metavar="N",
+                    help="instead: N brake-balance setups x the g-g (FF B, 8 directions, "
+                         "30 m/s) by explore, in this process and on 2 local workers")
     args = ap.parse_args(argv)
+    if args.setups:
+        return setups_x_envelope(args.setups)
     speeds = parse_speeds(args.speeds)
     cal = calibrate(refresh=True)
     print(cal.describe())
@@ -105,6 +110,42 @@ def main(argv: list[str] | None = None) -> dict:
     finally:
         count.close()
     return out
+
+
+def setups_x_envelope(n: int) -> dict:
+    """``n`` setups (the brake balance from 0.5 to 0.8) x the g-g of Formula Ford B at 30 m/s
+    over 8 directions, as ``fourdof explore`` runs the envelope analysis: in this process and
+    on explore's own LocalCluster of 2 workers (started beforehand, as a long run amortises
+    it), one setup a chunk."""
+    from dask.distributed import Client
+
+    from fourdof.explore.execute import local_cluster, run_plan
+    from fourdof.explore.plan import parse_plan
+
+    car = REPO / "examples" / "formula_ford_b" / "vehicle.toml"
+    plan = parse_plan({"design": {"type": "full_factorial", "levels": n},
+                       "analysis": {"type": "envelope", "speed_m_s": 30, "directions": 8,
+                                    "chunk_size": 1},
+                       "parameter": [{"key": "brakes.front_share", "range": [0.5, 0.8]}]})
+    cal = calibrate(refresh=True)
+    print(cal.describe())
+    t = time.perf_counter()
+    rows = run_plan(plan, car, workers=1)
+    t1 = time.perf_counter() - t
+    cluster = local_cluster(2)
+    try:
+        with Client(cluster) as client:
+            run_plan(plan, car, client=client)  # warm the workers (imports, compiled kernels)
+            t = time.perf_counter()
+            rows2 = run_plan(plan, car, client=client)
+            t2 = time.perf_counter() - t
+    finally:
+        cluster.close()
+    assert len(rows.frame) == len(rows2.frame) == n and rows2.frame["converged"].all()
+    print(f"{n} setups x the g-g (FF B, 30 m/s, 8 directions): in this process "
+          f"{cal.figure(t1)} ({cal.ratio(t1) / n:.0f} units a setup); on 2 local workers "
+          f"{cal.figure(t2)}: {t1 / t2:.2f}x")
+    return {"in_process_s": t1, "two_workers_s": t2, "setups": n}
 
 
 if __name__ == "__main__":
