@@ -50,3 +50,20 @@ def test_each_limit_is_on_the_boundary(ff_b, theta):
     # the limit's cause is the failing neighbour's (a travel limit read from the held point's
     # events, as the lateral search reads it)
     assert d.cause.kind in {c.kind for c in e.value.causes} | {"travel limit"}
+
+
+def test_the_ggv_searched_together_is_each_speeds_gg():
+    from fourdof.analyses.envelope import gg_envelope, ggv_envelope
+
+    v = fourdof.load_vehicle(REPO / "examples" / "formula_ford_b" / "vehicle.toml")
+    ggv = ggv_envelope(v, [20.0, 35.0], 4)
+    for env in ggv.envelopes:
+        alone = gg_envelope(v, env.speed_m_s, 4)
+        for a, b in zip(env.limits, alone.limits, strict=True):
+            assert a.theta_deg == b.theta_deg
+            # each point of a stack follows its own Newton: the same limits and causes
+            assert a.rho_m_s2 == pytest.approx(b.rho_m_s2, rel=1e-9)
+            assert a.cause.kind == b.cause.kind
+    rows = ggv.table_rows()
+    assert [r["v_mps"] for r in rows] == [20.0, 35.0]
+    assert all(r["ax_min_mps2"] < 0 < r["ay_max_mps2"] for r in rows)

@@ -659,12 +659,27 @@ class GGVEnvelope:
 
 def ggv_envelope(vehicle, speeds_m_s, directions: int = DEFAULT_DIRECTIONS, *, options=None,
                  tolerance_g: float = TOLERANCE_G, mirror: bool = False,
-                 progress=None) -> GGVEnvelope:
+                 progress=None, batched: bool = True) -> GGVEnvelope:
     """The g-g-V envelope: :func:`gg_envelope` at each of ``speeds_m_s`` [m/s] (a list, or
-    ``"10:90:5"``); ``directions`` a multiple of 4 (the table reads θ = 0, 90, -90)."""
+    ``"10:90:5"``); ``directions`` a multiple of 4 (the table reads θ = 0, 90, -90).
+    ``batched`` (default, without ``mirror``): every speed's every direction searched
+    together, one held batch per round."""
     speeds = parse_speeds(speeds_m_s, "speeds_m_s")
     check_directions(directions, name="directions", quadrants=True, mirror=mirror)
     t0 = time.perf_counter()
+    if batched and not mirror:
+        opts = search_options(options)
+        thetas = directions_deg(directions)
+        pairs = [(float(v), t) for v in speeds for t in thetas]
+        limits = _search_together(vehicle, pairs, options=opts, tolerance_g=tolerance_g,
+                                  progress=progress)
+        n = len(thetas)
+        share = (time.perf_counter() - t0) / len(speeds)
+        envs = [_batched_envelope(vehicle, v, directions, limits[i * n:(i + 1) * n],
+                                  tolerance_g, CAP_G, opts, share)
+                for i, v in enumerate(speeds)]
+        return GGVEnvelope(vehicle=vehicle.name, envelopes=envs,
+                           wall_time_s=time.perf_counter() - t0)
     bar = make_progress(progress, len(speeds), "g-g-V")
     envs = []
     twin = longitudinal_twin(vehicle)
@@ -723,15 +738,15 @@ __all__ = ["DirectionLimit", "Envelope", "GGVEnvelope", "components", "direction
 MAX_ROUNDS = 120
 
 
-def _starts(asm, speed_m_s: float, trials, held) -> np.ndarray:
+def _starts(asm, speeds_m_s, trials, held) -> np.ndarray:
     """One start state per trial point: its direction's highest held state, else the
-    assembly's start estimate at the point."""
+    assembly's start estimate at the point (at its speed [m/s])."""
     out = []
-    for (ay, ax), res in zip(trials, held, strict=True):
+    for v, (ay, ax), res in zip(speeds_m_s, trials, held, strict=True):
         if res is not None:
             out.append(np.array(res.state, float))
         else:
-            out.append(asm.initial_state(OperatingPoint.from_any(ay, speed_m_s, None, ax)))
+            out.append(asm.initial_state(OperatingPoint.from_any(ay, v, None, ax)))
     return np.array(out)
 
 
@@ -739,31 +754,51 @@ def gg_envelope_batched(vehicle, speed_m_s: float, directions: int, *, options=N
                         tolerance_g: float = TOLERANCE_G, cap_g: float = CAP_G,
                         progress=None) -> Envelope:
     """The g-g envelope at ``speed_m_s`` [m/s] over ``directions`` directions, searched
-    together (module docstring); the same :class:`Envelope` as ``gg_envelope``."""
-    options = search_options(options)
-    asm = get_assembly(vehicle, options)
+    together (the comment above); the same :class:`Envelope` as ``gg_envelope``."""
     t0 = time.perf_counter()
     thetas = directions_deg(directions)
-    m = len(thetas)
+    limits = _search_together(vehicle, [(float(speed_m_s), t) for t in thetas], options=options,
+                              tolerance_g=tolerance_g, cap_g=cap_g, progress=progress)
+    return _batched_envelope(vehicle, speed_m_s, directions, limits, tolerance_g, cap_g,
+                             search_options(options), time.perf_counter() - t0)
+
+
+def _batched_envelope(vehicle, speed_m_s, directions, limits, tolerance_g, cap_g, options,
+                      wall_time_s) -> Envelope:
+    return Envelope(vehicle=vehicle.name, speed_m_s=float(speed_m_s), limits=limits,
+                    solves=sum(d.solves for d in limits), wall_time_s=wall_time_s,
+                    settings={"directions": directions, "mirror": False, "batched": True,
+                              "tolerance_g": tolerance_g, "start_m_s2": START_M_S2,
+                              "step_m_s2": STEP_M_S2, "max_step_m_s2": STEP_M_S2,
+                              "cap_g": cap_g, "max_iterations": options.max_iterations})
+
+
+def _search_together(vehicle, pairs, *, options=None, tolerance_g: float = TOLERANCE_G,
+                     cap_g: float = CAP_G, progress=None) -> list[DirectionLimit]:
+    """The limit of every (speed [m/s], direction [deg]) pair of ``pairs``, all searched
+    together (the comment above): one :class:`DirectionLimit` per pair, in their order."""
+    options = search_options(options)
+    asm = get_assembly(vehicle, options)
+    m = len(pairs)
     tol, cap = tolerance_g * G0, cap_g * G0
     lo = np.zeros(m)
     hi = np.full(m, np.inf)
-    step = np.full(m, STEP_M_S2)
     trial = np.full(m, START_M_S2)
     held: list = [None] * m
     first: list = [None] * m
     solves = np.zeros(m, int)
     done = np.zeros(m, bool)
-    bar = make_progress(progress, None, f"g-g at {speed_m_s:g} m/s, {m} directions together")
+    bar = make_progress(progress, None, f"g-g: {m} directions together")
     try:
         for _ in range(MAX_ROUNDS):
             open_ = np.nonzero(~done)[0]
             if open_.size == 0:
                 break
-            pts = [components(trial[k], thetas[k], speed_m_s) for k in open_]
+            pts = [components(trial[k], pairs[k][1], pairs[k][0]) for k in open_]
+            speeds = [pairs[k][0] for k in open_]
             out = solve_held_batch(vehicle, [p[0] for p in pts], options=options,
-                                   speed_m_s=speed_m_s, axs=[p[1] for p in pts],
-                                   start=_starts(asm, speed_m_s, pts, [held[k] for k in open_]))
+                                   speeds=speeds, axs=[p[1] for p in pts],
+                                   start=_starts(asm, speeds, pts, [held[k] for k in open_]))
             for j, k in enumerate(open_):
                 solves[k] += 1
                 if out[j] is not None:
@@ -775,11 +810,11 @@ def gg_envelope_batched(vehicle, speed_m_s: float, directions: int, *, options=N
                     continue
                 else:
                     hi[k] = trial[k]
-                if np.isinf(hi[k]):  # the ramp
+                if np.isinf(hi[k]):  # the ramp, by the lateral search's steps
                     if lo[k] >= cap - 1e-12:
                         done[k] = True
                         continue
-                    trial[k] = min(lo[k] + step[k], cap)
+                    trial[k] = min(lo[k] + STEP_M_S2, cap)
                 elif hi[k] - lo[k] <= tol:
                     done[k] = True
                 else:
@@ -787,27 +822,23 @@ def gg_envelope_batched(vehicle, speed_m_s: float, directions: int, *, options=N
             bar.update(0, f"{int(done.sum())} of {m} directions bracketed")
         else:  # pragma: no cover - the rounds bound the ramp and the bisection
             raise ConvergenceError(f"the g-g search did not close in {MAX_ROUNDS} rounds")
-        reference = (first[thetas.index(0.0)] if 0.0 in thetas else None) or next(
-            (f for f in first if f is not None), None)
         limits = []
-        for k, t in enumerate(thetas):
+        for k, (v, t) in enumerate(pairs):
+            # the cause's reference: the first held point of this speed's lateral direction
+            ref = next((first[q] for q, (w, u) in enumerate(pairs) if w == v and u == 0.0
+                        and first[q] is not None), None) or first[k]
             if held[k] is None:
-                d, _ = direction_limit(vehicle, speed_m_s, t, options=options,
-                                       tolerance_g=tolerance_g, reference=reference)
+                d, _ = direction_limit(vehicle, v, t, options=options, tolerance_g=tolerance_g,
+                                       reference=ref)
                 d.solves += int(solves[k])
                 limits.append(d)
-                continue
-            limits.append(_confirmed(vehicle, speed_m_s, t, lo[k], hi[k], held[k], first[k],
-                                     reference, int(solves[k]), options, tolerance_g))
-            bar.update(1, f"{t:g} deg: {limits[-1].rho_g:.3f} g")
+            else:
+                limits.append(_confirmed(vehicle, v, t, lo[k], hi[k], held[k], first[k], ref,
+                                         int(solves[k]), options, tolerance_g))
+            bar.update(1, f"{v:g} m/s, {t:g} deg: {limits[-1].rho_g:.3f} g")
     finally:
         bar.close()
-    return Envelope(vehicle=vehicle.name, speed_m_s=float(speed_m_s), limits=limits,
-                    solves=sum(d.solves for d in limits), wall_time_s=time.perf_counter() - t0,
-                    settings={"directions": directions, "mirror": False, "batched": True,
-                              "tolerance_g": tolerance_g, "start_m_s2": START_M_S2,
-                              "step_m_s2": STEP_M_S2, "max_step_m_s2": STEP_M_S2,
-                              "cap_g": cap_g, "max_iterations": options.max_iterations})
+    return limits
 
 
 def _confirmed(vehicle, speed_m_s, theta, lo, hi, lo_res, first, reference, solves, options,

@@ -60,7 +60,7 @@ MAX_ITERATIONS = 8
 def solve_held_batch(vehicle, ays, *, options, radius_m: float | None = None,
                      speed_m_s: float | None = None, start=None,
                      max_iterations: int = MAX_ITERATIONS, highest_only: bool = False,
-                     axs=None) -> list:
+                     axs=None, speeds=None) -> list:
     """Solve the points at lateral accelerations ``ays`` [m/s^2] together (module docstring).
 
     ``radius_m`` [m] or ``speed_m_s`` [m/s] is held; ``options`` the SolveOptions (Newton,
@@ -71,7 +71,7 @@ def solve_held_batch(vehicle, ays, *, options, radius_m: float | None = None,
     ``highest_only``: return only the highest-|ay| held point (the others as ``None``), which
     saves building the results nobody asks for. ``axs``: the points' longitudinal
     accelerations [m/s^2] (None: steady cornering; with them, ``ay`` 0 at a held speed is a
-    straight).
+    straight). ``speeds``: each point's own speed [m/s] instead of one held ``speed_m_s``.
     """
     ays = [float(a) for a in ays]
     axs = None if axs is None else [float(a) for a in axs]
@@ -84,7 +84,8 @@ def solve_held_batch(vehicle, ays, *, options, radius_m: float | None = None,
     ops, idx = [], []
     for k, a in enumerate(ays):
         try:
-            ops.append(OperatingPoint.from_any(a, speed_m_s, radius_m,
+            ops.append(OperatingPoint.from_any(a, speed_m_s if speeds is None else
+                                               float(speeds[k]), radius_m,
                                                None if axs is None else axs[k]))
             idx.append(k)
         except InputError:  # a point the search may never reach (e.g. past the speed range)
