@@ -68,9 +68,8 @@ def diagonals(car, env4):
     """The directions 45 and 135 (drive while cornering left and right), each searched from
     0.1 m/s^2 with the envelope's first point as the cause's reference."""
     _, reference = env_mod.direction_limit(car, V, 0.0, tolerance_g=TOL_G)
-    twin = env_mod.longitudinal_twin(car)
-    return {t: env_mod.direction_limit(car, V, t, tolerance_g=TOL_G, reference=reference,
-                                       twin=twin)[0] for t in (45.0, 135.0)}
+    return {t: env_mod.direction_limit(car, V, t, tolerance_g=TOL_G, reference=reference)[0]
+            for t in (45.0, 135.0)}
 
 
 # -- the directions (no solve) -----------------------------------------------------------------
@@ -156,14 +155,13 @@ def test_a_symmetric_cars_envelope_is_symmetric_in_ay(car, env4, diagonals):
 @pytest.mark.parametrize("theta", [-90.0, 45.0, 90.0])
 def test_the_envelope_points_lie_on_the_boundary(car, env4, diagonals, theta):
     d = diagonals[theta] if theta in diagonals else env4.at(theta)
-    twin = env_mod.longitudinal_twin(car)
     assert 0.01 * d.rho_m_s2 > TOL_G * G0  # the 1 % is outside the search's own tolerance
     ay, ax = env_mod.components(0.99 * d.rho_m_s2, theta, V)
-    inside = solve_held(twin, ay, d.point, speed_m_s=V, ax_m_s2=ax)
+    inside = solve_held(car, ay, d.point, speed_m_s=V, ax_m_s2=ax)
     assert inside.converged
     ay, ax = env_mod.components(1.01 * d.rho_m_s2, theta, V)
     with pytest.raises(PointFailedError):
-        solve_held(twin, ay, d.point, speed_m_s=V, ax_m_s2=ax)
+        solve_held(car, ay, d.point, speed_m_s=V, ax_m_s2=ax)
 
 
 @pytest.mark.slow
@@ -227,9 +225,8 @@ def test_above_the_top_speed_drive_is_flagged_and_braking_starts_past_the_drag()
     up, down = env.at(90.0), env.at(-90.0)
     assert not up.held and up.cause.kind == POWER_LIMIT and up.point is None
     assert math.isnan(up.rho_m_s2) and math.isnan(up.ax_m_s2)
-    twin = env_mod.longitudinal_twin(car)
     with pytest.raises(PointFailedError) as exc:
-        solve_held(twin, 0.0, None, speed_m_s=60.0, ax_m_s2=-0.1)
+        solve_held(car, 0.0, None, speed_m_s=60.0, ax_m_s2=-0.1)
     assert exc.value.cause.kind == POWER_LIMIT
     assert down.held and down.ax_m_s2 < -1.0 * G0 and down.point.converged
     assert down.cause.kind in KINDS and down.cause.kind != POWER_LIMIT

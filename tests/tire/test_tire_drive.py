@@ -21,18 +21,23 @@ def test_drive_force_is_the_x_balance():
     assert drive.drive_force_to_hold_speed_N(m, a, beta, drag, fy, steer) == pytest.approx(want)
 
 
-def test_open_differential_shares_the_force_equally_along_each_heading():
-    f = drive.open_differential_forces_N(np.asarray(1000.0), np.array([0.0, 0.1]))
-    assert f == pytest.approx([500.0, 500.0 / math.cos(0.1)])
+def test_open_differential_shares_the_force_equally_by_torque():
+    # two driven wheels, half each: the same force at both, adding up along the headings
+    f = drive.wheel_force_targets_N(np.asarray(1000.0), np.array([0.5, 0.5]),
+                                    np.array([0.0, 0.1]))
+    assert f[0] == pytest.approx(f[1], rel=1e-15)
+    assert f[0] + f[1] * math.cos(0.1) == pytest.approx(1000.0, rel=1e-12)
 
 
 def test_slip_ratio_of_a_linear_tyre_is_force_over_stiffness():
     c_kappa = np.array([60000.0, 80000.0])  # dFx/dkappa [N]
     target = np.array([600.0, -400.0])
-    kappa = drive.slip_ratio_for_force(lambda k: c_kappa * k, target)
+    kappa, fx, saturated = drive.slip_ratios(lambda k: c_kappa * k, target, np.full(2, 3000.0))
     assert kappa == pytest.approx(target / c_kappa, rel=1e-9)
-    # beyond the limit it holds at +-0.3
-    assert drive.slip_ratio_for_force(lambda k: 10.0 * k, np.array([100.0]))[0] == 0.3
+    assert fx == pytest.approx(target, rel=1e-9) and not saturated.any()
+    # beyond the limit it holds at +-0.3, flagged
+    k, _, sat = drive.slip_ratios(lambda k: 10.0 * k, np.array([100.0]), np.array([3000.0]))
+    assert k[0] == 0.3 and sat[0]
 
 
 def test_half_body_masses_from_the_static_sprung_loads():

@@ -325,18 +325,6 @@ def _draw(ax, env: Envelope, colour, label, points: bool = True) -> None:
 
 
 # -- the search of one direction ---------------------------------------------------------------
-def longitudinal_twin(vehicle):
-    """A copy of ``vehicle`` with its own solver cache, for the points with a_x != 0.
-
-    The solver's assembly switches its longitudinal plane on for good at its first a_x != 0
-    point (``Assembly._longitudinal_plane``, cached), after which its a_x = 0 points take the
-    longitudinal path too (slower, and not the lateral plane's answers). The envelope keeps
-    the two apart: the directions on the lateral axis (θ = 0, 180) are solved on ``vehicle``
-    itself, the others on this twin, so the lateral points stay the lateral limit search's.
-    """
-    return vehicle.replace()
-
-
 def _point_solver(vehicle, speed_m_s: float, theta_deg: float, options):
     def solve_at(rho: float, initial):
         ay, ax = components(rho, theta_deg, speed_m_s)
@@ -347,7 +335,7 @@ def _point_solver(vehicle, speed_m_s: float, theta_deg: float, options):
 def direction_limit(vehicle, speed_m_s: float, theta_deg: float, *, options=None,
                     tolerance_g: float = TOLERANCE_G, cap_g: float = CAP_G,
                     guess_m_s2: float | None = None, band_m_s2: float | None = None,
-                    seed=None, reference=None, twin=None) -> tuple[DirectionLimit, Any]:
+                    seed=None, reference=None) -> tuple[DirectionLimit, Any]:
     """The limit of the direction ``theta_deg`` [deg] at ``speed_m_s`` [m/s] (module
     docstring): (the :class:`DirectionLimit`, the search's first held point).
 
@@ -355,14 +343,11 @@ def direction_limit(vehicle, speed_m_s: float, theta_deg: float, *, options=None
     direction's limit point): start just inside the guess (half-band ``band_m_s2``, default
     ``GUESS_BAND`` of the guess) from the seed's state. ``reference``: the point the axles'
     cornering stiffness is compared with for the cause (default: this search's first point).
-    ``twin``: the :func:`longitudinal_twin` the points with a_x != 0 are solved on (default:
-    ``vehicle``). When even the first point (0.1 m/s^2) cannot be held, the direction is
+    When even the first point (0.1 m/s^2) cannot be held, the direction is
     flagged (``held`` False, ρ NaN, the cause that point's).
     """
     options = search_options(options)
-    lateral = unit_direction(theta_deg)[1] == 0.0
-    solve_at = _point_solver(vehicle if lateral or twin is None else twin, speed_m_s, theta_deg,
-                             options)
+    solve_at = _point_solver(vehicle, speed_m_s, theta_deg, options)
     tol = tolerance_g * G0
     cap = cap_g * G0
     start = START_M_S2
@@ -497,15 +482,14 @@ def _guess(chain: list[DirectionLimit]) -> tuple[float, float]:
 # -- the envelopes -----------------------------------------------------------------------------
 def gg_envelope(vehicle, speed_m_s: float, directions: int = DEFAULT_DIRECTIONS, *,
                 options=None, tolerance_g: float = TOLERANCE_G, mirror: bool = False,
-                progress=None, twin=None, batched: bool = True) -> Envelope:
+                progress=None, batched: bool = True) -> Envelope:
     """The g-g envelope at ``speed_m_s`` [m/s]: each of ``directions`` directions (θ = k
     360/n deg) taken to its limit (module docstring). ``mirror``: compute the directions with
     a_y >= 0 only and mirror the others (a symmetric car only; ``directions`` even).
-    ``progress``: True for a bar on a terminal, or an ``analyses.progress.Progress``;
-    ``twin``: the car's :func:`longitudinal_twin` (default: a new one). ``batched`` (default,
-    without ``mirror``): every direction searched at once, one held batch per round, with the
-    lateral search's own steps (``fourdof.analyses.envelope_batch``); False: the directions one
-    after the other, each guessed from its neighbours (this module's search)."""
+    ``progress``: True for a bar on a terminal, or an ``analyses.progress.Progress``.
+    ``batched`` (default, without ``mirror``): every direction searched at once, one held
+    batch per round, with the lateral search's own steps (:func:`gg_envelope_batched`);
+    False: the directions one after the other, each guessed from its neighbours."""
     check_speed(speed_m_s, "speed_m_s")
     check_directions(directions, name="directions", mirror=mirror)
     if not (isinstance(tolerance_g, int | float) and 0 < tolerance_g < 0.1):
@@ -520,7 +504,6 @@ def gg_envelope(vehicle, speed_m_s: float, directions: int = DEFAULT_DIRECTIONS,
     if batched and not mirror:
         return gg_envelope_batched(vehicle, speed_m_s, directions, options=options,
                                    tolerance_g=tolerance_g, progress=progress)
-    twin = twin if twin is not None else longitudinal_twin(vehicle)
     t0 = time.perf_counter()
     thetas = directions_deg(directions)
     solved = [t for t in thetas if not mirror or unit_direction(t)[0] >= 0.0]
@@ -543,8 +526,7 @@ def gg_envelope(vehicle, speed_m_s: float, directions: int = DEFAULT_DIRECTIONS,
                         <= MAX_GUESS_ANGLE_DEG + 1e-9)
                 d, _ = direction_limit(vehicle, speed_m_s, t, options=options,
                                        tolerance_g=tolerance_g, guess_m_s2=g if near else None,
-                                       band_m_s2=w, seed=chain[-1].point, reference=reference,
-                                       twin=twin)
+                                       band_m_s2=w, seed=chain[-1].point, reference=reference)
                 found[_key(t)] = d
                 chain.append(d)
                 bar.update(1, f"{t:g} deg: {d.rho_g:.3f} g")
@@ -682,11 +664,10 @@ def ggv_envelope(vehicle, speeds_m_s, directions: int = DEFAULT_DIRECTIONS, *, o
                            wall_time_s=time.perf_counter() - t0)
     bar = make_progress(progress, len(speeds), "g-g-V")
     envs = []
-    twin = longitudinal_twin(vehicle)
     try:
         for v in speeds:
             envs.append(gg_envelope(vehicle, v, directions, options=options,
-                                    tolerance_g=tolerance_g, mirror=mirror, twin=twin))
+                                    tolerance_g=tolerance_g, mirror=mirror))
             bar.update(1, f"{v:g} m/s")
     finally:
         bar.close()
@@ -704,7 +685,7 @@ def parquet_bytes(frame) -> bytes:
 
 
 __all__ = ["DirectionLimit", "Envelope", "GGVEnvelope", "components", "direction_limit",
-           "directions_deg", "gg_envelope", "ggv_envelope", "longitudinal_twin", "parquet_bytes",
+           "directions_deg", "gg_envelope", "ggv_envelope", "parquet_bytes",
            "unit_direction"]
 
 

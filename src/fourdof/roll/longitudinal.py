@@ -44,14 +44,15 @@ def unsprung_longitudinal_coefficient(unsprung_corner_kg, unsprung_cg_height_m, 
     return np.stack([-per_wheel, -per_wheel, per_wheel, per_wheel], -1)
 
 
-def longitudinal_suspension_loads(fx_vehicle_N, longitudinal_acceleration_m_s2,
+def longitudinal_suspension_loads(tyre_fx_along_x_N, longitudinal_acceleration_m_s2,
                                   unsprung_corner_kg, reaction_tan, unsprung_coefficient):
     """(F_link,x, J_x, U_x) [N] (..., 4): the longitudinal force through each corner's links,
     its vertical part into the body along the reaction line of slope ``reaction_tan`` (..., 4)
-    and the unsprung mass's own load transfer (module docstring); ``fx_vehicle_N`` (..., 4)
-    the tyres' forces along the vehicle's x, the acceleration (...) [m/s²] its x component."""
+    and the unsprung mass's own load transfer (module docstring); ``tyre_fx_along_x_N``
+    (..., 4) the tyres' own longitudinal forces' x parts, Fx cos δ, the acceleration (...)
+    [m/s²] the one that pitches the body."""
     ax = np.asarray(longitudinal_acceleration_m_s2, float)[..., None]
-    link = fx_vehicle_N - unsprung_corner_kg * ax
+    link = tyre_fx_along_x_N - unsprung_corner_kg * ax
     jacking = reaction_tan * link
     unsprung = unsprung_coefficient * ax
     return link, jacking, unsprung

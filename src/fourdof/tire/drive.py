@@ -33,8 +33,6 @@ import numpy as np
 
 KAPPA_LIMIT = 0.3
 """The largest slip ratio magnitude the drive's Newton steps take [-]."""
-NEWTON_STEPS = 4
-"""Newton steps of ``slip_ratio_for_force`` (the drive that holds speed)."""
 MAX_NEWTON_STEPS = 30
 """Most Newton steps of ``slip_ratios`` (a wheel's Fx(κ) is concave toward its peak, so the
 steps from κ = 0 climb to the target from below and slow near the peak)."""
@@ -120,23 +118,3 @@ def slip_ratios(fx_of_kappa, target_N, load_N, start=None):
         f0 = fx_of_kappa(kappa)
     saturated = active & (np.abs(target - f0) > np.maximum(SATURATION_TOLERANCE * scale, 1.0))
     return kappa, f0, saturated
-
-
-def open_differential_forces_N(drive_force_N, steer_driven_rad):
-    """Each driven wheel's own longitudinal force [N] (..., n): the drive force shared equally
-    by torque, ``F_drive / (n cos δ_i)``."""
-    n = np.shape(steer_driven_rad)[-1]
-    return (drive_force_N / n)[..., None] / np.cos(steer_driven_rad)
-
-
-def slip_ratio_for_force(fx_of_kappa, target_N):
-    """The slip ratios κ (..., n) at which ``fx_of_kappa(κ)`` (the driven tyres' Fx [N]) meets
-    ``target_N``: ``NEWTON_STEPS`` Newton steps from κ = 0 on a forward-difference slope,
-    clipped to ±``KAPPA_LIMIT`` (a flat tyre curve takes a unit slope)."""
-    kappa = np.zeros_like(target_N)
-    for _ in range(NEWTON_STEPS):
-        f0 = fx_of_kappa(kappa)
-        f1 = fx_of_kappa(kappa + KAPPA_STEP)
-        slope = np.where(np.abs(f1 - f0) > 1e-9, (f1 - f0) / KAPPA_STEP, 1.0)
-        kappa = np.clip(kappa + (target_N - f0) / slope, -KAPPA_LIMIT, KAPPA_LIMIT)
-    return kappa
