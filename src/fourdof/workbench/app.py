@@ -355,28 +355,26 @@ def create_app(vehicle_path: str | Path, *,
                         headers={**_HEADERS, "Content-Disposition":
                                  'attachment; filename="fourdof_report.html"'})
 
-    async def yaw_moment(request: Request) -> Response:
+    async def analysis(request: Request, shape_error, call) -> Response:
+        """An on-request analysis of the variant (the diagram, the g-g): the body's shape
+        checked (400), then ``call(body)`` in a worker thread (its refusal a 422)."""
         data = await _body(request)
         if isinstance(data, Response):
             return data
-        shape = ymd_shape_error(data)
+        shape = shape_error(data)
         if shape is not None:
             return _json({"ok": False, "message": shape}, 400)
-        out = await run_in_threadpool(wb.yaw_moment_diagram, data.get("fields", {}),
-                                      data.get("speed_m_s"))
+        out = await run_in_threadpool(call, data)
         return _json(out, 200 if out["ok"] else 422)
 
+    async def yaw_moment(request: Request) -> Response:
+        return await analysis(request, ymd_shape_error, lambda d: wb.yaw_moment_diagram(
+            d.get("fields", {}), d.get("speed_m_s")))
+
     async def gg(request: Request) -> Response:
-        data = await _body(request)
-        if isinstance(data, Response):
-            return data
-        shape = gg_shape_error(data)
-        if shape is not None:
-            return _json({"ok": False, "message": shape}, 400)
-        out = await run_in_threadpool(wb.gg, data.get("fields", {}), data.get("speed_m_s"),
-                                      data.get("directions", GG_DIRECTIONS),
-                                      data.get("baseline"))
-        return _json(out, 200 if out["ok"] else 422)
+        return await analysis(request, gg_shape_error, lambda d: wb.gg(
+            d.get("fields", {}), d.get("speed_m_s"), d.get("directions", GG_DIRECTIONS),
+            d.get("baseline")))
 
     routes = [Route("/", index), Route("/static/{name}", static), Route("/api/setup", setup),
               Route("/api/evaluate", evaluate, methods=["POST"]),
