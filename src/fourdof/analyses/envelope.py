@@ -803,11 +803,12 @@ def _search_together(vehicle, pairs, *, options=None, tolerance_g: float = TOLER
             bar.update(0, f"{int(done.sum())} of {m} directions bracketed")
         else:  # pragma: no cover - the rounds bound the ramp and the bisection
             raise ConvergenceError(f"the g-g search did not close in {MAX_ROUNDS} rounds")
+        # the causes' reference: the first held point of each speed's lateral direction
+        lateral = {v: first[q] for q, (v, t) in enumerate(pairs)
+                   if t == 0.0 and first[q] is not None}
         limits = []
         for k, (v, t) in enumerate(pairs):
-            # the cause's reference: the first held point of this speed's lateral direction
-            ref = next((first[q] for q, (w, u) in enumerate(pairs) if w == v and u == 0.0
-                        and first[q] is not None), None) or first[k]
+            ref = lateral.get(v) or first[k]
             if held[k] is None:
                 d, _ = direction_limit(vehicle, v, t, options=options, tolerance_g=tolerance_g,
                                        reference=ref)

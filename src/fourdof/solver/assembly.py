@@ -287,7 +287,8 @@ class Assembly:
         fy, mz = self.tire_forces(alpha, gamma, fz_t)
         a_t = op.longitudinal_acceleration_m_s2
         lon = None
-        if self.options.drive == "combined" or np.any(a_t != 0.0):
+        if self.options.drive == "combined" or (
+                a_t != 0.0 if type(a_t) is float else np.any(a_t != 0.0)):
             # the longitudinal plane: the x balance's demand shared by the brakes or the
             # differential, each wheel's slip ratio for its share (``tire.drive``)
             lon = self._longitudinal_forces(alpha, gamma, fz_t, steer, fy, beta, a,
