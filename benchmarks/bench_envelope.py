@@ -4,14 +4,16 @@ directions and a g-g-V of 17 speeds (10:90:5 m/s), on Formula Ford A and CART In
 Each run is timed once (the machine is shared; these runs are long), as a ratio to the
 overhead unit (``calibration.py``, timed in this process just before) with the absolute time
 beside it, and with where the time goes: how many solves, how many of them held and how
-many failed (a point past the limit), and the time of each kind (the search's one-point
-solver, ``limits.solve_held``, wrapped for the count).
+many failed (a point past the limit), and the time of each kind (the single solves,
+``limits.solve_held``, wrapped for the count: the confirmations of the batched search, or
+every point of the sequential one; the batched rounds themselves are not counted).
 
 Run ``.venv/bin/python benchmarks/bench_envelope.py`` for the issue's sizes (slow today: the
-points with a_x != 0 are solved one at a time), or smaller ones, e.g.
-``benchmarks/bench_envelope.py --directions 12 --speeds 20,40,60 --cars formula_ford_a``
-(the g-g-V's directions are a multiple of 4). Not in ``make bench`` (``run.py``): at the
-issue's sizes it runs for hours while the a_x points are solved one at a time.
+72-direction g-g takes one to two minutes a car, the 17-speed g-g-V far longer), or smaller
+ones, e.g. ``benchmarks/bench_envelope.py --directions 12 --speeds 20,40,60 --cars
+formula_ford_a`` (the g-g-V's directions are a multiple of 4); ``--setups N``: setups x the
+g-g by explore, in this process and on 2 local workers. Not in ``make bench`` (``run.py``):
+at the issue's sizes it runs for a long time.
 """
 
 from __future__ import annotations
