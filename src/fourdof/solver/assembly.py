@@ -439,8 +439,14 @@ class Assembly:
                 for a in self.axles)
         except ValueError as exc:
             raise InputError(str(exc), file=v.source_file, key="kinematics") from None
+        # the drive's largest tractive force applies where it is finite (a power figure or a
+        # torque curve), at the driven tyres' mean loaded radius
+        driven_r = [radius[i] for i, a in enumerate(("front", "rear"))
+                    if pt is not None and a in pt.driven_axles]
         self._lon = {
             "brakes": v.brakes, "powertrain": pt, "loaded_radius_m": radius, "tables": tables,
+            "tractive_limited": pt is not None and math.isfinite(pt.peak_engine_power_W),
+            "driven_radius_m": sum(driven_r) / len(driven_r) if driven_r else None,
             "brake_shares": None if v.brakes is None else brakes.wheel_shares(v.brakes),
             "unsprung_coefficient": roll.unsprung_longitudinal_coefficient(
                 self.m_u, self.h_u, self.L)}
@@ -534,10 +540,8 @@ class Assembly:
                 break
         power_limited = np.zeros(np.shape(demand), bool)
         f_max = np.full(np.shape(demand), np.inf)
-        if pt is not None and math.isfinite(pt.peak_engine_power_W):
-            driven_r = [lp["loaded_radius_m"][i] for i, a in enumerate(("front", "rear"))
-                        if a in pt.driven_axles]
-            f_max = powertrain.max_tractive_force_N(pt, V, sum(driven_r) / len(driven_r)).force_N
+        if lp["tractive_limited"]:
+            f_max = powertrain.max_tractive_force_N(pt, V, lp["driven_radius_m"]).force_N
             power_limited = carried & ~braking & (demand > f_max)
         brake_limited = np.zeros(np.shape(demand) + (2,), bool)
         if lp["brakes"] is not None:
